@@ -1,0 +1,87 @@
+"""Exceptions of the stair-descent planner. Every one carries the data that explains it."""
+
+from __future__ import annotations
+
+__all__ = [
+    "CollisionError",
+    "InfeasiblePlan",
+    "RequestError",
+    "StairsError",
+    "TargetOutOfReach",
+]
+
+
+class StairsError(Exception):
+    """Base class of every error the planner raises on purpose.
+
+    Attributes:
+        code: machine-readable kind of error ("schema", "infeasible", ...).
+        field: dotted path of the request field at fault, or None.
+        reason: human-readable explanation.
+    """
+
+    code = "error"
+
+    def __init__(self, field: str | None, reason: str) -> None:
+        self.field = field
+        self.reason = reason
+        super().__init__(f"{field}: {reason}" if field else reason)
+
+
+class RequestError(StairsError):
+    """A request field is malformed: wrong type, out of range, unknown choice."""
+
+    code = "schema"
+
+
+class InfeasiblePlan(StairsError):
+    """The request is well formed, but no plan exists for it (stairs, robot, timing)."""
+
+    code = "infeasible"
+
+
+class TargetOutOfReach(InfeasiblePlan):
+    """An ankle target lies outside the leg's reach.
+
+    Attributes:
+        leg: 1 or 2.
+        index: first sample index out of reach.
+        time: time of that sample, in [s] (None when unknown to the solver).
+        distance: hip to target distance there, in [m].
+        reach: the leg's reach, in [m].
+    """
+
+    def __init__(
+        self, leg: int, index: int, distance: float, reach: float, time: float | None = None
+    ) -> None:
+        self.leg = leg
+        self.index = index
+        self.distance = distance
+        self.reach = reach
+        self.time = time
+        when = f"t = {time:.4f} s" if time is not None else f"sample {index}"
+        super().__init__(
+            "stairs",
+            f"leg {leg} cannot reach its ankle target at {when}: hip to ankle "
+            f"{distance:.4f} m > reach {reach:.4f} m",
+        )
+
+
+class CollisionError(InfeasiblePlan):
+    """A swing foot would penetrate the stairs.
+
+    Attributes:
+        leg: 1 or 2.
+        time: the instant of deepest penetration, in [s].
+        clearance: signed distance there (negative), in [m].
+    """
+
+    def __init__(self, leg: int, time: float, clearance: float, field: str = "stairs") -> None:
+        self.leg = leg
+        self.time = time
+        self.clearance = clearance
+        super().__init__(
+            field,
+            f"the foot of leg {leg} penetrates the stairs by {-clearance:.4f} m at t = {time:.4f} s; "
+            "no collision-free swing exists for these stairs and foot parameters",
+        )

@@ -1,0 +1,123 @@
+"""Both feet over the whole descent: ankle paths, foot link angles and contact states."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from planning.gait import Step
+from planning.stairs import Stairs
+from planning.swing import SwingPath, lift_off
+from planning.time_law import smoothstep
+from planning.timing import FootParameters, Timing
+from robot.parameters import LegGeometry
+
+__all__ = ["AIRBORNE", "FLAT", "SOLE_PIVOT", "TOE_PIVOT", "FeetTrajectory", "PhaseEvent"]
+
+# Contact states of a foot, used for the support polygon.
+FLAT, SOLE_PIVOT, TOE_PIVOT, AIRBORNE = 0, 1, 2, 3
+
+
+@dataclass(frozen=True)
+class PhaseEvent:
+    """A phase change of one leg: ``time`` in [s], ``leg`` 1 or 2, ``name`` of the new phase."""
+
+    time: float
+    leg: int
+    name: str
+
+
+@dataclass(frozen=True)
+class FeetTrajectory:
+    """Planned feet, independent of the hip strategy.
+
+    Attributes:
+        ankle: (2, n, 2) ankle targets [x, z] of leg 1 and leg 2, in [m].
+        sole: (2, n) absolute angle of link AS (theta6 / theta8), in [rad].
+        toe: (2, n) absolute angle of link ST (theta7 / theta9), in [rad].
+        contact: (2, n) contact state (FLAT, SOLE_PIVOT, TOE_PIVOT, AIRBORNE).
+        swings: the swing path of each step, in step order.
+        events: phase changes in time order.
+    """
+
+    ankle: np.ndarray
+    sole: np.ndarray
+    toe: np.ndarray
+    contact: np.ndarray
+    swings: tuple[SwingPath, ...]
+    events: tuple[PhaseEvent, ...]
+
+    @classmethod
+    def plan(
+        cls,
+        t: np.ndarray,
+        steps: list[Step],
+        stairs: Stairs,
+        legs: tuple[LegGeometry, LegGeometry],
+        foot: FootParameters,
+        timing: Timing,
+    ) -> FeetTrajectory:
+        """Sample both feet at times ``t`` [s] for the step sequence ``steps``."""
+        n = t.size
+        ankle = np.empty((2, n, 2))
+        sole = np.zeros((2, n))
+        toe = np.zeros((2, n))
+        contact = np.full((2, n), FLAT)
+        # Feet start flat on the landing; each one stays where it was last put down.
+        for leg in (0, 1):
+            ankle[leg] = stairs.ankle(0)
+        period = timing.t3
+        index = np.minimum((t // period).astype(int), len(steps))
+        tau = t - index * period
+        swings = []
+        events: list[PhaseEvent] = []
+        s_grid = np.linspace(0.0, 1.0, 2001)
+        for step in steps:
+            mask = index == step.index - 1
+            tt = tau[mask]
+            t0 = (step.index - 1) * period
+            w = step.swing_leg - 1
+            leg = legs[w]
+            origin, target = stairs.ankle(step.swing_from), stairs.ankle(step.swing_to)
+            path = SwingPath.between(origin, target, leg, foot, timing)
+            swings.append(path)
+            lifting = tt <= timing.t2
+            offset, th_s, th_t = lift_off(tt[lifting], leg, foot, timing)
+            cols = np.flatnonzero(mask)
+            ankle[w, cols[lifting]] = origin + offset
+            sole[w, cols[lifting]] = th_s
+            toe[w, cols[lifting]] = th_t
+            contact[w, cols[lifting]] = np.where(tt[lifting] < timing.t1, SOLE_PIVOT, TOE_PIVOT)
+            flying = ~lifting
+            s = smoothstep((tt[flying] - timing.t2) / (timing.t3 - timing.t2))
+            ankle[w, cols[flying]] = path.ankle(s)
+            sole[w, cols[flying]] = 0.0
+            toe[w, cols[flying]] = foot.theta_b
+            contact[w, cols[flying]] = AIRBORNE
+            # Samples after this step until the foot moves again: landed on its target.
+            later = index > step.index - 1
+            ankle[w, later] = target
+            sole[w, later] = 0.0
+            toe[w, later] = 0.0
+            contact[w, later] = FLAT
+            t_blend = timing.t2 + (timing.t3 - timing.t2) * float(np.interp(path.blend, smoothstep(s_grid), s_grid))
+            events += [
+                PhaseEvent(t0, step.swing_leg, "lift-off: sole rotation about S"),
+                PhaseEvent(t0 + timing.t1, step.swing_leg, "lift-off: toe rotation about T"),
+                PhaseEvent(t0 + timing.t2, step.swing_leg, "swing: Bezier bridge"),
+                PhaseEvent(t0 + t_blend, step.swing_leg, "swing: cycloid"),
+                PhaseEvent(t0 + period, step.swing_leg, "landing: toe rotation about T"),
+                PhaseEvent(t0 + period + timing.t2 - timing.t1, step.swing_leg, "landing: sole rotation about S"),
+                PhaseEvent(t0 + period + timing.t2, step.swing_leg, "stance: foot flat"),
+            ]
+            # The landing double support happens in the next step's first t2 seconds.
+            landing = (index == step.index) & (tau <= timing.t2)
+            back = timing.t2 - tau[landing]
+            offset, th_s, th_t = lift_off(back, leg, foot, timing)
+            ankle[w, landing] = target + offset
+            sole[w, landing] = th_s
+            toe[w, landing] = th_t
+            contact[w, landing] = np.where(back < timing.t1, SOLE_PIVOT, TOE_PIVOT)
+        events.sort(key=lambda e: (e.time, e.leg))
+        return cls(ankle, sole, toe, contact, tuple(swings), tuple(events))

@@ -1,0 +1,232 @@
+"""The stair-descent planner: feet, hip, inverse kinematics, kinematics, metrics."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ik import IKSolver, make_solver
+from planning.adaptive_height import KNEE_LIMIT, adaptive_pose, check_height, hip_ceiling
+from planning.clearance import foot_clearance
+from planning.exceptions import CollisionError, InfeasiblePlan, RequestError, TargetOutOfReach
+from planning.feet import AIRBORNE, FeetTrajectory
+from planning.gait import Step, step_sequence
+from planning.hip import STRATEGIES
+from planning.hip_motion import HipMotion, HipPose
+from planning.metrics import Metrics, joint_derivatives, support_interval
+from planning.plan import Plan, StrategyPlan
+from planning.stairs import Stairs
+from planning.timing import FootParameters, Timing
+from robot.model import POINTS, BipedModel
+from robot.parameters import BipedParameters, LegGeometry
+
+__all__ = ["LIMITS", "PlannerConfig", "plan"]
+
+LIMITS = {"rate_hz": (10.0, 2000.0), "steps": (1, 20)}
+"""Accepted ranges: sampling rate in [Hz] and number of stair steps (inclusive)."""
+
+_MAX_LOWERING_PASSES = 6
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """Everything the planner needs, validated when built.
+
+    Attributes:
+        robot: link lengths [m] and masses [kg].
+        rise: stair rise in [m]. tread: stair tread in [m]. steps: number of rises.
+        strategies: hip strategies to plan, in order.
+        timing: step timing (Table III).
+        foot: foot angles (Table III).
+        rate_hz: sampling rate in [Hz].
+        ik: name of the inverse-kinematics solver.
+    """
+
+    robot: BipedParameters = field(default_factory=BipedParameters)
+    rise: float = 0.17
+    tread: float = 0.29
+    steps: int = 3
+    strategies: tuple[str, ...] = tuple(STRATEGIES)
+    timing: Timing = field(default_factory=Timing)
+    foot: FootParameters = field(default_factory=FootParameters)
+    rate_hz: float = 1000.0
+    ik: str = "analytic"
+
+    def __post_init__(self) -> None:
+        lo, hi = LIMITS["rate_hz"]
+        if not math.isfinite(self.rate_hz) or not lo <= self.rate_hz <= hi:
+            raise RequestError("rate_hz", f"must be within [{lo:g}, {hi:g}] Hz, got {self.rate_hz!r}")
+        lo_s, hi_s = LIMITS["steps"]
+        if not lo_s <= self.steps <= hi_s:
+            raise RequestError("stairs.steps", f"must be within [{lo_s}, {hi_s}], got {self.steps}")
+        if not self.strategies:
+            raise RequestError("strategies", f"must name at least one of: {', '.join(STRATEGIES)}")
+        for i, name in enumerate(self.strategies):
+            if name not in STRATEGIES:
+                raise RequestError(
+                    f"strategies.{i}", f"unknown strategy {name!r}; valid choices: {', '.join(STRATEGIES)}"
+                )
+        if len(set(self.strategies)) != len(self.strategies):
+            raise RequestError("strategies", "lists a strategy twice")
+        make_solver(self.ik)
+
+    def stairs(self) -> Stairs:
+        """The stairs, sized for the longer foot."""
+        foot = max(self.robot.leg(1).foot, self.robot.leg(2).foot)
+        return Stairs(self.rise, self.tread, self.steps, foot)
+
+
+class _Clock:
+    """Accumulates wall time per stage name, in [s]."""
+
+    def __init__(self) -> None:
+        self.stages: dict[str, float] = {}
+        self._last = time.perf_counter()
+
+    def lap(self, stage: str) -> None:
+        now = time.perf_counter()
+        self.stages[stage] = self.stages.get(stage, 0.0) + now - self._last
+        self._last = now
+
+
+def plan(config: PlannerConfig, robot: BipedModel | None = None) -> Plan:
+    """Plan the descent of ``config`` with every requested hip strategy.
+
+    Raises:
+        RequestError: a field is malformed (raised when ``config`` is built).
+        InfeasiblePlan: the stairs cannot be descended as asked; the message says why.
+    """
+    clock = _Clock()
+    model = robot if robot is not None else BipedModel.build(config.robot)
+    legs = (config.robot.leg(1), config.robot.leg(2))
+    stairs = config.stairs()
+    steps = step_sequence(config.steps)
+    dt = 1.0 / config.rate_hz
+    duration = len(steps) * config.timing.t3 + config.timing.t2
+    t = np.arange(int(round(duration / dt)) + 1) * dt
+    clock.lap("setup")
+    initial_pose = adaptive_pose(stairs, legs, config.foot, config.timing)
+    feet = FeetTrajectory.plan(t, steps, stairs, legs, config.foot, config.timing)
+    clock.lap("sampling")
+    solver = make_solver(config.ik)
+    warnings: list[str] = []
+    plans = {}
+    for name in config.strategies:
+        plans[name] = _plan_strategy(name, t, dt, steps, stairs, legs, config, model, feet, initial_pose, solver, warnings, clock)
+    return Plan(model, stairs, feet, plans, clock.stages, warnings)
+
+
+def _plan_strategy(
+    name: str,
+    t: np.ndarray,
+    dt: float,
+    steps: list[Step],
+    stairs: Stairs,
+    legs: tuple[LegGeometry, LegGeometry],
+    config: PlannerConfig,
+    model: BipedModel,
+    feet: FeetTrajectory,
+    initial: HipPose,
+    solver: IKSolver,
+    warnings: list[str],
+    clock: _Clock,
+) -> StrategyPlan:
+    strategy = STRATEGIES[name]
+    pose = initial
+    motion = HipMotion.plan(t, steps, stairs, config.timing, pose, strategy)
+    # Lower the whole hip path until both legs reach their ankles everywhere: the paper's
+    # adaptive height, applied to the strategy's own curve.
+    for _ in range(_MAX_LOWERING_PASSES):
+        ceiling = np.minimum(
+            hip_ceiling(motion.hip, feet.ankle[0], legs[0], 1, t), hip_ceiling(motion.hip, feet.ankle[1], legs[1], 2, t)
+        )
+        excess = float(np.max(motion.hip[:, 1] - ceiling))
+        if excess <= 1e-12:
+            break
+        pose = HipPose(pose.forward, pose.height - excess - 1e-9)
+        check_height(pose.height, legs, stairs.rise)
+        motion = HipMotion.plan(t, steps, stairs, config.timing, pose, strategy)
+    else:
+        raise InfeasiblePlan("stairs", f"{name}: no hip height keeps both legs within reach")
+    clock.lap("curves")
+    joints = np.empty((t.size, 9))
+    iterations = np.empty((2, t.size), dtype=np.int64)
+    for leg in (1, 2):
+        try:
+            sol = solver.solve(feet.ankle[leg - 1] - motion.hip, legs[leg - 1], leg)
+        except TargetOutOfReach as err:
+            raise TargetOutOfReach(err.leg, err.index, err.distance, err.reach, float(t[err.index])) from None
+        col = 0 if leg == 1 else 2
+        joints[:, col] = sol.hip
+        joints[:, col + 1] = sol.knee
+        iterations[leg - 1] = sol.iterations
+    joints[:, 4] = 0.5 * math.pi
+    joints[:, 5], joints[:, 6] = feet.sole[0], feet.toe[0]
+    joints[:, 7], joints[:, 8] = feet.sole[1], feet.toe[1]
+    clock.lap("ik")
+    xyz = model.points(model.configuration(motion.hip, joints))
+    points = {p: xyz[:, i] for i, p in enumerate(POINTS)}
+    clock.lap("kinematics")
+    targets = {"A1": feet.ankle[0], "A2": feet.ankle[1]}
+    ik_error = max(float(np.max(np.linalg.norm(points[k] - targets[k], axis=1))) for k in targets)
+    clearance = _clearance(points, feet, steps, stairs, t, config.timing.t3)
+    airborne = feet.contact == AIRBORNE
+    min_clearance = float(np.min(clearance[airborne])) if np.any(airborne) else math.inf
+    lo, hi = support_interval(points, feet.contact)
+    margin = float(np.min(np.minimum(motion.zmp - lo, hi - motion.zmp)))
+    _, acc, jerk = joint_derivatives(joints[:, :4], dt)
+    hip = points["H"]
+    metrics = Metrics(
+        max_hip_height=float(np.max(hip[:, 1] - stairs.surface(hip[:, 0]))),
+        max_abs_joint_acc=float(np.max(np.abs(acc))),
+        max_abs_joint_jerk=float(np.max(np.abs(jerk))),
+        min_foot_clearance=min_clearance,
+        max_ik_error=ik_error,
+        zmp_margin=margin,
+    )
+    if pose.height < initial.height - 1e-9:
+        warnings.append(
+            f"{name}: hip rest height lowered from the adaptive {initial.height:.4f} m to {pose.height:.4f} m "
+            f"above the stance tread so that both legs stay within reach (knee >= {KNEE_LIMIT} rad)"
+        )
+    if margin < 0.0:
+        warnings.append(f"{name}: the one-mass ZMP leaves the support polygon by {-margin:.4f} m")
+    clock.lap("metrics")
+    return StrategyPlan(
+        strategy=name,
+        t=t,
+        joints=joints,
+        points=points,
+        targets=targets,
+        zmp_x=motion.zmp,
+        support=np.stack([lo, hi]),
+        clearance=clearance,
+        pose=pose,
+        curves=tuple(c.parameters if c is not None else {} for c in motion.curves),
+        ik_iterations=iterations,
+        metrics=metrics,
+    )
+
+
+def _clearance(points: dict[str, np.ndarray], feet: FeetTrajectory, steps: list[Step], stairs: Stairs, t: np.ndarray, period: float) -> np.ndarray:
+    """Signed clearance per leg and sample; raises CollisionError on penetration."""
+    profile = stairs.profile()
+    step_of = np.minimum((t // period).astype(int), len(steps)) + 1
+    out = np.empty((2, t.size))
+    for leg in (1, 2):
+        foot = np.stack([points[f"A{leg}"], points[f"S{leg}"], points[f"T{leg}"]], axis=1)
+        # The treads a swinging foot leaves and lands on are where it touches by design.
+        ignore = np.zeros((t.size, profile.shape[0] - 1), dtype=bool)
+        airborne = feet.contact[leg - 1] == AIRBORNE
+        for step in steps:
+            if step.swing_leg == leg:
+                rows = np.flatnonzero(airborne & (step_of == step.index))
+                ignore[np.ix_(rows, [2 * step.swing_from, 2 * step.swing_to])] = True
+        out[leg - 1] = foot_clearance(foot, profile, stairs.surface(foot[..., 0]), ignore, np.flatnonzero(airborne))
+        worst = int(np.argmin(out[leg - 1]))
+        if out[leg - 1, worst] < -1e-9:
+            raise CollisionError(leg, float(t[worst]), float(out[leg - 1, worst]))
+    return out

@@ -1,0 +1,171 @@
+"""The request schema shared by ``stairs plan --config`` and the service (pydantic)."""
+
+from __future__ import annotations
+
+import json
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from ik import SOLVERS
+from planning.exceptions import RequestError
+from planning.hip import STRATEGIES
+from planning.planner import LIMITS, PlannerConfig
+from planning.timing import FootParameters, Timing
+from robot.parameters import BipedParameters
+
+__all__ = ["PlanRequest", "parse_request"]
+
+_DEFAULT_ROBOT = BipedParameters()
+_DEFAULT_TIMING = Timing()
+_DEFAULT_FOOT = FootParameters()
+
+Length = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+Mass = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+Seconds = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+Angle = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Links(_Strict):
+    """Link lengths l1..l9 in [m] (Table I): thighs l1, l3; shanks l2, l4; torso l5; soles l6, l8; toes l7, l9."""
+
+    l1: Length = _DEFAULT_ROBOT.l1
+    l2: Length = _DEFAULT_ROBOT.l2
+    l3: Length = _DEFAULT_ROBOT.l3
+    l4: Length = _DEFAULT_ROBOT.l4
+    l5: Length = _DEFAULT_ROBOT.l5
+    l6: Length = _DEFAULT_ROBOT.l6
+    l7: Length = _DEFAULT_ROBOT.l7
+    l8: Length = _DEFAULT_ROBOT.l8
+    l9: Length = _DEFAULT_ROBOT.l9
+
+
+class Masses(_Strict):
+    """Link masses m1..m9 in [kg] (Table I), numbered like the links."""
+
+    m1: Mass = _DEFAULT_ROBOT.m1
+    m2: Mass = _DEFAULT_ROBOT.m2
+    m3: Mass = _DEFAULT_ROBOT.m3
+    m4: Mass = _DEFAULT_ROBOT.m4
+    m5: Mass = _DEFAULT_ROBOT.m5
+    m6: Mass = _DEFAULT_ROBOT.m6
+    m7: Mass = _DEFAULT_ROBOT.m7
+    m8: Mass = _DEFAULT_ROBOT.m8
+    m9: Mass = _DEFAULT_ROBOT.m9
+
+
+class RobotSpec(_Strict):
+    """Which robot, with optional overrides of any link length or mass."""
+
+    name: Literal["paper_toe_foot"] = "paper_toe_foot"
+    links: Links = Field(default_factory=Links)
+    masses: Masses = Field(default_factory=Masses)
+
+
+class StairsSpec(_Strict):
+    """Rise and tread in [m]; steps is the number of rises from landing to floor."""
+
+    rise: Length = 0.17
+    tread: Length = 0.29
+    steps: Annotated[int, Field(ge=LIMITS["steps"][0], le=LIMITS["steps"][1])] = 3
+
+
+class TimingSpec(_Strict):
+    """Step timing in [s] (Table III)."""
+
+    t1: Seconds = _DEFAULT_TIMING.t1
+    tp: Seconds = _DEFAULT_TIMING.tp
+    t2: Seconds = _DEFAULT_TIMING.t2
+    t_stop: Seconds = _DEFAULT_TIMING.t_stop
+    t3: Seconds = _DEFAULT_TIMING.t3
+
+
+class FootSpec(_Strict):
+    """Foot angles in [rad] (Table III); theta_c0 null derives it from the stairs."""
+
+    theta_a: Angle = _DEFAULT_FOOT.theta_a
+    theta_b: Angle = _DEFAULT_FOOT.theta_b
+    theta_c0: Angle | None = _DEFAULT_FOOT.theta_c0
+
+
+class OutputsSpec(_Strict):
+    """Which per-sample series the result JSON carries (metrics are always there)."""
+
+    joints: bool = True
+    points: bool = True
+    targets: bool = True
+    zmp: bool = True
+    recording: bool = False
+
+
+class PlanRequest(_Strict):
+    """A stair-descent request; every field is optional and defaults to the paper's values."""
+
+    id: Annotated[str, Field(min_length=1, max_length=128, pattern=r"^[A-Za-z0-9_.:-]+$")] | None = None
+    robot: RobotSpec = Field(default_factory=RobotSpec)
+    stairs: StairsSpec = Field(default_factory=StairsSpec)
+    strategies: Annotated[list[Literal["brachistochrone", "circular", "virtual_slope"]], Field(min_length=1)] = Field(
+        default_factory=lambda: list(STRATEGIES)
+    )
+    timing: TimingSpec = Field(default_factory=TimingSpec)
+    foot: FootSpec = Field(default_factory=FootSpec)
+    rate_hz: Annotated[float, Field(ge=LIMITS["rate_hz"][0], le=LIMITS["rate_hz"][1], allow_inf_nan=False)] = 1000.0
+    ik: str = "analytic"
+    outputs: OutputsSpec = Field(default_factory=OutputsSpec)
+
+    @field_validator("ik")
+    @classmethod
+    def _known_solver(cls, value: str) -> str:
+        if value not in SOLVERS:
+            raise ValueError(f"unknown solver {value!r}; valid choices: {', '.join(sorted(SOLVERS))}")
+        return value
+
+    def to_config(self) -> PlannerConfig:
+        """The planner's validated configuration (raises RequestError for bad values)."""
+        robot = BipedParameters(**self.robot.links.model_dump(), **self.robot.masses.model_dump())
+        return PlannerConfig(
+            robot=robot,
+            rise=self.stairs.rise,
+            tread=self.stairs.tread,
+            steps=self.stairs.steps,
+            strategies=tuple(self.strategies),
+            timing=Timing(**self.timing.model_dump()),
+            foot=FootParameters(**self.foot.model_dump()),
+            rate_hz=self.rate_hz,
+            ik=self.ik,
+        )
+
+
+def parse_request(data: str | bytes | dict[str, Any]) -> PlanRequest:
+    """Validate a request from JSON text or a decoded object.
+
+    Raises:
+        RequestError: naming the first offending field (dotted path) and why; the message
+            lists every problem found.
+    """
+    if isinstance(data, (str, bytes)):
+        try:
+            data = json.loads(data)
+        except (json.JSONDecodeError, UnicodeDecodeError) as err:
+            raise RequestError(None, f"request is not valid JSON: {err}") from None
+    if not isinstance(data, dict):
+        raise RequestError(None, f"request must be a JSON object, got {type(data).__name__}")
+    try:
+        request = PlanRequest.model_validate(data)
+    except ValidationError as err:
+        problems = []
+        for e in err.errors():
+            where = ".".join(str(p) for p in e["loc"]) or None
+            got = e.get("input")
+            shown = "" if isinstance(got, (dict, list)) or got is None else f" (got {got!r})"
+            message = e["msg"].removeprefix("Value error, ")
+            problems.append((where, f"{message}{shown}"))
+        first, reason = problems[0]
+        if len(problems) > 1:
+            reason += "; also " + "; ".join(f"{w}: {m}" for w, m in problems[1:])
+        raise RequestError(first, reason) from None
+    return request

@@ -1,0 +1,134 @@
+"""The ``stairs`` command line: plan a descent in-process and write JSON, recording, plots."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from planning.exceptions import StairsError
+
+__all__ = ["main"]
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="stairs", description="Stair-descent trajectory planning for a toe-foot biped.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("plan", help="plan a descent in-process and print the comparison table")
+    p.add_argument("--config", type=Path, help="request as a JSON file; flags below override it")
+    p.add_argument("--rise", type=float, help="stair rise [m] (default 0.17)")
+    p.add_argument("--tread", type=float, help="stair tread [m] (default 0.29)")
+    p.add_argument("--steps", type=int, help="number of rises (default 3)")
+    p.add_argument(
+        "--strategy",
+        action="append",
+        dest="strategies",
+        help="hip strategy: brachistochrone, circular or virtual_slope (repeatable; default all)",
+    )
+    p.add_argument("--rate", type=float, dest="rate_hz", help="sampling rate [Hz] (default 1000)")
+    p.add_argument("--ik", help="inverse-kinematics solver (default analytic)")
+    p.add_argument("--json", type=Path, dest="json_path", help="write the result JSON here")
+    p.add_argument("--rrd", type=Path, help="write a rerun recording (.rrd) here")
+    p.add_argument("--plots", type=Path, help="write the paper's figures (PNG) into this folder")
+    p.add_argument("--out", type=Path, help="shorthand: plan.json, plan.rrd and plots/ in this folder")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    return parser
+
+
+def _request_data(args: argparse.Namespace) -> dict[str, Any]:
+    data: dict[str, Any] = {}
+    if args.config is not None:
+        try:
+            text = args.config.read_text()
+        except OSError as err:
+            raise StairsError("config", f"cannot read {args.config}: {err.strerror}") from None
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as err:
+            raise StairsError("config", f"{args.config} is not valid JSON: {err}") from None
+        if not isinstance(data, dict):
+            raise StairsError("config", f"{args.config} must hold a JSON object")
+    stairs = dict(data.get("stairs") or {})
+    for key in ("rise", "tread", "steps"):
+        value = getattr(args, key)
+        if value is not None:
+            stairs[key] = value
+    if stairs:
+        data["stairs"] = stairs
+    for key in ("strategies", "rate_hz", "ik"):
+        value = getattr(args, key)
+        if value is not None:
+            data[key] = value
+    return data
+
+
+def _plan(args: argparse.Namespace) -> int:
+    # Imported here so that `stairs --help` answers without loading Pinocchio and CasADi.
+    from planning.planner import plan
+    from planning.request import parse_request
+    from planning.result import result_document
+    from service.table import comparison_table
+
+    json_path, rrd_path, plots_dir = args.json_path, args.rrd, args.plots
+    if args.out is not None:
+        json_path = json_path or args.out / "plan.json"
+        rrd_path = rrd_path or args.out / "plan.rrd"
+        plots_dir = plots_dir or args.out / "plots"
+    request = parse_request(_request_data(args))
+    result = plan(request.to_config())
+    timing = dict(result.timing)
+    # Everything is computed before anything is written: an error leaves no half output.
+    recording = None
+    if rrd_path is not None:
+        from service.recording import build_recording
+
+        start = time.perf_counter()
+        recording = build_recording(result, request.id)
+        timing["recording"] = time.perf_counter() - start
+    if json_path is not None:
+        start = time.perf_counter()
+        document = json.dumps(result_document(request, result, timing))
+        timing["json"] = time.perf_counter() - start
+    if plots_dir is not None:
+        from service.plots import write_plots
+
+        write_plots(result, plots_dir)
+    if rrd_path is not None and recording is not None:
+        rrd_path.parent.mkdir(parents=True, exist_ok=True)
+        rrd_path.write_bytes(recording)
+    if json_path is not None:
+        json_path.parent.mkdir(parents=True, exist_ok=True)
+        json_path.write_text(document)
+    if not args.quiet:
+        print(comparison_table(result))
+        for warning in result.warnings:
+            print(f"warning: {warning}")
+        stages = ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in timing.items())
+        print(f"timing: {stages}")
+        for label, target in (("json", json_path), ("recording", rrd_path), ("plots", plots_dir)):
+            if target is not None:
+                print(f"wrote {label}: {target}")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``stairs`` console script; returns the exit status."""
+    args = _parser().parse_args(argv)
+    try:
+        if args.command == "plan":
+            return _plan(args)
+    except StairsError as err:
+        print(f"stairs: error: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:
+        print(f"stairs: error: {err}", file=sys.stderr)
+        return 2
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
