@@ -25,12 +25,13 @@ class CircularArc(HipCurve):
     def __init__(self, start: tuple[float, float], end: tuple[float, float]) -> None:
         super().__init__(start, end)
         self.theta_h = 2.0 * math.atan(self.dz / self.dx)
-        if self.theta_h > 0.5 * math.pi:
+        if self.dz > self.dx * (1.0 + 1e-12):
             raise InfeasiblePlan(
                 "stairs",
                 f"circular: the hip descends {self.dz:.4f} m over {self.dx:.4f} m; an arc horizontal at "
                 "its end is a function of x only while the descent is at most the forward travel",
             )
+        self.theta_h = min(self.theta_h, 0.5 * math.pi)  # dz == dx rounds just past it
         self.radius = self.dx / math.sin(self.theta_h)
 
     def height(self, x: np.ndarray) -> np.ndarray:

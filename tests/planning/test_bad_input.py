@@ -1,0 +1,111 @@
+"""Every kind of bad input gets an error that names the field and the reason."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+from planning.exceptions import CollisionError, InfeasiblePlan, RequestError, StairsError
+from planning.planner import plan
+from planning.request import parse_request
+
+
+def _fail(data: Any) -> StairsError:
+    with pytest.raises(StairsError) as err:
+        plan(parse_request(data).to_config())
+    return err.value
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        ({"stairs": {"rise": -0.1}}, "stairs.rise: Input should be greater than 0 (got -0.1)"),
+        ({"stairs": {"rise": 0}}, "stairs.rise: Input should be greater than 0 (got 0)"),
+        ({"stairs": {"tread": 0.0}}, "stairs.tread: Input should be greater than 0 (got 0.0)"),
+        ({"stairs": {"rise": float("nan")}}, "stairs.rise: Input should be a finite number (got nan)"),
+        ({"stairs": {"tread": float("inf")}}, "stairs.tread: Input should be a finite number (got inf)"),
+        (
+            {"strategies": ["brachistochrone", "spline"]},
+            "strategies.1: Input should be 'brachistochrone', 'circular' or 'virtual_slope' (got 'spline')",
+        ),
+        ({"strategies": []}, "strategies: List should have at least 1 item after validation, not 0"),
+        ({"rate_hz": 1e6}, "rate_hz: Input should be less than or equal to 2000 (got 1000000.0)"),
+        ({"rate_hz": 1}, "rate_hz: Input should be greater than or equal to 10 (got 1)"),
+        ({"stairs": {"steps": 0}}, "stairs.steps: Input should be greater than or equal to 1 (got 0)"),
+        ({"stairs": {"steps": 21}}, "stairs.steps: Input should be less than or equal to 20 (got 21)"),
+        ({"ik": "neural"}, "ik: unknown solver 'neural'; valid choices: analytic (got 'neural')"),
+        ({"robot": {"name": "atlas"}}, "robot.name: Input should be 'paper_toe_foot' (got 'atlas')"),
+        ({"robot": {"links": {"l2": -1}}}, "robot.links.l2: Input should be greater than 0 (got -1)"),
+        ({"stairs": {"height": 0.2}}, "stairs.height: Extra inputs are not permitted (got 0.2)"),
+        (
+            {"timing": {"t2": 0.9}},
+            "timing.t2: must be later than timing.tp (1.25 s), got 0.9 s: the instants must be strictly "
+            "increasing, t1 < tp < t2 < t_stop < t3",
+        ),
+        (
+            {"timing": {"t_stop": 3.5}},
+            "timing.t3: must be later than timing.t_stop (3.5 s), got 3.5 s: the instants must be strictly "
+            "increasing, t1 < tp < t2 < t_stop < t3",
+        ),
+        (
+            {"foot": {"theta_c0": 3.0}},
+            "foot.theta_c0: must be in [pi, 2 pi) rad so that the cycloid starts at or after its top, got 3.0; "
+            "use null to derive it from the stairs",
+        ),
+        ({"foot": {"theta_a": 2.0}}, "foot.theta_a: must be in [0, pi/2) rad, got 2.0"),
+        (
+            {"stairs": {"tread": 0.15}},
+            "stairs.tread: 0.1500 m is shorter than the foot (0.1700 m) plus the toe setback (0.01 m): the foot "
+            "does not fit on a tread",
+        ),
+    ],
+)
+def test_malformed_requests(data: dict[str, Any], message: str) -> None:
+    err = _fail(data)
+    assert isinstance(err, RequestError)
+    assert str(err) == message
+
+
+def test_not_json_and_not_an_object() -> None:
+    with pytest.raises(RequestError, match=r"^request is not valid JSON: Expecting value"):
+        parse_request("rise = 1")
+    with pytest.raises(RequestError, match=r"^request must be a JSON object, got list$"):
+        parse_request("[1, 2]")
+
+
+def test_rise_the_leg_cannot_reach() -> None:
+    err = _fail({"stairs": {"rise": 0.45, "tread": 0.5}, "foot": {"theta_c0": None}})
+    assert isinstance(err, InfeasiblePlan)
+    assert err.field == "stairs.rise"
+    assert "too high for this robot" in err.reason
+    assert "below the squat limit 0.4000 m" in err.reason
+
+
+def test_stairs_too_steep_for_the_brachistochrone() -> None:
+    data = {"stairs": {"rise": 0.19, "tread": 0.28}, "foot": {"theta_c0": None}}
+    err = _fail({**data, "strategies": ["brachistochrone"]})
+    assert err.field == "stairs"
+    assert "dx/dz = 1.4737 < pi/2" in err.reason
+    # The same stairs plan with the circular arc.
+    assert "circular" in plan(parse_request({**data, "strategies": ["circular"]}).to_config()).plans
+
+
+def test_paper_theta_c0_too_long_for_the_swing() -> None:
+    err = _fail({"stairs": {"rise": 0.30}})
+    assert err.field == "foot.theta_c0"
+    assert err.reason.startswith("the cycloid from theta_c0 = 3.1516 rad covers 0.4682 m but the swing is only 0.2900 m")
+
+
+def test_stairs_where_no_swing_clears_the_nosing() -> None:
+    # r = rise / 2 fixes the cycloid: on these stairs its heel passes below the nosing.
+    err = _fail({"stairs": {"rise": 0.20, "tread": 0.28}, "foot": {"theta_c0": None}, "strategies": ["circular"]})
+    assert isinstance(err, CollisionError)
+    assert err.leg == 1
+    assert 2.0 < err.time < 3.5  # during the first swing
+    assert str(err).startswith(f"stairs: the foot of leg 1 penetrates the stairs by {-err.clearance:.4f} m at t = ")
+
+
+def test_duplicate_strategy() -> None:
+    err = _fail({"strategies": ["circular", "circular"]})
+    assert str(err) == "strategies: lists a strategy twice"

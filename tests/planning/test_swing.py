@@ -1,0 +1,100 @@
+"""Swing foot: toe-foot lift-off about fixed pivots, bridge, cycloid, theta_c0."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from planning.exceptions import InfeasiblePlan
+from planning.swing import SwingPath, derive_theta_c0, foot_points, lift_off
+from planning.time_law import smoothstep
+from planning.timing import FootParameters, Timing
+from robot.parameters import LegGeometry
+
+LEG = LegGeometry(0.40, 0.40, 0.12, 0.05)
+TIMING = Timing()
+FOOT = FootParameters()
+
+
+def test_lift_off_pivots_stay_fixed() -> None:
+    tau = np.linspace(0.0, TIMING.t2, 1501)
+    ankle, sole, toe = lift_off(tau, LEG, FOOT, TIMING)
+    pts = foot_points(ankle, sole, toe, LEG)
+    # The toe tip T never moves during double support.
+    np.testing.assert_allclose(pts[:, 2], np.tile([LEG.foot, 0.0], (tau.size, 1)), atol=1e-15)
+    # Until t1 the toe link is flat, so S stays on the ground too (rotation about S).
+    early = tau <= TIMING.t1
+    np.testing.assert_allclose(pts[early, 1], np.tile([LEG.sole, 0.0], (early.sum(), 1)), atol=1e-15)
+    # Eq. 1-2 of the paper, in absolute link angles.
+    np.testing.assert_allclose(ankle[:, 0], LEG.sole * (1 - np.cos(sole)) + LEG.toe * (1 - np.cos(toe)), atol=1e-15)
+    np.testing.assert_allclose(ankle[:, 1], LEG.sole * np.sin(sole) + LEG.toe * np.sin(toe), atol=1e-15)
+    # End states: theta_a reached at t1, sole back to level and toe at theta_b at t2.
+    assert sole[np.searchsorted(tau, TIMING.t1)] == pytest.approx(FOOT.theta_a)
+    assert (sole[-1], toe[-1]) == pytest.approx((0.0, FOOT.theta_b))
+    # tp is where the sole is halfway back.
+    tp = lift_off(np.array([TIMING.tp]), LEG, FOOT, TIMING)[1][0]
+    assert tp == pytest.approx(0.5 * FOOT.theta_a)
+
+
+def test_lift_off_is_at_rest_at_phase_boundaries() -> None:
+    h = 1e-4
+    for t in (0.0 + h, TIMING.t1, TIMING.t2 - h):
+        ankle = lift_off(np.array([t - h, t, t + h]), LEG, FOOT, TIMING)[0]
+        speed = np.linalg.norm(ankle[2] - ankle[0]) / (2 * h)
+        assert speed < 1e-5, t
+
+
+def _swing() -> SwingPath:
+    return SwingPath.between(np.array([0.0, 0.0]), np.array([0.58, -0.34]), LEG, FOOT, TIMING)
+
+
+def test_swing_path_ends_and_cycloid() -> None:
+    path = _swing()
+    start = path.ankle(np.array([0.0]))[0]
+    end = path.ankle(np.array([1.0]))[0]
+    offset = lift_off(np.array([TIMING.t2]), LEG, FOOT, TIMING)[0][0]
+    np.testing.assert_allclose(start, offset, atol=1e-15)  # continues from lift-off
+    np.testing.assert_allclose(end, np.array([0.58, -0.34]) + offset, atol=1e-12)  # reverse landing starts
+    assert path.radius == pytest.approx(0.17)  # r = rise / 2 of the drop
+    # Points past the blend lie on the cycloid x = r (tc - sin tc), z = r (1 - cos tc), ending at 2 pi.
+    s = np.linspace(path.blend, 1.0, 200)
+    tc = path.cycloid_parameter(s)
+    origin = path.landing - path.radius * np.array([2 * math.pi, 0.0])
+    np.testing.assert_allclose(path.ankle(s), origin + path.radius * np.stack([tc - np.sin(tc), 1 - np.cos(tc)], 1), atol=1e-12)
+
+
+def test_swing_velocity_is_continuous_at_the_blend() -> None:
+    path = _swing()
+    u = np.linspace(0.0, 1.0, 200001)
+    s = smoothstep(u)
+    x = path.ankle(s)
+    v = np.gradient(x, u[1] - u[0], axis=0)
+    i = int(np.searchsorted(s, path.blend))
+    jump = np.linalg.norm(v[i + 2] - v[i - 2])
+    scale = np.linalg.norm(v[i])
+    assert jump < 1e-3 * scale
+    # Zero velocity at both ends of the swing.
+    assert np.linalg.norm(v[0]) < 1e-9
+    assert np.linalg.norm(v[-1]) < 1e-9
+
+
+def test_theta_c0_derivation_solves_corrected_eq5() -> None:
+    r = 0.085
+    for distance in (0.05, 0.15, 0.26):
+        tc0 = derive_theta_c0(r, distance)
+        assert math.pi <= tc0 < 2 * math.pi
+        assert r * (2 * math.pi - tc0 + math.sin(tc0)) == pytest.approx(distance, abs=1e-12)
+    assert derive_theta_c0(r, math.pi * r + 0.01) == math.pi
+
+
+def test_theta_c0_that_leaves_no_bridge_is_refused() -> None:
+    with pytest.raises(InfeasiblePlan) as err:
+        SwingPath.between(np.array([0.0, 0.0]), np.array([0.25, -0.2]), LEG, FOOT, TIMING)
+    assert err.value.field == "foot.theta_c0"
+    assert "leaving no room for the Bezier bridge" in err.value.reason
+    # Deriving it instead plans that swing.
+    derived = FootParameters(theta_c0=None)
+    path = SwingPath.between(np.array([0.0, 0.0]), np.array([0.25, -0.2]), LEG, derived, TIMING)
+    assert path.theta_c0 > math.pi
