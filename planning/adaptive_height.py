@@ -24,7 +24,9 @@ SQUAT_LIMIT = 0.5
 """Lowest hip height above the stance tread, as a fraction of the leg length."""
 
 
-def adaptive_pose(stairs: Stairs, legs: tuple[LegGeometry, LegGeometry], foot: FootParameters, timing: Timing) -> HipPose:
+def adaptive_pose(
+    stairs: Stairs, legs: tuple[LegGeometry, LegGeometry], foot: FootParameters, timing: Timing
+) -> HipPose:
     """Hip rest pose between steps, from the 4-link chain toe, sole, ankle, knee, hip.
 
     At touch-down the landing foot has its toe tip on the new tread and its sole and toe

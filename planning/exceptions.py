@@ -51,9 +51,7 @@ class TargetOutOfReach(InfeasiblePlan):
         reach: the leg's reach, in [m].
     """
 
-    def __init__(
-        self, leg: int, index: int, distance: float, reach: float, time: float | None = None
-    ) -> None:
+    def __init__(self, leg: int, index: int, distance: float, reach: float, time: float | None = None) -> None:
         self.leg = leg
         self.index = index
         self.distance = distance
@@ -62,8 +60,7 @@ class TargetOutOfReach(InfeasiblePlan):
         when = f"t = {time:.4f} s" if time is not None else f"sample {index}"
         super().__init__(
             "stairs",
-            f"leg {leg} cannot reach its ankle target at {when}: hip to ankle "
-            f"{distance:.4f} m > reach {reach:.4f} m",
+            f"leg {leg} cannot reach its ankle target at {when}: hip to ankle {distance:.4f} m > reach {reach:.4f} m",
         )
 
 

@@ -65,8 +65,7 @@ class FeetTrajectory:
         toe = np.zeros((2, n))
         contact = np.full((2, n), FLAT)
         # Feet start flat on the landing; each one stays where it was last put down.
-        for leg in (0, 1):
-            ankle[leg] = stairs.ankle(0)
+        ankle[:] = stairs.ankle(0)
         period = timing.t3
         index = np.minimum((t // period).astype(int), len(steps))
         tau = t - index * period

@@ -106,7 +106,7 @@ def plan(config: PlannerConfig, robot: BipedModel | None = None) -> Plan:
     steps = step_sequence(config.steps)
     dt = 1.0 / config.rate_hz
     duration = len(steps) * config.timing.t3 + config.timing.t2
-    t = np.arange(int(round(duration / dt)) + 1) * dt
+    t = np.arange(round(duration / dt) + 1) * dt
     clock.lap("setup")
     initial_pose = adaptive_pose(stairs, legs, config.foot, config.timing)
     feet = FeetTrajectory.plan(t, steps, stairs, legs, config.foot, config.timing)
@@ -115,7 +115,9 @@ def plan(config: PlannerConfig, robot: BipedModel | None = None) -> Plan:
     warnings: list[str] = []
     plans = {}
     for name in config.strategies:
-        plans[name] = _plan_strategy(name, t, dt, steps, stairs, legs, config, model, feet, initial_pose, solver, warnings, clock)
+        plans[name] = _plan_strategy(
+            name, t, dt, steps, stairs, legs, config, model, feet, initial_pose, solver, warnings, clock
+        )
     return Plan(model, stairs, feet, plans, clock.stages, warnings)
 
 
@@ -211,7 +213,9 @@ def _plan_strategy(
     )
 
 
-def _clearance(points: dict[str, np.ndarray], feet: FeetTrajectory, steps: list[Step], stairs: Stairs, t: np.ndarray, period: float) -> np.ndarray:
+def _clearance(
+    points: dict[str, np.ndarray], feet: FeetTrajectory, steps: list[Step], stairs: Stairs, t: np.ndarray, period: float
+) -> np.ndarray:
     """Signed clearance per leg and sample; raises CollisionError on penetration."""
     profile = stairs.profile()
     step_of = np.minimum((t // period).astype(int), len(steps)) + 1
@@ -224,7 +228,7 @@ def _clearance(points: dict[str, np.ndarray], feet: FeetTrajectory, steps: list[
         for step in steps:
             if step.swing_leg == leg:
                 rows = np.flatnonzero(airborne & (step_of == step.index))
-                ignore[np.ix_(rows, [2 * step.swing_from, 2 * step.swing_to])] = True
+                ignore[np.ix_(rows, np.array([2 * step.swing_from, 2 * step.swing_to]))] = True
         out[leg - 1] = foot_clearance(foot, profile, stairs.surface(foot[..., 0]), ignore, np.flatnonzero(airborne))
         worst = int(np.argmin(out[leg - 1]))
         if out[leg - 1, worst] < -1e-9:

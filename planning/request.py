@@ -109,7 +109,7 @@ class PlanRequest(_Strict):
     robot: RobotSpec = Field(default_factory=RobotSpec)
     stairs: StairsSpec = Field(default_factory=StairsSpec)
     strategies: Annotated[list[Literal["brachistochrone", "circular", "virtual_slope"]], Field(min_length=1)] = Field(
-        default_factory=lambda: list(STRATEGIES)
+        default_factory=lambda: list(STRATEGIES)  # type: ignore[arg-type]  # keys are the Literal's values
     )
     timing: TimingSpec = Field(default_factory=TimingSpec)
     foot: FootSpec = Field(default_factory=FootSpec)

@@ -158,9 +158,7 @@ class SwingPath:
         bridge = s < self.blend
         u = (s[bridge] / self.blend)[:, None]
         p = self.control
-        out[bridge] = (
-            (1 - u) ** 3 * p[0] + 3 * (1 - u) ** 2 * u * p[1] + 3 * (1 - u) * u**2 * p[2] + u**3 * p[3]
-        )
+        out[bridge] = (1 - u) ** 3 * p[0] + 3 * (1 - u) ** 2 * u * p[1] + 3 * (1 - u) * u**2 * p[2] + u**3 * p[3]
         tc = self.theta_c0 + (TWO_PI - self.theta_c0) * (s[~bridge] - self.blend) / (1.0 - self.blend)
         out[~bridge, 0] = self.landing[0] + self.radius * (tc - np.sin(tc) - TWO_PI)
         out[~bridge, 1] = self.landing[1] + self.radius * (1.0 - np.cos(tc))

@@ -41,7 +41,8 @@ class Timing:
         for name, value in zip(names, values, strict=True):
             if not math.isfinite(value) or value <= 0.0:
                 raise RequestError(f"timing.{name}", f"must be a positive finite time in s, got {value!r}")
-        for (a, va), (b, vb) in zip(zip(names, values), zip(names[1:], values[1:]), strict=False):
+        pairs = list(zip(names, values, strict=True))
+        for (a, va), (b, vb) in zip(pairs[:-1], pairs[1:], strict=True):
             if vb <= va:
                 raise RequestError(
                     f"timing.{b}",

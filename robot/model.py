@@ -65,9 +65,7 @@ class BipedModel:
         hip = joint(base_x, pin.JointModelPZ(), (0, 0, 0), "H")
         torso = joint(hip, pin.JointModelRY(), (0, 0, 0), "torso")
         model.appendBodyToJoint(torso, _rod_inertia(p.m5, p.l5, 2), eye)
-        model.addFrame(
-            pin.Frame("U", torso, pin.SE3(np.eye(3), np.array([0.0, 0.0, p.l5])), pin.FrameType.OP_FRAME)
-        )
+        model.addFrame(pin.Frame("U", torso, pin.SE3(np.eye(3), np.array([0.0, 0.0, p.l5])), pin.FrameType.OP_FRAME))
         for leg, (lt, ls, la, lo, mt, ms, ma, mo) in {
             1: (p.l1, p.l2, p.l6, p.l7, p.m1, p.m2, p.m6, p.m7),
             2: (p.l3, p.l4, p.l8, p.l9, p.m3, p.m4, p.m8, p.m9),
@@ -81,9 +79,7 @@ class BipedModel:
             j_sole = joint(j_ankle, pin.JointModelRY(), (la, 0, 0), f"S{leg}")
             model.appendBodyToJoint(j_sole, _rod_inertia(mo, lo, 0), eye)
             model.addFrame(
-                pin.Frame(
-                    f"T{leg}", j_sole, pin.SE3(np.eye(3), np.array([lo, 0.0, 0.0])), pin.FrameType.OP_FRAME
-                )
+                pin.Frame(f"T{leg}", j_sole, pin.SE3(np.eye(3), np.array([lo, 0.0, 0.0])), pin.FrameType.OP_FRAME)
             )
         frame_ids = tuple(model.getFrameId(name) for name in POINTS)
         return cls(parameters=p, model=model, frame_ids=frame_ids)

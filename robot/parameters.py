@@ -38,9 +38,7 @@ class LegGeometry:
 
     def reach_at_knee(self, knee: float) -> float:
         """Hip to ankle distance with the knee bent by ``knee``, in [m] (``knee`` in [rad])."""
-        return math.sqrt(
-            self.thigh**2 + self.shank**2 + 2.0 * self.thigh * self.shank * math.cos(knee)
-        )
+        return math.sqrt(self.thigh**2 + self.shank**2 + 2.0 * self.thigh * self.shank * math.cos(knee))
 
 
 @dataclass(frozen=True)
@@ -75,9 +73,7 @@ class BipedParameters:
             value = getattr(self, f.name)
             group = "links" if f.name.startswith("l") else "masses"
             if not math.isfinite(value) or value <= 0.0:
-                raise RequestError(
-                    f"robot.{group}.{f.name}", f"must be a positive finite number, got {value!r}"
-                )
+                raise RequestError(f"robot.{group}.{f.name}", f"must be a positive finite number, got {value!r}")
 
     def leg(self, index: int) -> LegGeometry:
         """Geometry of leg 1 (links 1, 2, 6, 7) or leg 2 (links 3, 4, 8, 9)."""

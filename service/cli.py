@@ -16,7 +16,9 @@ __all__ = ["main"]
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="stairs", description="Stair-descent trajectory planning for a toe-foot biped.")
+    parser = argparse.ArgumentParser(
+        prog="stairs", description="Stair-descent trajectory planning for a toe-foot biped."
+    )
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("plan", help="plan a descent in-process and print the comparison table")
     p.add_argument("--config", type=Path, help="request as a JSON file; flags below override it")
@@ -31,6 +33,12 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--rate", type=float, dest="rate_hz", help="sampling rate [Hz] (default 1000)")
     p.add_argument("--ik", help="inverse-kinematics solver (default analytic)")
+    p.add_argument(
+        "--theta-c0",
+        dest="theta_c0",
+        help="cycloid start parameter [rad] in [pi, 2 pi), or 'derive' to compute it from the stairs "
+        "(default pi + 0.01, Table III)",
+    )
     p.add_argument("--json", type=Path, dest="json_path", help="write the result JSON here")
     p.add_argument("--rrd", type=Path, help="write a rerun recording (.rrd) here")
     p.add_argument("--plots", type=Path, help="write the paper's figures (PNG) into this folder")
@@ -59,6 +67,18 @@ def _request_data(args: argparse.Namespace) -> dict[str, Any]:
             stairs[key] = value
     if stairs:
         data["stairs"] = stairs
+    if args.theta_c0 is not None:
+        foot = dict(data.get("foot") or {})
+        if args.theta_c0 == "derive":
+            foot["theta_c0"] = None
+        else:
+            try:
+                foot["theta_c0"] = float(args.theta_c0)
+            except ValueError:
+                raise StairsError(
+                    "foot.theta_c0", f"must be a number in rad or 'derive', got {args.theta_c0!r}"
+                ) from None
+        data["foot"] = foot
     for key in ("strategies", "rate_hz", "ik"):
         value = getattr(args, key)
         if value is not None:

@@ -8,12 +8,12 @@ import matplotlib
 
 matplotlib.use("Agg")  # headless: the CLI writes files and never opens a window
 
-import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from planning.feet import AIRBORNE  # noqa: E402
-from planning.metrics import joint_derivatives  # noqa: E402
-from planning.plan import Plan, StrategyPlan  # noqa: E402
+from planning.feet import AIRBORNE
+from planning.metrics import joint_derivatives
+from planning.plan import Plan, StrategyPlan
 
 __all__ = ["write_plots"]
 

@@ -40,14 +40,14 @@ def build_recording(plan: Plan, recording_id: str | None = None) -> bytes:
     hip height [m] are scalar series at the plan's rate, sent in bulk with ``send_columns``.
     """
     rec = rr.RecordingStream("stairs", recording_id=recording_id, send_properties=False)
-    stream = rec.binary_stream()
+    stream = rr.binary_stream(recording=rec)
     strategies = list(plan.plans)
     rec.send_blueprint(_blueprint(strategies))
     rec.log("/stairs", rr.LineStrips3D([_xyz(plan.stairs.profile())], colors=[(150, 150, 150)]), static=True)
     for name, sp in plan.plans.items():
         color = _COLORS.get(name, (200, 200, 200))
         t = sp.t
-        step = max(1, int(round((t[1] - t[0]) ** -1 / ANIMATION_RATE_HZ)))
+        step = max(1, round((t[1] - t[0]) ** -1 / ANIMATION_RATE_HZ))
         frames = np.arange(0, t.size, step)
         strips = [_xyz(np.stack([sp.points[p][i] for p in chain])) for i in frames for chain in _CHAINS]
         rr.send_columns(

@@ -5,9 +5,7 @@ from planning.hip.circular_arc import CircularArc
 from planning.hip.hip_curve import HipCurve
 from planning.hip.virtual_slope import VirtualSlope
 
-STRATEGIES: dict[str, type[HipCurve]] = {
-    cls.name: cls for cls in (Brachistochrone, CircularArc, VirtualSlope)
-}
+STRATEGIES: dict[str, type[HipCurve]] = {cls.name: cls for cls in (Brachistochrone, CircularArc, VirtualSlope)}
 """Strategy name -> curve class, in the paper's order."""
 
 __all__ = ["STRATEGIES", "Brachistochrone", "CircularArc", "HipCurve", "VirtualSlope"]

@@ -17,7 +17,12 @@ LEG = LegGeometry(0.40, 0.40, 0.12, 0.05)
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.floats(-math.pi + 1e-3, math.pi - 1e-3), st.floats(1e-3, math.pi - 1e-3), st.floats(0.2, 0.6), st.floats(0.2, 0.6))
+@given(
+    st.floats(-math.pi + 1e-3, math.pi - 1e-3),
+    st.floats(1e-3, math.pi - 1e-3),
+    st.floats(0.2, 0.6),
+    st.floats(0.2, 0.6),
+)
 def test_ik_of_fk_is_identity_on_human_branch(hip: float, knee: float, thigh: float, shank: float) -> None:
     leg = LegGeometry(thigh, shank, 0.1, 0.05)
     target = IKSolver.forward(np.array([hip]), np.array([knee]), leg)

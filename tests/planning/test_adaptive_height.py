@@ -35,7 +35,7 @@ def test_landing_leg_reaches_its_toe_down_ankle_at_the_knee_limit() -> None:
     stairs = Stairs(0.17, 0.29, 3, leg.foot)
     pose = adaptive_pose(stairs, (leg, leg), FOOT, TIMING)
     offset = lift_off(np.array([TIMING.t2]), leg, FOOT, TIMING)[0][0]
-    hip = stairs.ankle(1) + [pose.forward, pose.height]  # stance on tread 1 at the end of step 2
+    hip = stairs.ankle(1) + np.array([pose.forward, pose.height])  # stance on tread 1 at the end of step 2
     touch = stairs.ankle(2) + offset  # leg landing on tread 2, toe on the tread
     assert np.linalg.norm(hip - touch) == pytest.approx(leg.reach_at_knee(KNEE_LIMIT), abs=1e-12)
     assert leg.reach_at_knee(KNEE_LIMIT) < leg.reach

@@ -94,7 +94,9 @@ def test_stairs_too_steep_for_the_brachistochrone() -> None:
 def test_paper_theta_c0_too_long_for_the_swing() -> None:
     err = _fail({"stairs": {"rise": 0.30}})
     assert err.field == "foot.theta_c0"
-    assert err.reason.startswith("the cycloid from theta_c0 = 3.1516 rad covers 0.4682 m but the swing is only 0.2900 m")
+    assert err.reason.startswith(
+        "the cycloid from theta_c0 = 3.1516 rad covers 0.4682 m but the swing is only 0.2900 m"
+    )
 
 
 def test_stairs_where_no_swing_clears_the_nosing() -> None:

@@ -35,7 +35,10 @@ def test_points_are_forward_kinematics_of_the_joints(default_plan: Plan) -> None
         th, hip = sp.joints, sp.points["H"]
         for leg, (a, b, la, lb) in {1: (0, 1, p.l1, p.l2), 2: (2, 3, p.l3, p.l4)}.items():
             ankle = hip + np.stack(
-                [la * np.cos(th[:, a]) + lb * np.cos(th[:, a] + th[:, b]), -(la * np.sin(th[:, a]) + lb * np.sin(th[:, a] + th[:, b]))],
+                [
+                    la * np.cos(th[:, a]) + lb * np.cos(th[:, a] + th[:, b]),
+                    -(la * np.sin(th[:, a]) + lb * np.sin(th[:, a] + th[:, b])),
+                ],
                 axis=1,
             )
             np.testing.assert_allclose(sp.points[f"A{leg}"], ankle, atol=1e-12)
@@ -87,7 +90,11 @@ def test_swing_foot_lands_flat_on_its_tread(default_plan: Plan) -> None:
             leg = step.swing_leg
             ankle = stairs.ankle(step.swing_to)
             np.testing.assert_allclose(sp.points[f"A{leg}"][i], ankle, atol=1e-12)
-            np.testing.assert_allclose(sp.points[f"T{leg}"][i], ankle + [default_plan.robot.parameters.leg(leg).foot, 0], atol=1e-12)
+            np.testing.assert_allclose(
+                sp.points[f"T{leg}"][i],
+                ankle + np.array([default_plan.robot.parameters.leg(leg).foot, 0.0]),
+                atol=1e-12,
+            )
             # The whole foot is on that tread, in front of its riser and behind its nosing.
             assert stairs.nosing(step.swing_to - 1) < ankle[0]
             if step.swing_to < stairs.steps:
@@ -144,8 +151,8 @@ def test_hip_follows_its_curve_between_rest_poses(default_plan: Plan) -> None:
     stairs = default_plan.stairs
     for sp in _each(default_plan):
         for step in step_sequence(3)[1:]:
-            i = int(round(((step.index - 1) * TIMING.t3 + TIMING.t_stop) * 1000))
-            want = stairs.ankle(step.stance_tread) + [sp.pose.forward, sp.pose.height]
+            i = round(((step.index - 1) * TIMING.t3 + TIMING.t_stop) * 1000)
+            want = stairs.ankle(step.stance_tread) + np.array([sp.pose.forward, sp.pose.height])
             np.testing.assert_allclose(sp.points["H"][i], want, atol=1e-9)
 
 
@@ -153,5 +160,5 @@ def test_strategy_subset_and_rate() -> None:
     result = plan(PlannerConfig(strategies=("virtual_slope",), steps=1, rate_hz=100.0))
     assert list(result.plans) == ["virtual_slope"]
     sp = result.plans["virtual_slope"]
-    assert sp.t.size == int(round((2 * TIMING.t3 + TIMING.t2) * 100)) + 1
+    assert sp.t.size == round((2 * TIMING.t3 + TIMING.t2) * 100) + 1
     assert set(result.timing) == {"setup", "sampling", "curves", "ik", "kinematics", "metrics"}

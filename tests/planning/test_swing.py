@@ -62,7 +62,9 @@ def test_swing_path_ends_and_cycloid() -> None:
     s = np.linspace(path.blend, 1.0, 200)
     tc = path.cycloid_parameter(s)
     origin = path.landing - path.radius * np.array([2 * math.pi, 0.0])
-    np.testing.assert_allclose(path.ankle(s), origin + path.radius * np.stack([tc - np.sin(tc), 1 - np.cos(tc)], 1), atol=1e-12)
+    np.testing.assert_allclose(
+        path.ankle(s), origin + path.radius * np.stack([tc - np.sin(tc), 1 - np.cos(tc)], 1), atol=1e-12
+    )
 
 
 def test_swing_velocity_is_continuous_at_the_blend() -> None:

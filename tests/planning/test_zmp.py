@@ -17,7 +17,9 @@ T = np.linspace(0.0, 3.0, 3001)
     st.floats(-0.1, 0.1), st.floats(0.1, 0.6), st.floats(-0.05, 0.05), st.floats(-0.05, 0.05),
     st.floats(0.3, 1.2), st.floats(0.5, 4.0),
 )  # fmt: skip
-def test_zmp_equation_and_boundary_conditions(x0: float, travel: float, e0: float, e1: float, z: float, duration: float) -> None:
+def test_zmp_equation_and_boundary_conditions(
+    x0: float, travel: float, e0: float, e1: float, z: float, duration: float
+) -> None:
     seg = PendulumSegment.solve((x0 + e0, x0 + travel + e1), (x0, x0 + travel), z, duration)
     t = np.linspace(0.0, duration, 2001)
     # p = x - (z/g) x'' with the closed-form acceleration

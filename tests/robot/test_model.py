@@ -64,7 +64,9 @@ def test_link_lengths_are_the_parameters(ls: list[float], th: list[float]) -> No
 
 def test_total_mass_is_the_sum_of_table_one() -> None:
     model = BipedModel.build()
-    assert pin.computeTotalMass(model.model) == pytest.approx(sum(getattr(model.parameters, f"m{i}") for i in range(1, 10)))
+    assert pin.computeTotalMass(model.model) == pytest.approx(
+        sum(getattr(model.parameters, f"m{i}") for i in range(1, 10))
+    )
     assert model.parameters.total_mass == pytest.approx(51.7)
 
 

@@ -1,0 +1,42 @@
+"""The request schema: paper defaults, normalisation, one schema for CLI and service."""
+
+from __future__ import annotations
+
+import math
+import typing
+
+from planning.hip import STRATEGIES
+from planning.request import PlanRequest, parse_request
+from planning.timing import FootParameters, Timing
+from robot.parameters import BipedParameters
+
+
+def test_defaults_are_the_papers_tables() -> None:
+    config = parse_request({}).to_config()
+    assert config.robot == BipedParameters(
+        l1=0.40, l2=0.40, l3=0.40, l4=0.40, l5=0.30, l6=0.12, l7=0.05, l8=0.12, l9=0.05,
+        m1=6, m2=4, m3=6, m4=4, m5=30, m6=0.70, m7=0.15, m8=0.70, m9=0.15,
+    )  # fmt: skip
+    assert config.timing == Timing(t1=1.00, tp=1.25, t2=1.50, t_stop=3.00, t3=3.50)
+    assert config.foot == FootParameters(theta_a=math.pi / 3, theta_b=math.pi / 3, theta_c0=math.pi + 0.01)
+    assert config.strategies == ("brachistochrone", "circular", "virtual_slope")
+    assert (config.rise, config.tread, config.steps, config.rate_hz, config.ik) == (0.17, 0.29, 3, 1000.0, "analytic")
+
+
+def test_normalised_request_round_trips() -> None:
+    request = parse_request('{"id": "r-1", "stairs": {"rise": 0.16}, "robot": {"masses": {"m5": 20}}}')
+    dumped = request.model_dump(mode="json")
+    assert dumped["stairs"] == {"rise": 0.16, "tread": 0.29, "steps": 3}
+    assert dumped["robot"]["masses"]["m5"] == 20
+    assert dumped["robot"]["links"]["l1"] == 0.40
+    assert parse_request(dumped) == request
+
+
+def test_schema_strategies_are_the_planners() -> None:
+    field = PlanRequest.model_fields["strategies"].annotation
+    (literal,) = typing.get_args(field)
+    assert set(typing.get_args(literal)) == set(STRATEGIES)
+
+
+def test_theta_c0_null_means_derive() -> None:
+    assert parse_request({"foot": {"theta_c0": None}}).to_config().foot.theta_c0 is None

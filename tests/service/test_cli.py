@@ -1,0 +1,122 @@
+"""The `stairs` command line, in-process and as the installed console script."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from planning.planner import PlannerConfig, plan
+from robot import POINTS
+from service.cli import main
+
+FAST = ["--steps", "1", "--rate", "100"]
+
+
+def test_plan_writes_json_recording_and_plots(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["plan", *FAST, "--out", str(tmp_path)]) == 0
+    printed = capsys.readouterr().out
+    assert printed.splitlines()[0].startswith("strategy")
+    for name in ("brachistochrone", "circular", "virtual_slope"):
+        assert f"\n{name} " in printed
+    assert "(2000)" in printed  # the paper's jerk figure beside ours
+    doc = json.loads((tmp_path / "plan.json").read_text())
+    assert set(doc) >= {"request", "robot", "stairs", "plans", "timing", "warnings"}
+    # The document holds every stage measured before it was serialised; the printout adds json.
+    assert set(doc["timing"]) >= {"curves", "sampling", "ik", "kinematics", "recording"}
+    assert "json " in printed.split("timing: ")[1]
+    assert doc["request"]["stairs"] == {"rise": 0.17, "tread": 0.29, "steps": 1}
+    bra = doc["plans"]["brachistochrone"]
+    n = len(bra["t"])
+    assert n == round((2 * 3.5 + 1.5) * 100) + 1
+    assert set(bra["joints"]) == {f"theta{i}" for i in range(1, 10)}
+    assert set(bra["points"]) == set(POINTS)
+    assert all(len(bra["points"][p]) == n for p in POINTS)
+    assert set(bra["metrics"]) == {
+        "max_hip_height", "max_abs_joint_acc", "max_abs_joint_jerk", "min_foot_clearance", "max_ik_error", "zmp_margin",
+    }  # fmt: skip
+    np.testing.assert_allclose(np.array(bra["points"]["A1"]), np.array(bra["targets"]["A1"]), atol=1e-12)
+    profile = np.array(doc["stairs"]["profile"])
+    assert profile[0, 1] == 0.0
+    assert profile[-1, 1] == pytest.approx(-0.17)
+    assert (tmp_path / "plan.rrd").stat().st_size > 0
+    assert sorted(p.name for p in (tmp_path / "plots").iterdir()) == [
+        "joints.png", "motion_snapshots.png", "swing_ankle.png", "swing_leg.png",
+    ]  # fmt: skip
+
+
+def test_json_equals_the_in_process_plan(tmp_path: Path) -> None:
+    out = tmp_path / "r.json"
+    assert main(["plan", *FAST, "--strategy", "circular", "--json", str(out), "--quiet"]) == 0
+    doc = json.loads(out.read_text())
+    assert list(doc["plans"]) == ["circular"]
+    ref = plan(PlannerConfig(steps=1, rate_hz=100.0, strategies=("circular",))).plans["circular"]
+    np.testing.assert_array_equal(np.array(doc["plans"]["circular"]["joints"]["theta2"]), ref.joints[:, 1])
+    assert doc["plans"]["circular"]["metrics"] == ref.metrics.as_dict()
+
+
+def test_config_file_with_flag_override(tmp_path: Path) -> None:
+    config = tmp_path / "req.json"
+    config.write_text(
+        json.dumps({"stairs": {"rise": 0.16, "steps": 2}, "strategies": ["virtual_slope"], "rate_hz": 50})
+    )
+    out = tmp_path / "r.json"
+    assert (
+        main(["plan", "--config", str(config), "--steps", "1", "--theta-c0", "derive", "--json", str(out), "--quiet"])
+        == 0
+    )
+    doc = json.loads(out.read_text())
+    assert doc["request"]["stairs"] == {"rise": 0.16, "tread": 0.29, "steps": 1}
+    assert doc["request"]["foot"]["theta_c0"] is None
+    assert doc["request"]["rate_hz"] == 50
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--rise", "-0.1"], "stairs: error: stairs.rise: Input should be greater than 0 (got -0.1)\n"),
+        (
+            ["--strategy", "spline"],
+            "stairs: error: strategies.0: Input should be 'brachistochrone', 'circular' or 'virtual_slope' "
+            "(got 'spline')\n",
+        ),
+        (["--theta-c0", "big"], "stairs: error: foot.theta_c0: must be a number in rad or 'derive', got 'big'\n"),
+        (
+            ["--config", "/nonexistent/req.json"],
+            "stairs: error: config: cannot read /nonexistent/req.json: No such file or directory\n",
+        ),
+        (["--rise", "0.45", "--tread", "0.5", "--theta-c0", "derive"], None),
+    ],
+)
+def test_errors_exit_2_with_message_and_write_nothing(
+    argv: list[str], message: str | None, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["plan", *argv, "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    if message is not None:
+        assert err == message
+    else:
+        assert err.startswith("stairs: error: stairs.rise: 0.4500 m is too high for this robot")
+    assert "Traceback" not in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_console_script_is_installed(tmp_path: Path) -> None:
+    exe = shutil.which("stairs")
+    if exe is None:
+        candidate = Path(__file__).resolve().parents[2] / ".venv" / "bin" / "stairs"
+        assert candidate.exists(), "the stairs console script is not installed"
+        exe = str(candidate)
+    run = subprocess.run([exe, "plan", "--rise", "nan"], capture_output=True, text=True, timeout=120, check=False)
+    assert run.returncode == 2
+    assert run.stderr == "stairs: error: stairs.rise: Input should be a finite number (got nan)\n"
+    ok = subprocess.run(
+        [exe, "plan", *FAST, "--strategy", "brachistochrone"], capture_output=True, text=True, timeout=120, check=False
+    )
+    assert ok.returncode == 0, ok.stderr
+    assert math.isfinite(float(ok.stdout.splitlines()[2].split()[1]))
