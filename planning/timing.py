@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -41,8 +42,7 @@ class Timing:
         for name, value in zip(names, values, strict=True):
             if not math.isfinite(value) or value <= 0.0:
                 raise RequestError(f"timing.{name}", f"must be a positive finite time in s, got {value!r}")
-        pairs = list(zip(names, values, strict=True))
-        for (a, va), (b, vb) in zip(pairs[:-1], pairs[1:], strict=True):
+        for (a, va), (b, vb) in itertools.pairwise(zip(names, values, strict=True)):
             if vb <= va:
                 raise RequestError(
                     f"timing.{b}",
