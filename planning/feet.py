@@ -69,37 +69,50 @@ class FeetTrajectory:
         period = timing.t3
         index = np.minimum((t // period).astype(int), len(steps))
         tau = t - index * period
+        swing_s = smoothstep((tau - timing.t2) / (timing.t3 - timing.t2))
+        # The same lift-off (and, reversed in time, landing) for every step of a leg: sample it
+        # once per leg over the whole time grid and pick the rows each step needs.
+        lifts = [lift_off(tau, leg, foot, timing) for leg in legs]
+        lands = [lift_off(timing.t2 - tau, leg, foot, timing) for leg in legs]
+        contact_lift = np.where(tau < timing.t1, SOLE_PIVOT, TOE_PIVOT)
+        contact_land = np.where(timing.t2 - tau < timing.t1, SOLE_PIVOT, TOE_PIVOT)
+        # Steps are contiguous in time: rows [begin, split) lift off, [split, end) swing.
+        begins = np.searchsorted(index, np.arange(len(steps) + 1), side="left")
+        ends = np.searchsorted(index, np.arange(len(steps) + 1), side="right")
+        splits = [
+            b + int(np.searchsorted(tau[b:e], timing.t2, side="right")) for b, e in zip(begins, ends, strict=True)
+        ]
         swings = []
         events: list[PhaseEvent] = []
         s_grid = np.linspace(0.0, 1.0, 2001)
-        for step in steps:
-            mask = index == step.index - 1
-            tt = tau[mask]
-            t0 = (step.index - 1) * period
+        for k, step in enumerate(steps):
             w = step.swing_leg - 1
-            leg = legs[w]
             origin, target = stairs.ankle(step.swing_from), stairs.ankle(step.swing_to)
-            path = SwingPath.between(origin, target, leg, foot, timing)
+            path = SwingPath.between(origin, target, legs[w], foot, timing)
             swings.append(path)
-            lifting = tt <= timing.t2
-            offset, th_s, th_t = lift_off(tt[lifting], leg, foot, timing)
-            cols = np.flatnonzero(mask)
-            ankle[w, cols[lifting]] = origin + offset
-            sole[w, cols[lifting]] = th_s
-            toe[w, cols[lifting]] = th_t
-            contact[w, cols[lifting]] = np.where(tt[lifting] < timing.t1, SOLE_PIVOT, TOE_PIVOT)
-            flying = ~lifting
-            s = smoothstep((tt[flying] - timing.t2) / (timing.t3 - timing.t2))
-            ankle[w, cols[flying]] = path.ankle(s)
-            sole[w, cols[flying]] = 0.0
-            toe[w, cols[flying]] = foot.theta_b
-            contact[w, cols[flying]] = AIRBORNE
-            # Samples after this step until the foot moves again: landed on its target.
-            later = index > step.index - 1
+            lift = slice(begins[k], splits[k])
+            ankle[w, lift] = origin + lifts[w][0][lift]
+            sole[w, lift] = lifts[w][1][lift]
+            toe[w, lift] = lifts[w][2][lift]
+            contact[w, lift] = contact_lift[lift]
+            fly = slice(splits[k], ends[k])
+            ankle[w, fly] = path.ankle(swing_s[fly])
+            sole[w, fly] = 0.0
+            toe[w, fly] = foot.theta_b
+            contact[w, fly] = AIRBORNE
+            # From the next step on, until the foot moves again, it stands on its target; the
+            # landing double support takes the next step's first t2 seconds.
+            later = slice(ends[k], None)
             ankle[w, later] = target
             sole[w, later] = 0.0
             toe[w, later] = 0.0
             contact[w, later] = FLAT
+            land = slice(begins[k + 1], splits[k + 1])
+            ankle[w, land] = target + lands[w][0][land]
+            sole[w, land] = lands[w][1][land]
+            toe[w, land] = lands[w][2][land]
+            contact[w, land] = contact_land[land]
+            t0 = (step.index - 1) * period
             t_blend = timing.t2 + (timing.t3 - timing.t2) * float(np.interp(path.blend, smoothstep(s_grid), s_grid))
             events += [
                 PhaseEvent(t0, step.swing_leg, "lift-off: sole rotation about S"),
@@ -110,13 +123,5 @@ class FeetTrajectory:
                 PhaseEvent(t0 + period + timing.t2 - timing.t1, step.swing_leg, "landing: sole rotation about S"),
                 PhaseEvent(t0 + period + timing.t2, step.swing_leg, "stance: foot flat"),
             ]
-            # The landing double support happens in the next step's first t2 seconds.
-            landing = (index == step.index) & (tau <= timing.t2)
-            back = timing.t2 - tau[landing]
-            offset, th_s, th_t = lift_off(back, leg, foot, timing)
-            ankle[w, landing] = target + offset
-            sole[w, landing] = th_s
-            toe[w, landing] = th_t
-            contact[w, landing] = np.where(back < timing.t1, SOLE_PIVOT, TOE_PIVOT)
         events.sort(key=lambda e: (e.time, e.leg))
         return cls(ankle, sole, toe, contact, tuple(swings), tuple(events))

@@ -35,8 +35,9 @@ class HipMotion:
     Attributes:
         hip: (n, 2) hip [x, z] in [m].
         zmp: (n,) ZMP x of the one-mass model, in [m].
-        curves: one hip curve per step that moves the hip (None for a step that holds it).
-        segments: one pendulum segment per step that moves the hip (None likewise).
+        curves: per step, the hip curve in step-local coordinates (from (0, 0) to (dx, -dz);
+            None for a step that holds the hip).
+        segments: per step, the pendulum segment in step-local x (None likewise).
     """
 
     hip: np.ndarray
@@ -66,6 +67,8 @@ class HipMotion:
         period = timing.t3
         index = np.minimum((t // period).astype(int), len(steps))
         tau = t - index * period
+        begins = np.searchsorted(index, np.arange(len(steps) + 1), side="left")
+        ends = np.searchsorted(index, np.arange(len(steps) + 1), side="right")
 
         def rest(step: Step) -> tuple[float, float]:
             foot = stairs.ankle(step.stance_tread)
@@ -73,32 +76,39 @@ class HipMotion:
 
         curves: list[HipCurve | None] = []
         segments: list[PendulumSegment | None] = []
+        # Steps of equal geometry and sampling repeat the same motion shifted: solve each once.
+        shapes: dict[tuple[float, float, float, int], tuple[HipCurve, PendulumSegment, np.ndarray]] = {}
         previous = rest(steps[0])
-        for step in steps:
+        for k, step in enumerate(steps):
             end = rest(step)
-            mask = index == step.index - 1
+            rows = slice(begins[k], ends[k])
             if end == previous:
-                hip[mask] = end
-                zmp[mask] = end[0]
+                hip[rows] = end
+                zmp[rows] = end[0]
                 curves.append(None)
                 segments.append(None)
                 continue
             # The pendulum height is the hip's height above the new stance tread at the start.
             height = previous[1] - float(stairs.ankle(step.stance_tread)[1])
-            segment = PendulumSegment.rest_to_rest(previous[0], end[0], height, timing.t_stop)
-            curve = strategy(previous, end)
-            moving = mask & (tau < timing.t_stop)
-            x = segment.position(tau[moving])
-            hip[moving, 0] = x
-            hip[moving, 1] = curve.height(x)
-            zmp[moving] = segment.zmp(tau[moving])
-            holding = mask & ~moving
+            moving = slice(begins[k], begins[k] + int(np.searchsorted(tau[rows], timing.t_stop, side="left")))
+            dx, dz = end[0] - previous[0], previous[1] - end[1]
+            key = (round(dx, 12), round(dz, 12), round(height, 12), moving.stop - moving.start)
+            if key not in shapes:
+                segment = PendulumSegment.rest_to_rest(0.0, dx, height, timing.t_stop)
+                curve = strategy((0.0, 0.0), (dx, -dz))
+                x = segment.position(tau[moving])
+                shapes[key] = (curve, segment, np.stack([x, curve.height(x), segment.zmp(tau[moving])], axis=1))
+            curve, segment, shape = shapes[key]
+            hip[moving, 0] = previous[0] + shape[:, 0]
+            hip[moving, 1] = previous[1] + shape[:, 1]
+            zmp[moving] = previous[0] + shape[:, 2]
+            holding = slice(moving.stop, ends[k])
             hip[holding] = end
             zmp[holding] = end[0]
             curves.append(curve)
             segments.append(segment)
             previous = end
-        settle = index == len(steps)
+        settle = slice(begins[len(steps)], None)
         hip[settle] = previous
         zmp[settle] = previous[0]
         return cls(hip, zmp, tuple(curves), tuple(segments))

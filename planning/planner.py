@@ -109,6 +109,7 @@ def plan(config: PlannerConfig, robot: BipedModel | None = None) -> Plan:
     t = np.arange(round(duration / dt) + 1) * dt
     clock.lap("setup")
     initial_pose = adaptive_pose(stairs, legs, config.foot, config.timing)
+    clock.lap("curves")
     feet = FeetTrajectory.plan(t, steps, stairs, legs, config.foot, config.timing)
     clock.lap("sampling")
     solver = make_solver(config.ik)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -126,9 +127,11 @@ class BipedModel:
         fk = pin.framesForwardKinematics
         frames = data.oMf
         model = self.model
-        # One tolist() per sample is several times cheaper than indexing oMf frame by frame.
+        # The per-sample read-out dominates: one tolist() and C-level getters are several
+        # times cheaper than indexing oMf frame by frame from Python.
+        pick = operator.itemgetter(*ids)
+        translation = operator.attrgetter("translation")
         for i, qi in enumerate(np.ascontiguousarray(q, dtype=float)):
             fk(model, data, qi)
-            placements = frames.tolist()
-            out[i] = [placements[fid].translation for fid in ids]
+            out[i] = list(map(translation, pick(frames.tolist())))
         return out[:, :, (0, 2)]

@@ -14,6 +14,8 @@ from planning.hip.hip_curve import HipCurve
 __all__ = ["Brachistochrone"]
 
 _TOL = 1e-13
+_GUESS_S = np.linspace(0.0, math.pi, 257)
+_GUESS_U = _GUESS_S + np.sin(_GUESS_S)
 
 
 @lru_cache(maxsize=1)
@@ -74,9 +76,9 @@ class Brachistochrone(HipCurve):
         x = self._clip(x)
         flat = x.ravel()
         u = (self.end[0] - flat) / self.radius
-        # s + sin s is concave increasing on [0, pi] and s + sin s <= 2 s, so Newton started
-        # at u/2 approaches the root monotonically from the left.
-        s = np.asarray(_inversion_solver(flat.size)(0.5 * u, u)).ravel()
+        # Start Newton from a table of s + sin s: two or three steps then reach 1e-13.
+        guess = np.interp(u, _GUESS_U, _GUESS_S)
+        s = np.asarray(_inversion_solver(flat.size)(guess, u)).ravel()
         worst = float(np.max(np.abs(s + np.sin(s) - u), initial=0.0))
         if not worst <= 1e-10:
             raise InfeasiblePlan("strategies", f"brachistochrone: theta_b did not converge (residual {worst:.3g})")

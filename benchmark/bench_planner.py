@@ -1,0 +1,101 @@
+"""Planner stage timings, measured in one process, side by side.
+
+Run: .venv/bin/python benchmark/bench_planner.py [--repeat 20]
+
+Plans one strategy (brachistochrone), three steps, 1 kHz, analytic IK, after warm-up runs,
+and prints per stage the median and best wall time over the repeats, plus the JSON and
+recording output of that plan. Pinocchio's forward kinematics is set beside the same
+points from the closed-form planar formulas (numpy, vectorised) as a ratio.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import time
+
+import numpy as np
+
+from planning.planner import PlannerConfig, plan
+from planning.request import parse_request
+from planning.result import result_document
+from service.recording import build_recording
+
+
+def _cpu() -> str:
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def _closed_form_points(hip: np.ndarray, th: np.ndarray, lengths: tuple[float, ...]) -> np.ndarray:
+    l1, l2, l6, l7 = lengths
+    knee = hip + l1 * np.stack([np.cos(th[:, 0]), -np.sin(th[:, 0])], 1)
+    ankle = knee + l2 * np.stack([np.cos(th[:, 0] + th[:, 1]), -np.sin(th[:, 0] + th[:, 1])], 1)
+    sole = ankle + l6 * np.stack([np.cos(th[:, 5]), -np.sin(th[:, 5])], 1)
+    toe = sole + l7 * np.stack([np.cos(th[:, 6]), -np.sin(th[:, 6])], 1)
+    return np.stack([knee, ankle, sole, toe], 1)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--repeat", type=int, default=20)
+    args = parser.parse_args()
+
+    request = parse_request({"strategies": ["brachistochrone"], "stairs": {"steps": 3}, "rate_hz": 1000})
+    config: PlannerConfig = request.to_config()
+    for _ in range(3):
+        result = plan(config)
+    stages: dict[str, list[float]] = {}
+    for _ in range(args.repeat):
+        result = plan(config)
+        for k, v in result.timing.items():
+            stages.setdefault(k, []).append(v)
+        start = time.perf_counter()
+        json.dumps(result_document(request, result))
+        stages.setdefault("json", []).append(time.perf_counter() - start)
+        start = time.perf_counter()
+        build_recording(result, "bench")
+        stages.setdefault("recording", []).append(time.perf_counter() - start)
+
+    sp = result.plans["brachistochrone"]
+    n = sp.t.size
+    print(f"machine: {_cpu()}, {platform.python_implementation()} {platform.python_version()}")
+    print(f"plan: brachistochrone, 3 steps, 1 kHz, {n} samples, {args.repeat} repeats after 3 warm-up runs\n")
+    print("| stage | median [ms] | best [ms] | per sample [us] (median) |")
+    print("|---|---:|---:|---:|")
+    for k, v in stages.items():
+        med = statistics.median(v)
+        print(f"| {k} | {med * 1e3:.2f} | {min(v) * 1e3:.2f} | {med / n * 1e6:.2f} |")
+    core = [sum(x) for x in zip(stages["curves"], stages["sampling"], stages["ik"], strict=True)]
+    print(f"| curves + sampling + ik | {statistics.median(core) * 1e3:.2f} | {min(core) * 1e3:.2f} | |")
+
+    # Pinocchio forward kinematics against the closed form, same joints, same machine.
+    model = result.robot
+    q = model.configuration(sp.points["H"], sp.joints)
+    p = model.parameters
+    pin_times, np_times = [], []
+    for _ in range(5):
+        start = time.perf_counter()
+        pts = model.points(q)
+        pin_times.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        ref = _closed_form_points(sp.points["H"], sp.joints, (p.l1, p.l2, p.l6, p.l7))
+        np_times.append(time.perf_counter() - start)
+    err = float(np.max(np.abs(pts[:, 2:6] - ref)))
+    t_pin, t_np = min(pin_times), min(np_times)
+    print(
+        f"\nforward kinematics of 10 points: Pinocchio {t_pin / n * 1e6:.2f} us/sample, closed-form numpy "
+        f"(leg 1, 4 points) {t_np / n * 1e6:.3f} us/sample, ratio {t_pin / t_np:.0f}x; max difference {err:.1e} m"
+    )
+
+
+if __name__ == "__main__":
+    main()
