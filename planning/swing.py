@@ -147,6 +147,9 @@ class SwingPath:
         blend = bridge_length / (bridge_length + cycloid_length)
         tangent = radius * np.array([1.0 - math.cos(c0), math.sin(c0)]) * (TWO_PI - c0) / (1.0 - blend)
         # P1 straight above P0 lifts the toe off vertically; P2 matches the cycloid's velocity.
+        # The blend is C1 only: with P2 level with P3, the end acceleration 6 (P1 - 2 P2 + P3)
+        # points down (as the cycloid's does) only if P1 is below P3 ~ P0, and then the bridge
+        # dips below its start and the toe, on the tread at P0, would enter it.
         p1 = p0 + np.array([0.0, bridge_length])
         p2 = p3 - tangent * blend / 3.0
         return cls(np.array([p0, p1, p2, p3]), radius, c0, landing, blend)
