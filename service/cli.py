@@ -15,12 +15,7 @@ from planning.exceptions import StairsError
 __all__ = ["main"]
 
 
-def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="stairs", description="Stair-descent trajectory planning for a toe-foot biped."
-    )
-    sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("plan", help="plan a descent in-process and print the comparison table")
+def _add_request_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", type=Path, help="request as a JSON file; flags below override it")
     p.add_argument("--rise", type=float, help="stair rise [m] (default 0.17)")
     p.add_argument("--tread", type=float, help="stair tread [m] (default 0.29)")
@@ -41,9 +36,36 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--json", type=Path, dest="json_path", help="write the result JSON here")
     p.add_argument("--rrd", type=Path, help="write a rerun recording (.rrd) here")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="stairs", description="Stair-descent trajectory planning for a toe-foot biped."
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("plan", help="plan a descent in-process and print the comparison table")
+    _add_request_flags(p)
     p.add_argument("--plots", type=Path, help="write the paper's figures (PNG) into this folder")
     p.add_argument("--out", type=Path, help="shorthand: plan.json, plan.rrd and plots/ in this folder")
-    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+    s = sub.add_parser("serve", help="run a planning service replica on zenoh until SIGINT or SIGTERM")
+    s.add_argument("--listen", action="append", default=[], help="zenoh endpoint to listen on (repeatable)")
+    s.add_argument("--connect", action="append", default=[], help="zenoh endpoint to connect to (repeatable)")
+    s.add_argument(
+        "--mode", choices=("router", "peer", "client"), help="zenoh mode (default router, peer with --connect)"
+    )
+    s.add_argument("--prefix", default="stairs", help="key-expression prefix (default stairs)")
+    s.add_argument("--replica", help="replica id (default <host>-<pid>)")
+    s.add_argument("--workers", type=int, default=2, help="planning processes (default 2)")
+    s.add_argument("--queue", type=int, default=8, help="requests queued beyond the workers (default 8)")
+
+    r = sub.add_parser("request", help="send a request to the service and write its result and recording")
+    _add_request_flags(r)
+    r.add_argument("--connect", action="append", default=[], help="zenoh endpoint (default tcp/127.0.0.1:7447)")
+    r.add_argument("--prefix", default="stairs", help="key-expression prefix (default stairs)")
+    r.add_argument("--timeout", type=float, default=120.0, help="seconds to wait for the final reply")
+    r.add_argument("--out", type=Path, help="shorthand: plan.json and plan.rrd in this folder")
     return parser
 
 
@@ -124,12 +146,80 @@ def _plan(args: argparse.Namespace) -> int:
         json_path.parent.mkdir(parents=True, exist_ok=True)
         json_path.write_text(document)
     if not args.quiet:
-        print(comparison_table(result))
+        print(comparison_table({name: sp.metrics.as_dict() for name, sp in result.plans.items()}))
         for warning in result.warnings:
             print(f"warning: {warning}")
         stages = ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in timing.items())
         print(f"timing: {stages}")
         for label, target in (("json", json_path), ("recording", rrd_path), ("plots", plots_dir)):
+            if target is not None:
+                print(f"wrote {label}: {target}")
+    return 0
+
+
+def _serve(args: argparse.Namespace) -> int:
+    import signal
+    import threading
+
+    from service.limits import ServiceLimits
+    from service.server import PlanningServer, default_replica_id
+    from service.zenoh_config import DEFAULT_ENDPOINT, session_config
+
+    if args.workers < 1 or args.queue < 0:
+        raise StairsError(
+            "workers" if args.workers < 1 else "queue", "must be at least 1 worker and a queue of 0 or more"
+        )
+    mode = args.mode or ("peer" if args.connect else "router")
+    listen = args.listen or ([DEFAULT_ENDPOINT] if mode == "router" and not args.connect else [])
+    config = session_config(mode=mode, listen=listen, connect=args.connect)
+    server = PlanningServer(
+        config,
+        prefix=args.prefix,
+        replica=args.replica or default_replica_id(),
+        limits=ServiceLimits(workers=args.workers, queue=args.queue),
+    )
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+
+    def ready() -> None:
+        where = ", ".join(listen or args.connect) or "configured endpoints"
+        print(f"stairs serve: replica {server.replica} ready ({mode}, {where}, prefix {args.prefix})", flush=True)
+
+    server.run(stop, on_ready=ready)
+    print(f"stairs serve: replica {server.replica} stopped", flush=True)
+    return 0
+
+
+def _request(args: argparse.Namespace) -> int:
+    import zenoh
+
+    from service.client import PlanClient
+    from service.table import comparison_table
+    from service.zenoh_config import DEFAULT_ENDPOINT, session_config
+
+    json_path, rrd_path = args.json_path, args.rrd
+    if args.out is not None:
+        json_path = json_path or args.out / "plan.json"
+        rrd_path = rrd_path or args.out / "plan.rrd"
+    data = _request_data(args)
+    if rrd_path is not None:
+        data["outputs"] = {**dict(data.get("outputs") or {}), "recording": True}
+    config = session_config(mode="client", connect=args.connect or [DEFAULT_ENDPOINT])
+    with zenoh.open(config) as session, PlanClient(session, prefix=args.prefix, timeout=args.timeout) as client:
+        answer = client.plan(data)
+    if json_path is not None:
+        json_path.parent.mkdir(parents=True, exist_ok=True)
+        json_path.write_text(json.dumps(answer.result))
+    if rrd_path is not None and answer.recording is not None:
+        rrd_path.parent.mkdir(parents=True, exist_ok=True)
+        rrd_path.write_bytes(answer.recording)
+    if not args.quiet:
+        print(comparison_table({name: p["metrics"] for name, p in answer.result["plans"].items()}))
+        for warning in answer.result.get("warnings", []):
+            print(f"warning: {warning}")
+        print(f"answered by replica {answer.replica} (attempt {answer.attempts})")
+        for label, target in (("json", json_path), ("recording", rrd_path)):
             if target is not None:
                 print(f"wrote {label}: {target}")
     return 0
@@ -141,6 +231,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "plan":
             return _plan(args)
+        if args.command == "serve":
+            return _serve(args)
+        if args.command == "request":
+            return _request(args)
     except StairsError as err:
         print(f"stairs: error: {err}", file=sys.stderr)
         return 2

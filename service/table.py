@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from planning.plan import Plan
+from collections.abc import Mapping
+
 from planning.result import PAPER_TABLE_IV
 
 __all__ = ["comparison_table"]
@@ -17,12 +18,11 @@ _COLUMNS = (
 )
 
 
-def comparison_table(plan: Plan) -> str:
-    """One row per strategy; the paper's value follows ours in parentheses where it has one."""
+def comparison_table(metrics: Mapping[str, Mapping[str, float]]) -> str:
+    """One row per strategy (name -> metrics); the paper's value follows ours in parentheses."""
     header = ["strategy"] + [label for _, label, _ in _COLUMNS]
     rows = []
-    for name, sp in plan.plans.items():
-        values = sp.metrics.as_dict()
+    for name, values in metrics.items():
         paper = PAPER_TABLE_IV.get(name, {})
         row = [name]
         for key, _, fmt in _COLUMNS:

@@ -1,0 +1,51 @@
+"""The work a planning worker process does for one request (runs under spawn)."""
+
+from __future__ import annotations
+
+import json
+import time
+from typing import Any
+
+from planning.exceptions import StairsError
+
+__all__ = ["WorkError", "plan_request", "warm_up"]
+
+
+WorkError = tuple[str, str, str | None]
+"""(code, message, field) of a request that cannot be planned; exceptions do not cross
+processes with their data intact, so the worker returns this instead."""
+
+
+def warm_up() -> None:
+    """Import the planner and plan once, so that the first request pays no start-up cost."""
+    from planning.planner import PlannerConfig, plan
+
+    plan(PlannerConfig(strategies=("virtual_slope",), steps=1, rate_hz=50.0))
+
+
+def plan_request(data: dict[str, Any]) -> tuple[bytes, bytes | None] | WorkError:
+    """Plan one validated request.
+
+    Returns:
+        (result JSON bytes with ``"final": true``, recording bytes or None), or a WorkError.
+    """
+    from planning.planner import plan
+    from planning.request import parse_request
+    from planning.result import result_document
+
+    try:
+        request = parse_request(data)
+        result = plan(request.to_config())
+    except StairsError as err:
+        return (err.code, err.reason, err.field)
+    timing = dict(result.timing)
+    recording = None
+    if request.outputs.recording:
+        from service.recording import build_recording
+
+        start = time.perf_counter()
+        recording = build_recording(result, request.id)
+        timing["recording"] = time.perf_counter() - start
+    document = result_document(request, result, timing)
+    document["final"] = True
+    return json.dumps(document).encode(), recording

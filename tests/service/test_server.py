@@ -1,0 +1,220 @@
+"""The planning service against real zenoh on 127.0.0.1, each test with its own router."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import threading
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+from pathlib import Path
+
+import numpy as np
+import pytest
+import zenoh
+
+from planning.planner import PlannerConfig, plan
+from service.client import NoFinalReply, PlanClient, ServiceError
+from service.server import RRD_ENCODING
+from tests.service.zenoh_helpers import ask, client_session, free_port, replica, router_session, wait_for_replicas
+
+SMALL = {"stairs": {"steps": 1}, "rate_hz": 100}
+
+
+def _verify_rrd(data: bytes, tmp_path: Path) -> None:
+    path = tmp_path / "reply.rrd"
+    path.write_bytes(data)
+    exe = shutil.which("rerun") or str(Path(sys.executable).with_name("rerun"))
+    run = subprocess.run(
+        [exe, "rrd", "verify", str(path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+        env={**os.environ, "CI": "1"},
+    )
+    assert run.returncode == 0, run.stderr
+
+
+def test_service_equals_in_process_and_streams_in_order(tmp_path: Path) -> None:
+    port = free_port()
+    with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "solo", "--workers", "1"), client_session(port) as s:
+        request = {"id": "eq-1", "stairs": {"steps": 1}, "rate_hz": 200, "outputs": {"recording": True}}
+        replies = ask(s, "stairs/plan", request)
+        assert [r.err is None for r in replies] == [True, True, True]
+        progress, recording, final = (r.ok for r in replies)
+        assert json.loads(progress.payload.to_bytes())["stage"] == "accepted"
+        assert str(recording.encoding) == RRD_ENCODING
+        assert str(final.encoding) == "application/json"
+        doc = json.loads(final.payload.to_bytes())
+        assert doc["final"] is True
+        ref = plan(PlannerConfig(steps=1, rate_hz=200.0))
+        for name, sp in ref.plans.items():
+            got = doc["plans"][name]
+            for i in range(9):
+                np.testing.assert_array_equal(np.array(got["joints"][f"theta{i + 1}"]), sp.joints[:, i])
+            np.testing.assert_array_equal(np.array(got["points"]["T2"]), sp.points["T2"])
+            assert got["metrics"] == sp.metrics.as_dict()
+        _verify_rrd(recording.payload.to_bytes(), tmp_path)
+
+
+def test_large_recording_and_default_consolidation(tmp_path: Path) -> None:
+    port = free_port()
+    with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "big", "--workers", "1"), client_session(port) as s:
+        # The default plan (3 strategies, 3 steps, 1 kHz) records more than 5 MB.
+        with PlanClient(s) as client:
+            result = client.plan({"outputs": {"recording": True}})
+        assert result.recording is not None
+        assert len(result.recording) > 5_000_000
+        _verify_rrd(result.recording, tmp_path)
+        # A plain get keeps only the last reply: it must be the whole final result.
+        replies = list(s.get("stairs/plan", payload=json.dumps(SMALL).encode(), timeout=60))
+        assert len(replies) == 1
+        doc = json.loads(replies[0].ok.payload.to_bytes())
+        assert doc["final"] is True
+        assert set(doc["plans"]) == {"brachistochrone", "circular", "virtual_slope"}
+
+
+@pytest.mark.parametrize(
+    ("payload", "code", "field", "message"),
+    [
+        (b"{not json", "not_json", None, "request is not valid JSON: Expecting property name enclosed in double quotes: line 1 column 2 (char 1)"),
+        ({"stairs": {"rise": -0.1}}, "schema", "stairs.rise", "Input should be greater than 0 (got -0.1)"),
+        ({"strategies": ["spline"]}, "schema", "strategies.0", "Input should be 'brachistochrone', 'circular' or 'virtual_slope' (got 'spline')"),
+        ({"stairs": {"rise": 0.19, "tread": 0.28}, "foot": {"theta_c0": None}, "strategies": ["brachistochrone"], "rate_hz": 50}, "infeasible", "stairs", None),
+        ({"stairs": {"steps": 20}, "rate_hz": 2000}, "limits", "rate_hz", None),
+        (b"x" * 70_000, "limits", None, "request of 70000 bytes exceeds the limit of 65536"),
+    ],
+)  # fmt: skip
+def test_bad_input_gets_its_error_and_service_keeps_serving(
+    payload: object, code: str, field: str | None, message: str | None
+) -> None:
+    port = free_port()
+    with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "errs", "--workers", "1"), client_session(port) as s:
+        replies = ask(s, "stairs/plan", payload)
+        # Errors found when planning (infeasible) follow the "accepted" progress reply; the
+        # error is always the last reply, so a default-consolidation client sees it.
+        *before, last = replies
+        assert [json.loads(r.ok.payload.to_bytes())["stage"] for r in before] == (
+            ["accepted"] if code == "infeasible" else []
+        )
+        assert last.err is not None
+        body = json.loads(last.err.payload.to_bytes())
+        assert (body["code"], body["field"]) == (code, field)
+        if message is not None:
+            assert body["message"] == message
+        info = json.loads(next(iter(s.get("stairs/info", timeout=10))).ok.payload.to_bytes())
+        assert info["replica"] == "errs"
+        assert info["in_flight"] == 0
+        assert info["strategies"] == ["brachistochrone", "circular", "virtual_slope"]
+
+
+def test_overload_is_immediate() -> None:
+    port = free_port()
+    with (
+        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "tiny", "--workers", "1", "--queue", "0"),
+        client_session(port) as s,
+    ):
+        accepted = threading.Event()
+        outcome: list[list[zenoh.Reply]] = []
+
+        def slow() -> None:
+            replies = s.get(
+                "stairs/plan",
+                payload=json.dumps({"rate_hz": 1000}).encode(),
+                consolidation=zenoh.ConsolidationMode.NONE,
+                timeout=60,
+            )
+            got = []
+            for r in replies:
+                got.append(r)
+                accepted.set()
+            outcome.append(got)
+
+        worker = threading.Thread(target=slow)
+        worker.start()
+        assert accepted.wait(30)
+        with PlanClient(s) as client, pytest.raises(ServiceError) as err:
+            client.plan(SMALL, attempts=1)
+        assert err.value.code == "overload"
+        worker.join(60)
+        assert json.loads(outcome[0][-1].ok.payload.to_bytes())["final"] is True
+
+
+def test_two_replicas_share_the_load_and_survive_a_kill() -> None:
+    port = free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    with (
+        router_session(port),
+        client_session(port) as s,
+        replica("--connect", endpoint, "--replica", "alpha", "--workers", "1") as a,
+        replica("--connect", endpoint, "--replica", "beta", "--workers", "1"),
+    ):
+        assert wait_for_replicas(s, 2) == ["alpha", "beta"]
+        client = PlanClient(s, timeout=60)
+        assert client.replicas() == ["alpha", "beta"]
+        with ThreadPoolExecutor(4) as pool:
+            answers = list(pool.map(lambda _: client.plan(SMALL), range(40)))
+        assert len(answers) == 40
+        assert all(x.result["final"] for x in answers)
+        by_replica = {r: sum(x.replica == r for x in answers) for r in ("alpha", "beta")}
+        assert by_replica["alpha"] + by_replica["beta"] == 40
+        assert min(by_replica.values()) >= 10
+
+        # Kill alpha while requests are in flight: every request still completes.
+        heavier = {"stairs": {"steps": 2}, "rate_hz": 400}
+        with ThreadPoolExecutor(4) as pool:
+            futures = [pool.submit(client.plan, heavier) for _ in range(12)]
+            wait(futures, timeout=120, return_when=FIRST_COMPLETED)
+            a.process.send_signal(signal.SIGKILL)
+            done = [f.result(timeout=180) for f in futures]
+        assert len(done) == 12
+        assert all(x.result["final"] for x in done)
+        # alpha had requests in flight when it died: those were retried on beta.
+        assert any(x.attempts > 1 and x.replica == "beta" for x in done)
+        assert client.replicas() == ["beta"]
+        client.close()
+
+
+def test_no_replica_is_a_failure_not_silence() -> None:
+    port = free_port()
+    with (
+        router_session(port),
+        client_session(port) as s,
+        PlanClient(s, timeout=5, discovery_timeout=0.5) as client,
+        pytest.raises(NoFinalReply, match="none alive"),
+    ):
+        client.plan(SMALL)
+
+
+def test_sigterm_finishes_the_request_then_exits_zero() -> None:
+    port = free_port()
+    with (
+        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "term", "--workers", "1") as r,
+        client_session(port) as s,
+    ):
+        accepted = threading.Event()
+        got: list[zenoh.Reply] = []
+
+        def request() -> None:
+            for reply in s.get(
+                "stairs/plan",
+                payload=json.dumps({"rate_hz": 1000}).encode(),
+                consolidation=zenoh.ConsolidationMode.NONE,
+                timeout=60,
+            ):
+                got.append(reply)
+                accepted.set()
+
+        worker = threading.Thread(target=request)
+        worker.start()
+        assert accepted.wait(30)
+        r.process.send_signal(signal.SIGTERM)
+        worker.join(60)
+        assert r.process.wait(60) == 0
+        assert got[-1].ok is not None
+        assert json.loads(got[-1].ok.payload.to_bytes())["final"] is True
+        assert any("stopped" in line for line in r.lines)

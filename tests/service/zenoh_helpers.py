@@ -1,0 +1,115 @@
+"""Helpers for tests against real zenoh on 127.0.0.1: free ports, replicas, readiness."""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+import zenoh
+
+from service.zenoh_config import session_config
+
+STAIRS = str(Path(sys.executable).with_name("stairs"))
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+class Replica:
+    """A `stairs serve` process; :meth:`wait_ready` blocks on its ready line."""
+
+    def __init__(self, args: list[str]) -> None:
+        self.process = subprocess.Popen(
+            [STAIRS, "serve", *args],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            env={**os.environ, "CI": "1"},
+        )
+        self.lines: list[str] = []
+        self._ready = threading.Event()
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._reader.start()
+
+    def _read(self) -> None:
+        assert self.process.stdout is not None
+        for line in self.process.stdout:
+            self.lines.append(line)
+            if " ready (" in line:
+                self._ready.set()
+
+    def wait_ready(self, timeout: float = 90.0) -> None:
+        if not self._ready.wait(timeout):
+            self.stop()
+            raise TimeoutError(f"replica not ready after {timeout} s: {''.join(self.lines)}")
+
+    def stop(self) -> int:
+        if self.process.poll() is None:
+            self.process.terminate()
+        try:
+            return self.process.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            return self.process.wait(timeout=10)
+
+
+@contextmanager
+def replica(*args: str) -> Iterator[Replica]:
+    r = Replica(list(args))
+    try:
+        r.wait_ready()
+        yield r
+    finally:
+        r.stop()
+
+
+@contextmanager
+def client_session(port: int) -> Iterator[zenoh.Session]:
+    with zenoh.open(session_config(mode="client", connect=[f"tcp/127.0.0.1:{port}"])) as session:
+        yield session
+
+
+@contextmanager
+def router_session(port: int) -> Iterator[zenoh.Session]:
+    with zenoh.open(session_config(mode="router", listen=[f"tcp/127.0.0.1:{port}"])) as session:
+        yield session
+
+
+def wait_for_replicas(session: zenoh.Session, count: int, prefix: str = "stairs", timeout: float = 30.0) -> list[str]:
+    """Block until ``count`` liveliness tokens are up (a subscriber with history, no polling)."""
+    seen: set[str] = set()
+    done = threading.Event()
+
+    def on_token(sample: zenoh.Sample) -> None:
+        if sample.kind == zenoh.SampleKind.PUT:
+            seen.add(str(sample.key_expr).rsplit("/", 1)[-1])
+            if len(seen) >= count:
+                done.set()
+
+    sub = session.liveliness().declare_subscriber(f"{prefix}/alive/*", on_token, history=True)
+    try:
+        if not done.wait(timeout):
+            raise TimeoutError(f"only replicas {sorted(seen)} after {timeout} s, wanted {count}")
+    finally:
+        sub.undeclare()
+    return sorted(seen)
+
+
+def ask(session: zenoh.Session, key: str, payload: object, timeout: float = 60.0) -> list[zenoh.Reply]:
+    body = payload if isinstance(payload, bytes) else json.dumps(payload).encode()
+    return list(session.get(key, payload=body, consolidation=zenoh.ConsolidationMode.NONE, timeout=timeout))
+
+
+def elapsed(start: float) -> float:
+    return time.perf_counter() - start
