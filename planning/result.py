@@ -26,8 +26,10 @@ def _xz(a: np.ndarray) -> list[list[float]]:
 
 
 def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
-    out: dict[str, Any] = {"t": sp.t.tolist()}
     wanted = request.outputs
+    out: dict[str, Any] = {}
+    if wanted.joints or wanted.points or wanted.targets or wanted.zmp:
+        out["t"] = sp.t.tolist()
     if wanted.joints:
         out["joints"] = {f"theta{i + 1}": sp.joints[:, i].tolist() for i in range(9)}
     if wanted.points:
