@@ -65,6 +65,7 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--connect", action="append", default=[], help="zenoh endpoint (default tcp/127.0.0.1:7447)")
     r.add_argument("--prefix", default="stairs", help="key-expression prefix (default stairs)")
     r.add_argument("--timeout", type=float, default=120.0, help="seconds to wait for the final reply")
+    r.add_argument("--wait", type=float, default=30.0, help="seconds to wait for a replica to come up (default 30)")
     r.add_argument("--out", type=Path, help="shorthand: plan.json and plan.rrd in this folder")
     return parser
 
@@ -206,7 +207,10 @@ def _request(args: argparse.Namespace) -> int:
     if rrd_path is not None:
         data["outputs"] = {**dict(data.get("outputs") or {}), "recording": True}
     config = session_config(mode="client", connect=args.connect or [DEFAULT_ENDPOINT])
-    with zenoh.open(config) as session, PlanClient(session, prefix=args.prefix, timeout=args.timeout) as client:
+    with (
+        zenoh.open(config) as session,
+        PlanClient(session, prefix=args.prefix, timeout=args.timeout, discovery_timeout=args.wait) as client,
+    ):
         answer = client.plan(data)
     if json_path is not None:
         json_path.parent.mkdir(parents=True, exist_ok=True)
