@@ -60,6 +60,9 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--workers", type=int, default=2, help="planning processes (default 2)")
     s.add_argument("--queue", type=int, default=8, help="requests queued beyond the workers (default 8)")
 
+    v = sub.add_parser("view", help="open a recording in the rerun viewer of the installed rerun-sdk")
+    v.add_argument("file", type=Path, help="a .rrd file written by stairs plan --rrd or stairs request --rrd")
+
     r = sub.add_parser("request", help="send a request to the service and write its result and recording")
     _add_request_flags(r)
     r.add_argument("--connect", action="append", default=[], help="zenoh endpoint (default tcp/127.0.0.1:7447)")
@@ -229,6 +232,24 @@ def _request(args: argparse.Namespace) -> int:
     return 0
 
 
+def viewer_command(path: Path) -> list[str]:
+    """The rerun viewer that ships with the installed rerun-sdk, opening ``path``.
+
+    The viewer must be the same version as the SDK that wrote the file (0.41 here); the one
+    beside this interpreter is, a ``rerun`` elsewhere on PATH may not be.
+    """
+    if not path.is_file():
+        raise StairsError("file", f"{path} does not exist or is not a file")
+    beside = Path(sys.executable).with_name("rerun")
+    return [str(beside) if beside.exists() else "rerun", str(path)]
+
+
+def _view(args: argparse.Namespace) -> int:
+    import subprocess
+
+    return subprocess.call(viewer_command(args.file))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``stairs`` console script; returns the exit status."""
     args = _parser().parse_args(argv)
@@ -239,6 +260,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _serve(args)
         if args.command == "request":
             return _request(args)
+        if args.command == "view":
+            return _view(args)
     except StairsError as err:
         print(f"stairs: error: {err}", file=sys.stderr)
         return 2

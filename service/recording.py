@@ -1,20 +1,45 @@
-"""Rerun recording of a plan: stairs, animated robot and joint series per strategy."""
+"""Rerun recording of a plan: stairs, the robot from its URDF, paths, ZMP, phases, series.
+
+Entity tree (one subtree per strategy ``<s>``):
+
+- ``/stairs``: the stair outline, static.
+- ``/metrics``: the comparison table as a markdown text document, static.
+- ``/<s>/paper_toe_foot/...``: the robot loaded from its URDF (rerun's URDF support), static
+  geometry; ``/<s>/urdf_joints/<joint>``: its joint transforms on the ``t`` timeline.
+- ``/<s>/robot/{torso,leg1,leg2}``: the same links as line strips (a light stick figure), on ``t``.
+- ``/<s>/paths/{hip,ankle1,ankle2,toe1,toe2}``: point paths at the animation rate, static.
+- ``/<s>/zmp/point``, ``/<s>/support/edges``: the ZMP and the support polygon on the ground, on ``t``.
+- ``/<s>/joints/{angle,velocity,acceleration,jerk}``: theta1..theta4 in [rad], [rad/s],
+  [rad/s^2], [rad/s^3]; ``/<s>/hip/height`` [m]; ``/<s>/zmp/x`` ZMP and support edges [m].
+- ``/<s>/events``: phase changes as text log entries.
+"""
 
 from __future__ import annotations
+
+import tempfile
+from pathlib import Path
 
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
+import rerun.urdf as rru
 
-from planning.plan import Plan
+from planning.metrics import joint_derivatives
+from planning.plan import Plan, StrategyPlan
+from robot.urdf import to_urdf
 
-__all__ = ["ANIMATION_RATE_HZ", "build_recording"]
+__all__ = ["ANIMATION_RATE_HZ", "JOINT_NAMES", "build_recording"]
 
-ANIMATION_RATE_HZ = 100.0
-"""[Hz] rate of the animated robot in the recording; series keep the plan's full rate."""
+ANIMATION_RATE_HZ = 50.0
+"""[Hz] rate of the animated robot, ZMP, support polygon and the derivative series; the joint
+angles keep the plan's full rate."""
+
+JOINT_NAMES = ("base_x", "H", "torso", "hip1", "K1", "A1", "S1", "hip2", "K2", "A2", "S2")
+"""URDF joints in the order of :meth:`robot.model.BipedModel.configuration`."""
 
 _COLORS = {"brachistochrone": (230, 120, 30), "circular": (40, 150, 220), "virtual_slope": (120, 190, 60)}
 _CHAINS = (("H", "U"), ("H", "K1", "A1", "S1", "T1"), ("H", "K2", "A2", "S2", "T2"))
+_THETAS = ["theta1", "theta2", "theta3", "theta4"]
 
 
 def _xyz(xz: np.ndarray) -> np.ndarray:
@@ -25,53 +50,166 @@ def _xyz(xz: np.ndarray) -> np.ndarray:
 
 def _blueprint(strategies: list[str]) -> rrb.Blueprint:
     scenes = [
-        rrb.Spatial3DView(name=f"{s} motion", origin="/", contents=["/stairs/**", f"/{s}/robot/**", f"/{s}/paths/**"])
+        rrb.Spatial3DView(
+            name=f"{s}",
+            origin="/",
+            contents=[
+                "/stairs/**",
+                f"/{s}/paper_toe_foot/**",
+                f"/{s}/urdf_joints/**",
+                f"/{s}/robot/**",
+                f"/{s}/paths/**",
+                f"/{s}/zmp/point",
+                f"/{s}/support/**",
+            ],
+        )
         for s in strategies
     ]
-    series = [rrb.TimeSeriesView(name=f"{s} joints", origin=f"/{s}/joints") for s in strategies]
-    return rrb.Blueprint(rrb.Horizontal(rrb.Vertical(*scenes), rrb.Vertical(*series)), collapse_panels=True)
+    tabs = [
+        rrb.Vertical(
+            rrb.TimeSeriesView(name=f"{s}: joint angles", origin=f"/{s}/joints/angle"),
+            rrb.TimeSeriesView(name=f"{s}: velocities", origin=f"/{s}/joints/velocity"),
+            rrb.TimeSeriesView(name=f"{s}: accelerations", origin=f"/{s}/joints/acceleration"),
+            rrb.TimeSeriesView(name=f"{s}: jerks", origin=f"/{s}/joints/jerk"),
+            rrb.TimeSeriesView(name=f"{s}: hip height, ZMP, support", contents=[f"/{s}/hip/**", f"/{s}/zmp/x"]),
+            name=s,
+        )
+        for s in strategies
+    ]
+    side = rrb.Vertical(
+        rrb.TextDocumentView(name="metrics", origin="/metrics"),
+        rrb.TextLogView(name="phases", contents=[f"/{s}/events" for s in strategies]),
+    )
+    return rrb.Blueprint(
+        rrb.Horizontal(rrb.Horizontal(*scenes), rrb.Tabs(*tabs), side, column_shares=[3, 3, 1]),
+        collapse_panels=True,
+    )
+
+
+def _metrics_markdown(plan: Plan) -> str:
+    from planning.result import PAPER_TABLE_IV
+
+    lines = [
+        "| strategy | max hip height [m] | max abs acc [rad/s^2] | max abs jerk [rad/s^3] "
+        "| min clearance [m] | ZMP margin [m] |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, sp in plan.plans.items():
+        m, paper = sp.metrics, PAPER_TABLE_IV.get(name, {})
+        lines.append(
+            f"| {name} | {m.max_hip_height:.3f} ({paper.get('max_hip_height', float('nan')):.2f}) "
+            f"| {m.max_abs_joint_acc:.1f} ({paper.get('max_abs_joint_acc', float('nan')):.0f}) "
+            f"| {m.max_abs_joint_jerk:.0f} ({paper.get('max_abs_joint_jerk', float('nan')):.0f}) "
+            f"| {m.min_foot_clearance:.4f} | {m.zmp_margin:.4f} |"
+        )
+    lines.append("\nThe paper's Table IV in parentheses (approximate, its stairs unknown).")
+    return "\n".join(lines)
+
+
+def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_path: Path) -> None:
+    name = sp.strategy
+    color = _COLORS.get(name, (200, 200, 200))
+    t = sp.t
+    dt = float(t[1] - t[0])
+    step = max(1, round(1.0 / (dt * ANIMATION_RATE_HZ)))
+    frames = np.arange(0, t.size, step)
+    anim = [rr.TimeColumn("t", duration=t[frames])]
+    full = [rr.TimeColumn("t", duration=t)]
+
+    # The robot from its URDF, joints driven by the planned configuration.
+    # The prefix is one entity-path part: rerun escapes any slash in it.
+    tree = rru.UrdfTree.from_file_path(urdf_path, entity_path_prefix=name, frame_prefix=f"{name}/")
+    tree.log_urdf_to_recording(rec)
+    q = plan.robot.configuration(sp.points["H"][frames], sp.joints[frames])
+    for i, joint_name in enumerate(JOINT_NAMES):
+        joint = tree.get_joint_by_name(joint_name)
+        if joint is None:
+            raise KeyError(f"URDF has no joint {joint_name!r}")
+        if np.ptp(q[:, i]) == 0.0:  # a joint that never moves (the torso) is logged once
+            rec.log(
+                f"/{name}/urdf_joints/{joint_name}", joint.compute_transform(float(q[0, i]), clamp=False), static=True
+            )
+            continue
+        rr.send_columns(
+            f"/{name}/urdf_joints/{joint_name}",
+            indexes=anim,
+            columns=joint.compute_transform_columns(q[:, i].tolist(), clamp=False),
+            recording=rec,
+        )
+
+    # One (frames, points, 3) array per chain: rerun takes it whole, no per-frame Python objects.
+    for label, chain in zip(("torso", "leg1", "leg2"), _CHAINS, strict=True):
+        strips = _xyz(np.stack([sp.points[p][frames] for p in chain], axis=1))
+        rr.send_columns(
+            f"/{name}/robot/{label}",
+            indexes=anim,
+            columns=rr.LineStrips3D.columns(strips=strips).partition([1] * frames.size),
+            recording=rec,
+        )
+        rec.log(f"/{name}/robot/{label}", rr.LineStrips3D.from_fields(colors=[color], radii=[0.006]), static=True)
+    for label, point in (("hip", "H"), ("ankle1", "A1"), ("ankle2", "A2"), ("toe1", "T1"), ("toe2", "T2")):
+        path = _xyz(sp.points[point][frames])
+        rec.log(f"/{name}/paths/{label}", rr.LineStrips3D([path], colors=[color], radii=[0.002]), static=True)
+
+    # ZMP and the support polygon's x-extent, on the ground under the hip.
+    ground = plan.stairs.surface(sp.points["H"][frames, 0])
+    zmp = np.stack([sp.zmp_x[frames], ground], axis=1)
+    rr.send_columns(f"/{name}/zmp/point", indexes=anim, columns=rr.Points3D.columns(positions=_xyz(zmp)), recording=rec)
+    rec.log(f"/{name}/zmp/point", rr.Points3D.from_fields(colors=[(220, 30, 30)], radii=[0.012]), static=True)
+    lo, hi = sp.support[0][frames], sp.support[1][frames]
+    edges = _xyz(np.stack([np.stack([lo, ground], axis=1), np.stack([hi, ground], axis=1)], axis=1))
+    rr.send_columns(
+        f"/{name}/support/edges",
+        indexes=anim,
+        columns=rr.LineStrips3D.columns(strips=edges).partition([1] * frames.size),
+        recording=rec,
+    )
+    rec.log(f"/{name}/support/edges", rr.LineStrips3D.from_fields(colors=[(30, 180, 30)], radii=[0.006]), static=True)
+
+    # Series: angles at the plan's rate, their derivatives at the animation rate.
+    rec.log(f"/{name}/joints/angle", rr.SeriesLines(names=_THETAS), static=True)
+    rr.send_columns(
+        f"/{name}/joints/angle", indexes=full, columns=rr.Scalars.columns(scalars=sp.joints[:, :4]), recording=rec
+    )
+    derivatives = joint_derivatives(sp.joints[:, :4], dt)
+    for label, values in zip(("velocity", "acceleration", "jerk"), derivatives, strict=True):
+        rec.log(f"/{name}/joints/{label}", rr.SeriesLines(names=_THETAS), static=True)
+        rr.send_columns(
+            f"/{name}/joints/{label}", indexes=anim, columns=rr.Scalars.columns(scalars=values[frames]), recording=rec
+        )
+    rec.log(f"/{name}/hip/height", rr.SeriesLines(names=["hip height above the stairs"]), static=True)
+    height = sp.points["H"][frames, 1] - ground
+    rr.send_columns(f"/{name}/hip/height", indexes=anim, columns=rr.Scalars.columns(scalars=height), recording=rec)
+    rec.log(f"/{name}/zmp/x", rr.SeriesLines(names=["ZMP x", "support min x", "support max x"]), static=True)
+    rr.send_columns(
+        f"/{name}/zmp/x",
+        indexes=anim,
+        columns=rr.Scalars.columns(scalars=np.stack([sp.zmp_x[frames], lo, hi], axis=1)),
+        recording=rec,
+    )
+
+    events = plan.feet.events
+    rr.send_columns(
+        f"/{name}/events",
+        indexes=[rr.TimeColumn("t", duration=[e.time for e in events])],
+        columns=rr.TextLog.columns(text=[f"leg {e.leg}: {e.name}" for e in events], level=["INFO"] * len(events)),
+        recording=rec,
+    )
 
 
 def build_recording(plan: Plan, recording_id: str | None = None) -> bytes:
-    """The plan as one complete .rrd file, returned as bytes.
-
-    The stairs are static; the robot's links are line strips on the ``t`` timeline
-    (durations in [s]) at :data:`ANIMATION_RATE_HZ`; joint angles theta1..theta4 [rad] and the
-    hip height [m] are scalar series at the plan's rate, sent in bulk with ``send_columns``.
-    """
+    """The plan as one complete .rrd file, returned as bytes (see the module doc for its layout)."""
     rec = rr.RecordingStream("stairs", recording_id=recording_id, send_properties=False)
     stream = rr.binary_stream(recording=rec)
     strategies = list(plan.plans)
     rec.send_blueprint(_blueprint(strategies))
     rec.log("/stairs", rr.LineStrips3D([_xyz(plan.stairs.profile())], colors=[(150, 150, 150)]), static=True)
-    for name, sp in plan.plans.items():
-        color = _COLORS.get(name, (200, 200, 200))
-        t = sp.t
-        step = max(1, round((t[1] - t[0]) ** -1 / ANIMATION_RATE_HZ))
-        frames = np.arange(0, t.size, step)
-        strips = [_xyz(np.stack([sp.points[p][i] for p in chain])) for i in frames for chain in _CHAINS]
-        rr.send_columns(
-            f"/{name}/robot",
-            indexes=[rr.TimeColumn("t", duration=t[frames])],
-            columns=rr.LineStrips3D.columns(strips=strips).partition([len(_CHAINS)] * frames.size),
-            recording=rec,
-        )
-        rec.log(f"/{name}/robot", rr.LineStrips3D.from_fields(colors=[color], radii=[0.01]), static=True)
-        for label, point in (("hip", "H"), ("ankle1", "A1"), ("ankle2", "A2")):
-            rec.log(f"/{name}/paths/{label}", rr.LineStrips3D([_xyz(sp.points[point])], colors=[color]), static=True)
-        for i in range(4):
-            rr.send_columns(
-                f"/{name}/joints/theta{i + 1}",
-                indexes=[rr.TimeColumn("t", duration=t)],
-                columns=rr.Scalars.columns(scalars=sp.joints[:, i]),
-                recording=rec,
-            )
-        rr.send_columns(
-            f"/{name}/hip/height",
-            indexes=[rr.TimeColumn("t", duration=t)],
-            columns=rr.Scalars.columns(scalars=sp.points["H"][:, 1]),
-            recording=rec,
-        )
+    rec.log("/metrics", rr.TextDocument(_metrics_markdown(plan), media_type=rr.MediaType.MARKDOWN), static=True)
+    with tempfile.TemporaryDirectory() as folder:
+        urdf_path = Path(folder) / "paper_toe_foot.urdf"
+        urdf_path.write_text(to_urdf(plan.robot.parameters))
+        for sp in plan.plans.values():
+            _log_strategy(rec, plan, sp, urdf_path)
     rec.flush()
     data = stream.read()
     return bytes(data) if data is not None else b""

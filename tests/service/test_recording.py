@@ -1,4 +1,4 @@
-"""Recordings read back with rerun: entities, static stairs, series equal to the plan."""
+"""Recordings read back with rerun: entities, static parts, series equal to the result JSON."""
 
 from __future__ import annotations
 
@@ -14,12 +14,17 @@ from rerun.chunk import RrdReader
 
 from planning.plan import Plan
 from planning.planner import PlannerConfig, plan
-from service.recording import build_recording
+from planning.request import parse_request
+from planning.result import result_document
+from service.cli import main, viewer_command
+from service.recording import ANIMATION_RATE_HZ, JOINT_NAMES, build_recording
+
+REQUEST = {"id": "req-42", "stairs": {"steps": 1}, "rate_hz": 200}
 
 
 @pytest.fixture(scope="module")
 def small_plan() -> Plan:
-    return plan(PlannerConfig(steps=1, rate_hz=200.0))
+    return plan(parse_request(REQUEST).to_config())
 
 
 @pytest.fixture(scope="module")
@@ -29,30 +34,76 @@ def rrd(small_plan: Plan, tmp_path_factory: pytest.TempPathFactory) -> Path:
     return path
 
 
+@pytest.fixture(scope="module")
+def chunks(rrd: Path) -> dict[str, list]:
+    by_path: dict[str, list] = {}
+    for chunk in RrdReader(rrd).store().stream().to_chunks():
+        by_path.setdefault(str(chunk.entity_path), []).append(chunk)
+    return by_path
+
+
+def _column(chunks: list, name: str) -> list:
+    values: list = []
+    for chunk in chunks:
+        batch = chunk.to_record_batch()
+        if name in batch.schema.names:
+            values += batch.column(name).to_pylist()
+    return values
+
+
+def _times(chunks: list) -> np.ndarray:
+    """The t timeline of the chunks, in [s]."""
+    batches = [c.to_record_batch() for c in chunks if not c.is_static]
+    parts = [b.column("t").to_numpy().astype("timedelta64[ns]").astype(np.int64) for b in batches]
+    return np.concatenate(parts) * 1e-9
+
+
 def test_entities_and_recording_id(rrd: Path, small_plan: Plan) -> None:
     reader = RrdReader(rrd)
     (entry,) = reader.recordings()
     assert entry.recording_id == "req-42"
     paths = set(reader.store().schema().entity_paths())
-    assert "/stairs" in paths
+    assert {"/stairs", "/metrics"} <= paths
     for name in small_plan.plans:
-        assert {f"/{name}/robot", f"/{name}/hip/height"} | {f"/{name}/joints/theta{i}" for i in range(1, 5)} <= paths
+        wanted = {f"/{name}/robot/{p}" for p in ("torso", "leg1", "leg2")}
+        wanted |= {f"/{name}/joints/{k}" for k in ("angle", "velocity", "acceleration", "jerk")}
+        wanted |= {
+            f"/{name}/hip/height",
+            f"/{name}/zmp/x",
+            f"/{name}/zmp/point",
+            f"/{name}/support/edges",
+            f"/{name}/events",
+        }
+        wanted |= {f"/{name}/paths/{p}" for p in ("hip", "ankle1", "ankle2", "toe1", "toe2")}
+        wanted |= {f"/{name}/urdf_joints/{j}" for j in JOINT_NAMES}
+        assert wanted <= paths, wanted - paths
+        # The robot's geometry from the URDF: every link with a visual.
+        for link in ("torso", "thigh1", "shank1", "foot1", "toe1", "thigh2", "shank2", "foot2", "toe2"):
+            assert f"/{name}/paper_toe_foot/visual_geometries/{link}/visual_0" in paths
 
 
-def test_stairs_are_static_and_series_equal_the_plan(rrd: Path, small_plan: Plan) -> None:
-    chunks = RrdReader(rrd).store().stream().to_chunks()
-    by_path: dict[str, list] = {}
-    for chunk in chunks:
-        by_path.setdefault(str(chunk.entity_path), []).append(chunk)
-    assert all(c.is_static for c in by_path["/stairs"])
+def test_static_parts_and_series_equal_the_result_json(chunks: dict[str, list], small_plan: Plan) -> None:
+    assert all(c.is_static for c in chunks["/stairs"])
+    assert all(c.is_static for c in chunks["/metrics"])
+    doc = result_document(parse_request(REQUEST), small_plan)
     for name, sp in small_plan.plans.items():
-        for i in range(4):
-            (chunk,) = by_path[f"/{name}/joints/theta{i + 1}"]
-            batch = chunk.to_record_batch()
-            values = np.concatenate(batch.column("Scalars:scalars").to_pylist())
-            np.testing.assert_array_equal(values, sp.joints[:, i])
-            times = batch.column("t").to_numpy().astype("timedelta64[ns]").astype(np.int64) * 1e-9
-            np.testing.assert_allclose(times, sp.t, atol=1e-9)
+        assert all(c.is_static for c in chunks[f"/{name}/paths/hip"])
+        angles = np.array(_column(chunks[f"/{name}/joints/angle"], "Scalars:scalars"))
+        json_joints = np.stack([doc["plans"][name]["joints"][f"theta{i}"] for i in range(1, 5)], axis=1)
+        np.testing.assert_array_equal(angles, json_joints)
+        np.testing.assert_allclose(_times(chunks[f"/{name}/joints/angle"]), doc["plans"][name]["t"], atol=1e-9)
+        # Animated entities at the animation rate, one row per frame.
+        frames = int(np.ceil(sp.t.size / round(200 / ANIMATION_RATE_HZ)))
+        assert _times(chunks[f"/{name}/robot/leg1"]).size == frames
+        assert _times(chunks[f"/{name}/urdf_joints/K1"]).size == frames
+        texts = [row[0] for row in _column(chunks[f"/{name}/events"], "TextLog:text")]
+        assert texts == [f"leg {e.leg}: {e.name}" for e in small_plan.feet.events]
+
+
+def test_metrics_document_names_every_strategy(chunks: dict[str, list], small_plan: Plan) -> None:
+    ((text,),) = _column(chunks["/metrics"], "TextDocument:text")
+    for name, sp in small_plan.plans.items():
+        assert f"| {name} | {sp.metrics.max_hip_height:.3f} (" in text
 
 
 def test_rerun_verifies_the_file(rrd: Path) -> None:
@@ -62,3 +113,16 @@ def test_rerun_verifies_the_file(rrd: Path) -> None:
         env={**os.environ, "CI": "1"},
     )  # fmt: skip
     assert run.returncode == 0, run.stderr
+
+
+def test_default_recording_fits_five_megabytes() -> None:
+    data = build_recording(plan(PlannerConfig()))
+    assert len(data) < 5_000_000
+
+
+def test_view_opens_the_matching_viewer(rrd: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    command = viewer_command(rrd)
+    assert command[-1] == str(rrd)
+    assert Path(command[0]).name == "rerun"
+    assert main(["view", "/nonexistent.rrd"]) == 2
+    assert capsys.readouterr().err == "stairs: error: file: /nonexistent.rrd does not exist or is not a file\n"
