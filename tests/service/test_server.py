@@ -64,9 +64,9 @@ def test_service_equals_in_process_and_streams_in_order(tmp_path: Path) -> None:
 def test_large_recording_and_default_consolidation(tmp_path: Path) -> None:
     port = free_port()
     with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "big", "--workers", "1"), client_session(port) as s:
-        # The default plan (3 strategies, 3 steps, 1 kHz) records more than 5 MB.
+        # Six steps, three strategies at 1 kHz record more than 5 MB.
         with PlanClient(s) as client:
-            result = client.plan({"outputs": {"recording": True}})
+            result = client.plan({"stairs": {"steps": 6}, "outputs": {"recording": True}})
         assert result.recording is not None
         assert len(result.recording) > 5_000_000
         _verify_rrd(result.recording, tmp_path)
