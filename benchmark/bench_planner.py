@@ -67,6 +67,14 @@ def main() -> None:
 
     sp = result.plans["brachistochrone"]
     n = sp.t.size
+    # The default recording: three strategies, three steps, 1 kHz.
+    default = plan(parse_request({}).to_config())
+    build_recording(default)
+    record_times, size = [], 0
+    for _ in range(5):
+        start = time.perf_counter()
+        size = len(build_recording(default, "bench"))
+        record_times.append(time.perf_counter() - start)
     print(f"machine: {_cpu()}, {platform.python_implementation()} {platform.python_version()}")
     print(f"plan: brachistochrone, 3 steps, 1 kHz, {n} samples, {args.repeat} repeats after 3 warm-up runs\n")
     print("| stage | median [ms] | best [ms] | per sample [us] (median) |")
@@ -76,6 +84,10 @@ def main() -> None:
         print(f"| {k} | {med * 1e3:.2f} | {min(v) * 1e3:.2f} | {med / n * 1e6:.2f} |")
     core = [sum(x) for x in zip(stages["curves"], stages["sampling"], stages["ik"], strict=True)]
     print(f"| curves + sampling + ik | {statistics.median(core) * 1e3:.2f} | {min(core) * 1e3:.2f} | |")
+    print(
+        f"\ndefault recording (3 strategies, 3 steps, 1 kHz): {size / 1e6:.2f} MB, built in "
+        f"{statistics.median(record_times) * 1e3:.0f} ms (median of 5, best {min(record_times) * 1e3:.0f} ms)"
+    )
 
     # Pinocchio forward kinematics against the closed form, same joints, same machine.
     model = result.robot

@@ -57,6 +57,8 @@ def _blueprint(strategies: list[str]) -> rrb.Blueprint:
                 "/stairs/**",
                 f"/{s}/paper_toe_foot/**",
                 f"/{s}/urdf_joints/**",
+                f"/{s}/tf_static",
+                f"/{s}/urdf_root",
                 f"/{s}/robot/**",
                 f"/{s}/paths/**",
                 f"/{s}/zmp/point",
@@ -81,7 +83,7 @@ def _blueprint(strategies: list[str]) -> rrb.Blueprint:
         rrb.TextLogView(name="phases", contents=[f"/{s}/events" for s in strategies]),
     )
     return rrb.Blueprint(
-        rrb.Horizontal(rrb.Horizontal(*scenes), rrb.Tabs(*tabs), side, column_shares=[3, 3, 1]),
+        rrb.Horizontal(rrb.Vertical(*scenes), rrb.Tabs(*tabs), side, column_shares=[4, 3, 1]),
         collapse_panels=True,
     )
 
@@ -118,8 +120,16 @@ def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_pa
 
     # The robot from its URDF, joints driven by the planned configuration.
     # The prefix is one entity-path part: rerun escapes any slash in it.
-    tree = rru.UrdfTree.from_file_path(urdf_path, entity_path_prefix=name, frame_prefix=f"{name}/")
+    tree = rru.UrdfTree.from_file_path(
+        urdf_path, entity_path_prefix=name, frame_prefix=f"{name}/", static_transform_entity_path=f"/{name}/tf_static"
+    )
     tree.log_urdf_to_recording(rec)
+    # Hang the URDF's root frame on the scene's root, where the stairs and paths live.
+    rec.log(
+        f"/{name}/urdf_root",
+        rr.Transform3D(translation=[0.0, 0.0, 0.0], parent_frame="tf#/", child_frame=f"{name}/{tree.root_link().name}"),
+        static=True,
+    )
     q = plan.robot.configuration(sp.points["H"][frames], sp.joints[frames])
     for i, joint_name in enumerate(JOINT_NAMES):
         joint = tree.get_joint_by_name(joint_name)

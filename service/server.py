@@ -19,7 +19,7 @@ from planning.exceptions import RequestError, StairsError
 from planning.hip import STRATEGIES
 from planning.request import parse_request
 from service.limits import LimitExceeded, ServiceLimits
-from service.worker import plan_request, warm_up
+from service.worker import plan_request, start_worker, warm_up
 
 __all__ = ["RRD_ENCODING", "PlanningServer", "default_replica_id"]
 
@@ -64,7 +64,9 @@ class PlanningServer:
     def run(self, stop: threading.Event, on_ready: Any = None) -> None:
         """Serve until ``stop`` is set; ``on_ready()`` is called once the replica is reachable."""
         context = multiprocessing.get_context("spawn")  # never fork a process holding zenoh state
-        with ProcessPoolExecutor(max_workers=self.limits.workers, mp_context=context) as pool:
+        with ProcessPoolExecutor(
+            max_workers=self.limits.workers, mp_context=context, initializer=start_worker, initargs=(os.getpid(),)
+        ) as pool:
             # Start and warm every worker before the session exists.
             for f in [pool.submit(warm_up) for _ in range(self.limits.workers)]:
                 f.result()

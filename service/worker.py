@@ -3,17 +3,34 @@
 from __future__ import annotations
 
 import json
+import os
+import threading
 import time
 from typing import Any
 
 from planning.exceptions import StairsError
 
-__all__ = ["WorkError", "plan_request", "warm_up"]
+__all__ = ["WorkError", "plan_request", "start_worker", "warm_up"]
 
 
 WorkError = tuple[str, str, str | None]
 """(code, message, field) of a request that cannot be planned; exceptions do not cross
 processes with their data intact, so the worker returns this instead."""
+
+
+def start_worker(parent: int) -> None:
+    """Pool initializer: end this worker when the replica that spawned it is gone.
+
+    A replica killed with SIGKILL cannot shut its pool down; without this its workers would
+    wait on their task pipe forever.
+    """
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(0)
+
+    threading.Thread(target=watch, name="parent-watch", daemon=True).start()
 
 
 def warm_up() -> None:

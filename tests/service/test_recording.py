@@ -126,3 +126,25 @@ def test_view_opens_the_matching_viewer(rrd: Path, capsys: pytest.CaptureFixture
     assert Path(command[0]).name == "rerun"
     assert main(["view", "/nonexistent.rrd"]) == 2
     assert capsys.readouterr().err == "stairs: error: file: /nonexistent.rrd does not exist or is not a file\n"
+
+
+def test_urdf_joints_follow_the_planned_angles(chunks: dict[str, list], small_plan: Plan) -> None:
+    step = round(200 / ANIMATION_RATE_HZ)
+    for name, sp in small_plan.plans.items():
+        (root,) = chunks[f"/{name}/urdf_root"]
+        batch = root.to_record_batch()
+        assert batch.column("Transform3D:parent_frame").to_pylist() == [["tf#/"]]
+        assert batch.column("Transform3D:child_frame").to_pylist() == [[f"{name}/world"]]
+        q = small_plan.robot.configuration(sp.points["H"][::step], sp.joints[::step])
+        for i, joint in enumerate(JOINT_NAMES):
+            if joint in ("base_x", "H"):
+                continue  # prismatic joints: a translation, checked below
+            quats = np.array(
+                [row[0] for row in _column(chunks[f"/{name}/urdf_joints/{joint}"], "Transform3D:quaternion")]
+            )
+            # Every revolute joint turns about +y from an identity origin: q = (0, sin a/2, 0, cos a/2).
+            np.testing.assert_allclose(quats[:, [0, 2]], 0.0, atol=1e-6)
+            angle = 2.0 * np.arctan2(quats[:, 1], quats[:, 3])
+            np.testing.assert_allclose(np.remainder(angle - q[:, i] + np.pi, 2 * np.pi) - np.pi, 0.0, atol=1e-5)
+        slide = np.array([row[0] for row in _column(chunks[f"/{name}/urdf_joints/H"], "Transform3D:translation")])
+        np.testing.assert_allclose(slide[:, 2], q[:, 1], atol=1e-6)

@@ -9,6 +9,7 @@ import signal
 import subprocess
 import sys
 import threading
+import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from pathlib import Path
 
@@ -218,3 +219,18 @@ def test_sigterm_finishes_the_request_then_exits_zero() -> None:
         assert got[-1].ok is not None
         assert json.loads(got[-1].ok.payload.to_bytes())["final"] is True
         assert any("stopped" in line for line in r.lines)
+
+
+def test_workers_end_with_a_killed_replica() -> None:
+    port = free_port()
+    with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "orphans", "--workers", "2") as r:
+        pid = r.process.pid
+        children = [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+        workers = [c for c in children if "multiprocessing" in Path(f"/proc/{c}/cmdline").read_text()]
+        assert len(workers) >= 2
+        r.process.send_signal(signal.SIGKILL)
+        r.process.wait(30)
+        deadline = time.monotonic() + 30
+        while any(Path(f"/proc/{w}").exists() for w in workers) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert not [w for w in workers if Path(f"/proc/{w}").exists()]
