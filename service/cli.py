@@ -165,6 +165,8 @@ def _serve(args: argparse.Namespace) -> int:
     import signal
     import threading
 
+    import zenoh
+
     from service.limits import ServiceLimits
     from service.server import PlanningServer, default_replica_id
     from service.zenoh_config import DEFAULT_ENDPOINT, session_config
@@ -175,7 +177,10 @@ def _serve(args: argparse.Namespace) -> int:
         )
     mode = args.mode or ("peer" if args.connect else "router")
     listen = args.listen or ([DEFAULT_ENDPOINT] if mode == "router" and not args.connect else [])
-    config = session_config(mode=mode, listen=listen, connect=args.connect)
+    try:
+        config = session_config(mode=mode, listen=listen, connect=args.connect)
+    except zenoh.ZError as err:
+        raise StairsError("zenoh", f"bad zenoh configuration: {err}") from None
     server = PlanningServer(
         config,
         prefix=args.prefix,
@@ -183,14 +188,19 @@ def _serve(args: argparse.Namespace) -> int:
         limits=ServiceLimits(workers=args.workers, queue=args.queue),
     )
     stop = threading.Event()
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.set())
+    previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
 
     def ready() -> None:
         where = ", ".join(listen or args.connect) or "configured endpoints"
         print(f"stairs serve: replica {server.replica} ready ({mode}, {where}, prefix {args.prefix})", flush=True)
 
-    server.run(stop, on_ready=ready)
+    try:
+        server.run(stop, on_ready=ready)
+    except zenoh.ZError as err:
+        raise StairsError("zenoh", f"cannot serve on zenoh: {err}") from None
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     print(f"stairs serve: replica {server.replica} stopped", flush=True)
     return 0
 
@@ -209,9 +219,13 @@ def _request(args: argparse.Namespace) -> int:
     data = _request_data(args)
     if rrd_path is not None:
         data["outputs"] = {**dict(data.get("outputs") or {}), "recording": True}
-    config = session_config(mode="client", connect=args.connect or [DEFAULT_ENDPOINT])
+    try:
+        config = session_config(mode="client", connect=args.connect or [DEFAULT_ENDPOINT])
+        session = zenoh.open(config)
+    except zenoh.ZError as err:
+        raise StairsError("zenoh", f"cannot reach the service: {err}") from None
     with (
-        zenoh.open(config) as session,
+        session,
         PlanClient(session, prefix=args.prefix, timeout=args.timeout, discovery_timeout=args.wait) as client,
     ):
         answer = client.plan(data)

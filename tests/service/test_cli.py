@@ -120,3 +120,19 @@ def test_console_script_is_installed(tmp_path: Path) -> None:
     )
     assert ok.returncode == 0, ok.stderr
     assert math.isfinite(float(ok.stdout.splitlines()[2].split()[1]))
+
+
+def test_unreachable_service_and_busy_port_are_errors_not_tracebacks(capsys: pytest.CaptureFixture[str]) -> None:
+    import socket
+
+    assert main(["request", "--connect", "tcp/127.0.0.1:1", "--steps", "1"]) == 2
+    assert capsys.readouterr().err.startswith("stairs: error: zenoh: cannot reach the service: Unable to connect")
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        assert main(["serve", "--listen", f"tcp/127.0.0.1:{port}", "--workers", "1"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(
+        f"stairs: error: zenoh: cannot serve on zenoh: Can not create a new TCP listener bound to tcp/127.0.0.1:{port}"
+    )
