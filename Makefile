@@ -4,7 +4,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 OUT ?= out
 
-.PHONY: demo test lint install
+.PHONY: demo test lint install test-image
 
 $(BIN)/stairs: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -21,6 +21,14 @@ lint: install
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy
+	$(BIN)/hadolint --failure-threshold warning deploy/Dockerfile
+	$(BIN)/docker-compose -f deploy/compose.yaml config -q
+	$(BIN)/docker-compose -f deploy/compose.yaml --profile tls config -q
 
 test: install lint
 	CI=$${CI:-1} $(BIN)/pytest
+
+# Opt-in (slow, needs root): build the image with buildah and get a plan from it.
+test-image: install
+	deploy/build-image.sh
+	CI=$${CI:-1} $(BIN)/pytest -m image

@@ -35,7 +35,7 @@ class AnalyticIK(IKSolver):
         bad = (distance > reach + _REACH_TOLERANCE) | (distance < shortest - _REACH_TOLERANCE) | ~np.isfinite(distance)
         if np.any(bad):
             index = int(np.argmax(bad))
-            raise TargetOutOfReach(leg_index, index, float(distance[index]), reach)
+            raise TargetOutOfReach(leg_index, index, float(distance[index]), reach, shortest=shortest)
         cos_knee = (distance**2 - leg.thigh**2 - leg.shank**2) / (2.0 * leg.thigh * leg.shank)
         knee = np.arccos(np.clip(cos_knee, -1.0, 1.0))
         hip = np.arctan2(v, u) - np.arctan2(leg.shank * np.sin(knee), leg.thigh + leg.shank * np.cos(knee))

@@ -42,7 +42,7 @@ def adaptive_pose(
     delta = 0.0
     height = math.nan
     forward = math.nan
-    # delta depends on the pendulum height, which depends on the hip height: two passes
+    # delta depends on the pendulum height, which depends on the hip height: three passes
     # settle it to well below a micrometre.
     for _ in range(3):
         forward = 0.5 * (0.5 * d + foot_length - delta)

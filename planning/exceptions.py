@@ -49,19 +49,25 @@ class TargetOutOfReach(InfeasiblePlan):
         time: time of that sample, in [s] (None when unknown to the solver).
         distance: hip to target distance there, in [m].
         reach: the leg's reach, in [m].
+        shortest: the closest the ankle comes to the hip with the knee fully bent, in [m].
     """
 
-    def __init__(self, leg: int, index: int, distance: float, reach: float, time: float | None = None) -> None:
+    def __init__(
+        self, leg: int, index: int, distance: float, reach: float, time: float | None = None, shortest: float = 0.0
+    ) -> None:
         self.leg = leg
         self.index = index
         self.distance = distance
         self.reach = reach
         self.time = time
+        self.shortest = shortest
         when = f"t = {time:.4f} s" if time is not None else f"sample {index}"
-        super().__init__(
-            "stairs",
-            f"leg {leg} cannot reach its ankle target at {when}: hip to ankle {distance:.4f} m > reach {reach:.4f} m",
+        why = (
+            f"{distance:.4f} m < {shortest:.4f} m, the closest a fully bent knee brings it"
+            if distance < shortest
+            else f"{distance:.4f} m > reach {reach:.4f} m"
         )
+        super().__init__("stairs", f"leg {leg} cannot reach its ankle target at {when}: hip to ankle {why}")
 
 
 class CollisionError(InfeasiblePlan):

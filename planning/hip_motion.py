@@ -77,7 +77,7 @@ class HipMotion:
         curves: list[HipCurve | None] = []
         segments: list[PendulumSegment | None] = []
         # Steps of equal geometry and sampling repeat the same motion shifted: solve each once.
-        shapes: dict[tuple[float, float, float, int], tuple[HipCurve, PendulumSegment, np.ndarray]] = {}
+        shapes: dict[tuple[float, float, float, int, float], tuple[HipCurve, PendulumSegment, np.ndarray]] = {}
         previous = rest(steps[0])
         for k, step in enumerate(steps):
             end = rest(step)
@@ -92,7 +92,10 @@ class HipMotion:
             height = previous[1] - float(stairs.ankle(step.stance_tread)[1])
             moving = slice(begins[k], begins[k] + int(np.searchsorted(tau[rows], timing.t_stop, side="left")))
             dx, dz = end[0] - previous[0], previous[1] - end[1]
-            key = (round(dx, 12), round(dz, 12), round(height, 12), moving.stop - moving.start)
+            # The key holds where the samples fall in the step: at a rate that does not divide
+            # t3 the grid shifts from step to step.
+            first = float(tau[moving.start]) if moving.stop > moving.start else 0.0
+            key = (round(dx, 12), round(dz, 12), round(height, 12), moving.stop - moving.start, round(first, 12))
             if key not in shapes:
                 segment = PendulumSegment.rest_to_rest(0.0, dx, height, timing.t_stop)
                 curve = strategy((0.0, 0.0), (dx, -dz))

@@ -28,6 +28,13 @@ __all__ = ["LIMITS", "PlannerConfig", "plan"]
 LIMITS = {"rate_hz": (10.0, 2000.0), "steps": (1, 20)}
 """Accepted ranges: sampling rate in [Hz] and number of stair steps (inclusive)."""
 
+MIN_PHASE_SAMPLES = 5
+"""Every phase of a step (t1, tp - t1, t2 - tp, t_stop - t2, t3 - t_stop) spans at least this
+many samples, so that the derivatives of the metrics are defined."""
+
+MAX_SAMPLES = 2_000_000
+"""Most samples over all strategies of one plan (about 1.5 GB of points and joints)."""
+
 _MAX_LOWERING_PASSES = 6
 
 
@@ -72,6 +79,22 @@ class PlannerConfig:
         if len(set(self.strategies)) != len(self.strategies):
             raise RequestError("strategies", "lists a strategy twice")
         make_solver(self.ik)
+        t = self.timing
+        phases = {"t1": t.t1, "tp": t.tp - t.t1, "t2": t.t2 - t.tp, "t_stop": t.t_stop - t.t2, "t3": t.t3 - t.t_stop}
+        for name, span in phases.items():
+            if span * self.rate_hz < MIN_PHASE_SAMPLES:
+                raise RequestError(
+                    f"timing.{name}",
+                    f"the phase ending at timing.{name} lasts {span:g} s, under {MIN_PHASE_SAMPLES} samples at "
+                    f"{self.rate_hz:g} Hz; lengthen it or raise rate_hz",
+                )
+        samples = ((self.steps + 1) * t.t3 + t.t2) * self.rate_hz * len(self.strategies)
+        if samples > MAX_SAMPLES:
+            raise RequestError(
+                "timing.t3",
+                f"the plan would hold {samples:.0f} samples over all strategies, over the limit of {MAX_SAMPLES}; "
+                "shorten the steps, lower rate_hz or plan fewer strategies",
+            )
 
     def stairs(self) -> Stairs:
         """The stairs, sized for the longer foot."""
@@ -142,18 +165,18 @@ def _plan_strategy(
     motion = HipMotion.plan(t, steps, stairs, config.timing, pose, strategy)
     # Lower the whole hip path until both legs reach their ankles everywhere: the paper's
     # adaptive height, applied to the strategy's own curve.
-    for _ in range(_MAX_LOWERING_PASSES):
+    for attempt in range(_MAX_LOWERING_PASSES + 1):
         ceiling = np.minimum(
             hip_ceiling(motion.hip, feet.ankle[0], legs[0], 1, t), hip_ceiling(motion.hip, feet.ankle[1], legs[1], 2, t)
         )
         excess = float(np.max(motion.hip[:, 1] - ceiling))
         if excess <= 1e-12:
             break
+        if attempt == _MAX_LOWERING_PASSES:
+            raise InfeasiblePlan("stairs", f"{name}: no hip height keeps both legs within reach")
         pose = HipPose(pose.forward, pose.height - excess - 1e-9)
         check_height(pose.height, legs, stairs.rise)
         motion = HipMotion.plan(t, steps, stairs, config.timing, pose, strategy)
-    else:
-        raise InfeasiblePlan("stairs", f"{name}: no hip height keeps both legs within reach")
     clock.lap("curves")
     joints = np.empty((t.size, 9))
     iterations = np.empty((2, t.size), dtype=np.int64)
@@ -161,7 +184,9 @@ def _plan_strategy(
         try:
             sol = solver.solve(feet.ankle[leg - 1] - motion.hip, legs[leg - 1], leg)
         except TargetOutOfReach as err:
-            raise TargetOutOfReach(err.leg, err.index, err.distance, err.reach, float(t[err.index])) from None
+            raise TargetOutOfReach(
+                err.leg, err.index, err.distance, err.reach, float(t[err.index]), err.shortest
+            ) from None
         col = 0 if leg == 1 else 2
         joints[:, col] = sol.hip
         joints[:, col + 1] = sol.knee

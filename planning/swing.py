@@ -91,7 +91,13 @@ def derive_theta_c0(radius: float, distance: float) -> float:
     # The covered distance decreases from pi r at pi to 0 at 2 pi, so a guess in the
     # middle of that interval lies in Newton's basin.
     guess = 1.5 * math.pi
-    return float(_theta_c0_solver()(guess, ca.DM([radius, distance])))
+    try:
+        tc0 = float(_theta_c0_solver()(guess, ca.DM([radius, distance])))
+    except RuntimeError as err:  # CasADi reports a failed Newton solve this way
+        raise InfeasiblePlan("foot.theta_c0", f"deriving theta_c0 did not converge ({err})") from None
+    if not (math.pi <= tc0 < 2 * math.pi and abs(radius * (TWO_PI - tc0 + math.sin(tc0)) - distance) <= 1e-9):
+        raise InfeasiblePlan("foot.theta_c0", f"no cycloid start covers {distance:.4f} m with r = {radius:.4f} m")
+    return tc0
 
 
 @dataclass(frozen=True)

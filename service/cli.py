@@ -60,6 +60,17 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--workers", type=int, default=2, help="planning processes (default 2)")
     s.add_argument("--queue", type=int, default=8, help="requests queued beyond the workers (default 8)")
 
+    h = sub.add_parser("health", help="exit 0 if a replica on this host answers <prefix>/info (container health check)")
+    h.add_argument(
+        "--connect",
+        action="append",
+        default=[],
+        help="zenoh endpoint (default: $ZENOH_CONFIG, else tcp/127.0.0.1:7447)",
+    )
+    h.add_argument("--prefix", default="stairs", help="key-expression prefix (default stairs)")
+    h.add_argument("--any", action="store_true", help="accept a replica on any host")
+    h.add_argument("--timeout", type=float, default=5.0, help="seconds to wait for the answer")
+
     v = sub.add_parser("view", help="open a recording in the rerun viewer of the installed rerun-sdk")
     v.add_argument("file", type=Path, help="a .rrd file written by stairs plan --rrd or stairs request --rrd")
 
@@ -71,6 +82,16 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--wait", type=float, default=30.0, help="seconds to wait for a replica to come up (default 30)")
     r.add_argument("--out", type=Path, help="shorthand: plan.json and plan.rrd in this folder")
     return parser
+
+
+def _section(data: dict[str, Any], key: str) -> dict[str, Any]:
+    """``data[key]`` to merge flags into; a non-object there is a schema error, not a crash."""
+    value = data.get(key)
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise StairsError(key, f"must be a JSON object, got {type(value).__name__}")
+    return dict(value)
 
 
 def _request_data(args: argparse.Namespace) -> dict[str, Any]:
@@ -86,15 +107,11 @@ def _request_data(args: argparse.Namespace) -> dict[str, Any]:
             raise StairsError("config", f"{args.config} is not valid JSON: {err}") from None
         if not isinstance(data, dict):
             raise StairsError("config", f"{args.config} must hold a JSON object")
-    stairs = dict(data.get("stairs") or {})
-    for key in ("rise", "tread", "steps"):
-        value = getattr(args, key)
-        if value is not None:
-            stairs[key] = value
-    if stairs:
-        data["stairs"] = stairs
+    flags = {k: getattr(args, k) for k in ("rise", "tread", "steps") if getattr(args, k) is not None}
+    if flags:
+        data["stairs"] = {**_section(data, "stairs"), **flags}
     if args.theta_c0 is not None:
-        foot = dict(data.get("foot") or {})
+        foot = _section(data, "foot")
         if args.theta_c0 == "derive":
             foot["theta_c0"] = None
         else:
@@ -139,10 +156,22 @@ def _plan(args: argparse.Namespace) -> int:
         start = time.perf_counter()
         document = json.dumps(result_document(request, result, timing))
         timing["json"] = time.perf_counter() - start
+    staging = None
     if plots_dir is not None:
+        import tempfile
+
         from service.plots import write_plots
 
-        write_plots(result, plots_dir)
+        # Rendered aside first, moved in with the other files once all of them exist.
+        staging = tempfile.TemporaryDirectory(prefix="stairs-plots-")
+        write_plots(result, Path(staging.name))
+    if staging is not None and plots_dir is not None:
+        import shutil
+
+        plots_dir.mkdir(parents=True, exist_ok=True)
+        for png in sorted(Path(staging.name).iterdir()):
+            shutil.move(str(png), plots_dir / png.name)
+        staging.cleanup()
     if rrd_path is not None and recording is not None:
         rrd_path.parent.mkdir(parents=True, exist_ok=True)
         rrd_path.write_bytes(recording)
@@ -162,6 +191,7 @@ def _plan(args: argparse.Namespace) -> int:
 
 
 def _serve(args: argparse.Namespace) -> int:
+    import os
     import signal
     import threading
 
@@ -175,8 +205,11 @@ def _serve(args: argparse.Namespace) -> int:
         raise StairsError(
             "workers" if args.workers < 1 else "queue", "must be at least 1 worker and a queue of 0 or more"
         )
-    mode = args.mode or ("peer" if args.connect else "router")
-    listen = args.listen or ([DEFAULT_ENDPOINT] if mode == "router" and not args.connect else [])
+    # With a $ZENOH_CONFIG file, only explicit flags change it; without one, a lone replica is
+    # its own router on the default endpoint, and one given --connect joins as a peer.
+    from_file = bool(os.environ.get("ZENOH_CONFIG"))
+    mode = args.mode or (None if from_file else ("peer" if args.connect else "router"))
+    listen = args.listen or ([DEFAULT_ENDPOINT] if mode == "router" and not args.connect and not from_file else [])
     try:
         config = session_config(mode=mode, listen=listen, connect=args.connect)
     except zenoh.ZError as err:
@@ -191,8 +224,11 @@ def _serve(args: argparse.Namespace) -> int:
     previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
 
     def ready() -> None:
-        where = ", ".join(listen or args.connect) or "configured endpoints"
-        print(f"stairs serve: replica {server.replica} ready ({mode}, {where}, prefix {args.prefix})", flush=True)
+        where = ", ".join(listen or args.connect) or f"endpoints of {os.environ['ZENOH_CONFIG']}"
+        print(
+            f"stairs serve: replica {server.replica} ready ({mode or 'mode from file'}, {where}, prefix {args.prefix})",
+            flush=True,
+        )
 
     try:
         server.run(stop, on_ready=ready)
@@ -218,17 +254,20 @@ def _request(args: argparse.Namespace) -> int:
         rrd_path = rrd_path or args.out / "plan.rrd"
     data = _request_data(args)
     if rrd_path is not None:
-        data["outputs"] = {**dict(data.get("outputs") or {}), "recording": True}
+        data["outputs"] = {**_section(data, "outputs"), "recording": True}
     try:
         config = session_config(mode="client", connect=args.connect or [DEFAULT_ENDPOINT])
         session = zenoh.open(config)
     except zenoh.ZError as err:
         raise StairsError("zenoh", f"cannot reach the service: {err}") from None
-    with (
-        session,
-        PlanClient(session, prefix=args.prefix, timeout=args.timeout, discovery_timeout=args.wait) as client,
-    ):
-        answer = client.plan(data)
+    try:
+        with (
+            session,
+            PlanClient(session, prefix=args.prefix, timeout=args.timeout, discovery_timeout=args.wait) as client,
+        ):
+            answer = client.plan(data)
+    except zenoh.ZError as err:
+        raise StairsError("zenoh", f"the request failed in zenoh: {err}") from None
     if json_path is not None:
         json_path.parent.mkdir(parents=True, exist_ok=True)
         json_path.write_text(json.dumps(answer.result))
@@ -240,10 +279,41 @@ def _request(args: argparse.Namespace) -> int:
         for warning in answer.result.get("warnings", []):
             print(f"warning: {warning}")
         print(f"answered by replica {answer.replica} (attempt {answer.attempts})")
-        for label, target in (("json", json_path), ("recording", rrd_path)):
+        written = (("json", json_path), ("recording", rrd_path if answer.recording is not None else None))
+        for label, target in written:
             if target is not None:
                 print(f"wrote {label}: {target}")
     return 0
+
+
+def _health(args: argparse.Namespace) -> int:
+    import json as json_module
+    import os
+    import socket
+
+    import zenoh
+
+    from service.server import default_replica_id
+    from service.zenoh_config import DEFAULT_ENDPOINT, session_config
+
+    connect = args.connect or ([] if os.environ.get("ZENOH_CONFIG") else [DEFAULT_ENDPOINT])
+    host = default_replica_id().rsplit("-", 1)[0] or socket.gethostname()
+    try:
+        with zenoh.open(session_config(mode="client", connect=connect)) as session:
+            for reply in session.get(f"{args.prefix}/replica/*/info", timeout=args.timeout):
+                if reply.ok is None:
+                    continue
+                replica = str(json_module.loads(reply.ok.payload.to_bytes()).get("replica", ""))
+                if args.any or replica.startswith(f"{host}-"):
+                    print(f"healthy: replica {replica}")
+                    return 0
+    except zenoh.ZError as err:
+        raise StairsError("zenoh", f"cannot reach the router: {err}") from None
+    print(
+        f"stairs: error: no replica {'' if args.any else 'of host ' + host + ' '}answered {args.prefix}/info",
+        file=sys.stderr,
+    )
+    return 1
 
 
 def viewer_command(path: Path) -> list[str]:
@@ -276,6 +346,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _request(args)
         if args.command == "view":
             return _view(args)
+        if args.command == "health":
+            return _health(args)
     except StairsError as err:
         print(f"stairs: error: {err}", file=sys.stderr)
         return 2

@@ -117,7 +117,8 @@ class PlanClient:
         tried: list[str] = []
         last_error: ServiceError | None = None
         for attempt in range(1, attempts + 1):
-            alive = [r for r in self.replicas() if r not in tried] or self.replicas()
+            everyone = self.replicas()
+            alive = [r for r in everyone if r not in tried] or everyone
             if not alive:
                 break
             replica = alive[next(self._counter) % len(alive)]
@@ -144,7 +145,12 @@ class PlanClient:
         )
         for reply in replies:
             if reply.err is not None:
-                body = json.loads(reply.err.payload.to_bytes())
+                try:
+                    body = json.loads(reply.err.payload.to_bytes())
+                except (json.JSONDecodeError, UnicodeDecodeError):
+                    return None  # zenoh's own error (a timeout): no final reply from this replica
+                if not isinstance(body, dict):
+                    return None
                 raise ServiceError(body.get("code", "internal"), body.get("message", ""), body.get("field"), replica)
             sample = reply.ok
             if sample is None:

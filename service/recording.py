@@ -163,11 +163,14 @@ def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_pa
 
     # ZMP and the support polygon's x-extent, on the ground under the hip.
     ground = plan.stairs.surface(sp.points["H"][frames, 0])
-    zmp = np.stack([sp.zmp_x[frames], ground], axis=1)
+    zmp = np.stack([sp.zmp_x[frames], plan.stairs.surface(sp.zmp_x[frames])], axis=1)
     rr.send_columns(f"/{name}/zmp/point", indexes=anim, columns=rr.Points3D.columns(positions=_xyz(zmp)), recording=rec)
     rec.log(f"/{name}/zmp/point", rr.Points3D.from_fields(colors=[(220, 30, 30)], radii=[0.012]), static=True)
     lo, hi = sp.support[0][frames], sp.support[1][frames]
-    edges = _xyz(np.stack([np.stack([lo, ground], axis=1), np.stack([hi, ground], axis=1)], axis=1))
+    # Each edge on the tread under it (the support may span two treads in double support).
+    low_edge = np.stack([lo, plan.stairs.surface(lo)], axis=1)
+    high_edge = np.stack([hi, plan.stairs.surface(hi)], axis=1)
+    edges = _xyz(np.stack([low_edge, high_edge], axis=1))
     rr.send_columns(
         f"/{name}/support/edges",
         indexes=anim,

@@ -9,6 +9,7 @@ import re
 import socket
 import threading
 from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from importlib import metadata
 from typing import Any
@@ -60,17 +61,23 @@ class PlanningServer:
     _served: int = 0
     _lock: threading.Condition = field(default_factory=threading.Condition)
     _pool: ProcessPoolExecutor | None = None
+    _closing: bool = False
+
+    def _new_pool(self) -> ProcessPoolExecutor:
+        context = multiprocessing.get_context("spawn")  # never fork a process holding zenoh state
+        pool = ProcessPoolExecutor(
+            max_workers=self.limits.workers, mp_context=context, initializer=start_worker, initargs=(os.getpid(),)
+        )
+        # Start and warm every worker now, not on the first request.
+        for f in [pool.submit(warm_up) for _ in range(self.limits.workers)]:
+            f.result()
+        return pool
 
     def run(self, stop: threading.Event, on_ready: Any = None) -> None:
         """Serve until ``stop`` is set; ``on_ready()`` is called once the replica is reachable."""
-        context = multiprocessing.get_context("spawn")  # never fork a process holding zenoh state
-        with ProcessPoolExecutor(
-            max_workers=self.limits.workers, mp_context=context, initializer=start_worker, initargs=(os.getpid(),)
-        ) as pool:
-            # Start and warm every worker before the session exists.
-            for f in [pool.submit(warm_up) for _ in range(self.limits.workers)]:
-                f.result()
-            self._pool = pool
+        self._pool = self._new_pool()  # before the session exists
+        self._closing = False
+        try:
             with zenoh.open(self.config) as session:
                 token = session.liveliness().declare_token(f"{self.prefix}/alive/{self.replica}")
                 plans = [
@@ -86,7 +93,10 @@ class PlanningServer:
                 if on_ready is not None:
                     on_ready()
                 stop.wait()
-                # No new work, finish what was accepted, then leave.
+                # No new work (a callback already under way is refused), finish what was
+                # accepted, then leave.
+                with self._lock:
+                    self._closing = True
                 token.undeclare()
                 for q in plans:
                     q.undeclare()
@@ -94,7 +104,10 @@ class PlanningServer:
                     self._lock.wait_for(lambda: self._in_flight == 0)
                 for q in infos:
                     q.undeclare()
-            self._pool = None
+        finally:
+            pool, self._pool = self._pool, None
+            if pool is not None:
+                pool.shutdown(wait=True, cancel_futures=True)
 
     def info(self) -> dict[str, Any]:
         """What ``<prefix>/info`` answers."""
@@ -123,13 +136,17 @@ class PlanningServer:
     def _on_plan(self, query: zenoh.Query) -> None:
         with self._lock:
             capacity = self.limits.workers + self.limits.queue
-            pool = self._pool
-            full = self._in_flight >= capacity or pool is None
-            if not full:
+            refused = "closing" if self._closing else "overload" if self._in_flight >= capacity else None
+            if refused is None:
                 self._in_flight += 1
-        if pool is None or full:
+            depth = max(0, self._in_flight - self.limits.workers)
+        if refused is not None:
+            message = (
+                f"replica {self.replica} is shutting down; try another replica"
+                if refused == "closing"
+                else f"replica {self.replica} has {capacity} requests in flight; try again or another replica"
+            )
             with query:
-                message = f"replica {self.replica} has {capacity} requests in flight; try again or another replica"
                 query.reply_err(_error_payload("overload", message, None), encoding=zenoh.Encoding.APPLICATION_JSON)
             return
         try:
@@ -141,14 +158,37 @@ class PlanningServer:
                     _error_payload(err.code, err.reason, err.field), encoding=zenoh.Encoding.APPLICATION_JSON
                 )
             return
-        progress = {
-            "stage": "accepted",
-            "replica": self.replica,
-            "queue_depth": max(0, self._in_flight - self.limits.workers),
-        }
-        query.reply(query.key_expr, json.dumps(progress).encode(), encoding=zenoh.Encoding.APPLICATION_JSON)
-        future = pool.submit(plan_request, data)
+        try:
+            progress = {"stage": "accepted", "replica": self.replica, "queue_depth": depth}
+            query.reply(query.key_expr, json.dumps(progress).encode(), encoding=zenoh.Encoding.APPLICATION_JSON)
+            future = self._submit(data)
+        except Exception as err:  # noqa: BLE001  the slot must come back and the client hear why, whatever failed
+            self._release()
+            with query:
+                query.reply_err(
+                    _error_payload("internal", f"could not start planning: {type(err).__name__}: {err}", None),
+                    encoding=zenoh.Encoding.APPLICATION_JSON,
+                )
+            return
         future.add_done_callback(lambda f: self._finish(query, f))
+
+    def _submit(self, data: dict[str, Any]) -> Future:
+        """Hand a request to the pool; a pool broken by a dead worker is replaced once."""
+        with self._lock:
+            pool = self._pool
+        if pool is None:
+            raise RuntimeError("the worker pool is closed")
+        try:
+            return pool.submit(plan_request, data)
+        except BrokenProcessPool:
+            with self._lock:
+                if self._pool is pool:
+                    self._pool = self._new_pool()
+                    pool.shutdown(wait=False, cancel_futures=True)
+                fresh = self._pool
+            if fresh is None:
+                raise RuntimeError("the worker pool is closed") from None
+            return fresh.submit(plan_request, data)
 
     def _validate(self, query: zenoh.Query) -> dict[str, Any]:
         payload = query.payload
@@ -161,9 +201,11 @@ class PlanningServer:
             data = json.loads(raw or b"{}")
         except (json.JSONDecodeError, UnicodeDecodeError) as err:
             raise _NotJson(None, f"request is not valid JSON: {err}") from None
+        except RecursionError:
+            raise _NotJson(None, "request is nested too deeply to be read") from None
         request = parse_request(data)
         self.limits.check(request)
-        request.to_config()  # the planner's own checks, before a worker is taken
+        request.to_config().stairs()  # the planner's own checks, before a worker is taken
         return request.model_dump(mode="json")
 
     def _finish(self, query: zenoh.Query, future: Future) -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import threading
 import time
 from typing import Any
@@ -22,8 +23,10 @@ def start_worker(parent: int) -> None:
     """Pool initializer: end this worker when the replica that spawned it is gone.
 
     A replica killed with SIGKILL cannot shut its pool down; without this its workers would
-    wait on their task pipe forever.
+    wait on their task pipe forever. Ctrl-C reaches the whole process group: workers ignore it
+    and let the replica finish what it accepted.
     """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
     def watch() -> None:
         while os.getppid() == parent:

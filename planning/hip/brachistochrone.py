@@ -67,9 +67,18 @@ class Brachistochrone(HipCurve):
         f = (math.pi - grid + np.sin(grid)) / (1.0 + np.cos(grid))
         t0 = float(grid[np.argmin(np.abs(f - ratio))])
         guess = ca.DM([self.dz / (1.0 + math.cos(t0)), t0])
-        solution = np.asarray(_parameter_solver()(guess, ca.DM([self.dx, self.dz]))).ravel()
+        try:
+            solution = np.asarray(_parameter_solver()(guess, ca.DM([self.dx, self.dz]))).ravel()
+        except RuntimeError as err:  # CasADi reports a failed Newton solve this way
+            raise InfeasiblePlan("stairs", f"brachistochrone: R and theta_H did not converge ({err})") from None
         self.radius = float(solution[0])
         self.theta_h = float(solution[1])
+        r, th = self.radius, self.theta_h
+        residual = max(abs(r * (math.pi - th + math.sin(th)) - self.dx), abs(r * (1 + math.cos(th)) - self.dz))
+        if not (residual <= 1e-9 and 0.0 <= th < math.pi and r > 0.0):
+            raise InfeasiblePlan(
+                "stairs", f"brachistochrone: no valid R, theta_H for dx = {self.dx:.4f} m, dz = {self.dz:.4f} m"
+            )
 
     def angle(self, x: np.ndarray) -> np.ndarray:
         """theta_b for each hip x [m], in [rad], from one batched CasADi solve."""

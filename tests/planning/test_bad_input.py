@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -111,3 +112,42 @@ def test_stairs_where_no_swing_clears_the_nosing() -> None:
 def test_duplicate_strategy() -> None:
     err = _fail({"strategies": ["circular", "circular"]})
     assert str(err) == "strategies: lists a strategy twice"
+
+
+def test_phases_too_short_for_the_rate_and_plans_too_big() -> None:
+    tiny = {"timing": {"t1": 1e-3, "tp": 1.5e-3, "t2": 2e-3, "t_stop": 3e-3, "t3": 4e-3}, "rate_hz": 50}
+    err = _fail(tiny)
+    assert str(err) == (
+        "timing.t1: the phase ending at timing.t1 lasts 0.001 s, under 5 samples at 50 Hz; lengthen it or raise rate_hz"
+    )
+    err = _fail({"timing": {"t3": 500.0}, "rate_hz": 2000})
+    assert err.field == "timing.t3"
+    assert "over the limit of 2000000" in err.reason
+
+
+def test_ankle_too_close_to_the_hip_is_named_as_such() -> None:
+    import numpy as np
+
+    from ik import AnalyticIK
+    from planning.exceptions import TargetOutOfReach
+    from robot.parameters import LegGeometry
+
+    leg = LegGeometry(0.5, 0.3, 0.12, 0.05)
+    with pytest.raises(TargetOutOfReach) as err:
+        AnalyticIK().solve(np.array([[0.0, -0.1]]), leg, 1)
+    assert str(err.value) == (
+        "stairs: leg 1 cannot reach its ankle target at sample 0: hip to ankle 0.1000 m < 0.2000 m, "
+        "the closest a fully bent knee brings it"
+    )
+
+
+def test_config_sections_that_are_not_objects(tmp_path: Path) -> None:
+    import json
+
+    from service.cli import main
+
+    config = tmp_path / "bad.json"
+    for value in (5, "ab", [["rise", 0.16]]):
+        config.write_text(json.dumps({"stairs": value}))
+        assert main(["plan", "--config", str(config), "--quiet"]) == 2
+        assert main(["plan", "--config", str(config), "--steps", "1", "--quiet"]) == 2

@@ -162,3 +162,16 @@ def test_strategy_subset_and_rate() -> None:
     sp = result.plans["virtual_slope"]
     assert sp.t.size == round((2 * TIMING.t3 + TIMING.t2) * 100) + 1
     assert set(result.timing) == {"setup", "sampling", "curves", "ik", "kinematics", "metrics"}
+
+
+def test_steps_repeat_exactly_at_a_rate_that_does_not_divide_the_step() -> None:
+    from planning.zmp import PendulumSegment
+
+    result = plan(PlannerConfig(strategies=("circular",), steps=3, rate_hz=37.0))
+    sp = result.plans["circular"]
+    # Step 3 moves the hip from rest over tread 1 to rest over tread 2: compare with its own pendulum.
+    pose, d, h = sp.pose, result.stairs.tread, result.stairs.rise
+    seg = PendulumSegment.rest_to_rest(0.0, d, pose.height + h, TIMING.t_stop)
+    rows = (sp.t >= 2 * TIMING.t3) & (sp.t < 2 * TIMING.t3 + TIMING.t_stop)
+    want = d + pose.forward + seg.position(sp.t[rows] - 2 * TIMING.t3)
+    np.testing.assert_allclose(sp.points["H"][rows, 0], want, atol=1e-12)

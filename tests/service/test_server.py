@@ -88,6 +88,8 @@ def test_large_recording_and_default_consolidation(tmp_path: Path) -> None:
         ({"stairs": {"rise": 0.19, "tread": 0.28}, "foot": {"theta_c0": None}, "strategies": ["brachistochrone"], "rate_hz": 50}, "infeasible", "stairs", None),
         ({"stairs": {"steps": 20}, "rate_hz": 2000}, "limits", "rate_hz", None),
         (b"x" * 70_000, "limits", None, "request of 70000 bytes exceeds the limit of 65536"),
+        (b"[" * 20_000 + b"]" * 20_000, "not_json", None, "request is nested too deeply to be read"),
+        ({"stairs": {"tread": 0.15}}, "schema", "stairs.tread", None),
     ],
 )  # fmt: skip
 def test_bad_input_gets_its_error_and_service_keeps_serving(
@@ -234,3 +236,40 @@ def test_workers_end_with_a_killed_replica() -> None:
         while any(Path(f"/proc/{w}").exists() for w in workers) and time.monotonic() < deadline:
             time.sleep(0.2)
         assert not [w for w in workers if Path(f"/proc/{w}").exists()]
+
+
+def test_a_crashed_worker_is_an_internal_error_and_the_replica_recovers() -> None:
+    port = free_port()
+    with (
+        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "crash", "--workers", "1") as r,
+        client_session(port) as s,
+    ):
+        pid = r.process.pid
+        children = [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+        workers = [c for c in children if "multiprocessing" in Path(f"/proc/{c}/cmdline").read_text()]
+        accepted = threading.Event()
+        got: list[zenoh.Reply] = []
+
+        def request() -> None:
+            for reply in s.get(
+                "stairs/plan",
+                payload=json.dumps({"rate_hz": 1000}).encode(),
+                consolidation=zenoh.ConsolidationMode.NONE,
+                timeout=60,
+            ):
+                got.append(reply)
+                accepted.set()
+
+        worker = threading.Thread(target=request)
+        worker.start()
+        assert accepted.wait(30)
+        for w in workers:
+            os.kill(w, signal.SIGKILL)
+        worker.join(60)
+        assert got[-1].err is not None
+        body = json.loads(got[-1].err.payload.to_bytes())
+        assert body["code"] == "internal"
+        assert body["message"].startswith("planning failed: BrokenProcessPool")
+        # The next request gets a fresh pool.
+        with PlanClient(s) as client:
+            assert client.plan(SMALL).result["final"] is True

@@ -29,13 +29,13 @@ def free_port() -> int:
 class Replica:
     """A `stairs serve` process; :meth:`wait_ready` blocks on its ready line."""
 
-    def __init__(self, args: list[str]) -> None:
+    def __init__(self, args: list[str], env: dict[str, str] | None = None) -> None:
         self.process = subprocess.Popen(
             [STAIRS, "serve", *args],
             stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT,
             text=True,
-            env={**os.environ, "CI": "1"},
+            env={**os.environ, "CI": "1", **(env or {})},
         )
         self.lines: list[str] = []
         self._ready = threading.Event()
@@ -65,8 +65,8 @@ class Replica:
 
 
 @contextmanager
-def replica(*args: str) -> Iterator[Replica]:
-    r = Replica(list(args))
+def replica(*args: str, env: dict[str, str] | None = None) -> Iterator[Replica]:
+    r = Replica(list(args), env)
     try:
         r.wait_ready()
         yield r

@@ -1,0 +1,36 @@
+# The stairs planning service: one replica per container, joining a zenoh router.
+# Build: docker build -f deploy/Dockerfile -t stairs .   (or deploy/build-image.sh without a Docker engine)
+ARG BASE_IMAGE=python:3.11-slim
+FROM ${BASE_IMAGE}
+# Optional: a CA bundle for pip where the build network intercepts TLS (deploy/build-image.sh sets it).
+ARG PIP_CERT
+
+# tini forwards SIGTERM to `stairs serve`, which then finishes in-flight requests and exits 0.
+# hadolint ignore=DL3008
+RUN apt-get update \
+    && apt-get install -y --no-install-recommends tini python3-venv \
+    && rm -rf /var/lib/apt/lists/*
+
+WORKDIR /opt/stairs/src
+COPY pyproject.toml README.md ./
+COPY robot ./robot
+COPY planning ./planning
+COPY ik ./ik
+COPY service ./service
+COPY deploy/zenoh/service.json5 /etc/stairs/zenoh.json5
+
+# A virtual environment works on both the official Python image and a plain Debian base.
+RUN python3 -m venv /opt/stairs/venv \
+    && /opt/stairs/venv/bin/pip install --no-cache-dir . \
+    && groupadd --system --gid 10001 stairs && useradd --system --uid 10001 --gid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin stairs
+
+ENV PATH=/opt/stairs/venv/bin:$PATH \
+    ZENOH_CONFIG=/etc/stairs/zenoh.json5 \
+    CI=1 \
+    PYTHONUNBUFFERED=1
+USER 10001:10001
+WORKDIR /tmp
+EXPOSE 7447
+HEALTHCHECK --interval=30s --timeout=10s --start-period=60s --retries=3 CMD ["stairs", "health"]
+ENTRYPOINT ["/usr/bin/tini", "--"]
+CMD ["stairs", "serve"]
