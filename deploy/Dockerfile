@@ -5,10 +5,11 @@ FROM ${BASE_IMAGE}
 # Optional: a CA bundle for pip where the build network intercepts TLS (deploy/build-image.sh sets it).
 ARG PIP_CERT
 
-# tini forwards SIGTERM to `stairs serve`, which then finishes in-flight requests and exits 0.
+# tini forwards SIGTERM to `stairs serve`, which then finishes in-flight requests and exits 0;
+# libgomp1 is the OpenMP runtime that the Pinocchio and CasADi wheels load.
 # hadolint ignore=DL3008
 RUN apt-get update \
-    && apt-get install -y --no-install-recommends tini python3-venv \
+    && apt-get install -y --no-install-recommends tini python3-venv libgomp1 \
     && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /opt/stairs/src

@@ -4,17 +4,33 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import subprocess
+import time
+from pathlib import Path
 
 import pytest
 
 from service.client import PlanClient
-from tests.service.zenoh_helpers import client_session, free_port, router_session, wait_for_replicas
+from tests.service.zenoh_helpers import client_session, free_port, router_session
 
 IMAGE = os.environ.get("IMAGE", "localhost/stairs:latest")
 BUILDAH = ["buildah", "--storage-driver", "vfs"]
 
 pytestmark = pytest.mark.image
+
+
+def _descendant(pid: int, marker: bytes) -> int | None:
+    """First process below ``pid`` whose command line starts with ``marker``."""
+    todo = [pid]
+    while todo:
+        parent = todo.pop()
+        for task in Path(f"/proc/{parent}/task").iterdir():
+            for child in (task / "children").read_text().split():
+                if Path(f"/proc/{child}/cmdline").read_bytes().startswith(marker):
+                    return int(child)
+                todo.append(int(child))
+    return None
 
 
 def test_built_image_answers_a_plan_through_a_router() -> None:
@@ -33,8 +49,12 @@ def test_built_image_answers_a_plan_through_a_router() -> None:
                  "--replica", "image", "--workers", "1"],
             )  # fmt: skip
             try:
-                assert wait_for_replicas(session, 1, timeout=180) == ["image"]
-                with PlanClient(session) as client:
+                with PlanClient(session, discovery_timeout=1.0) as client:
+                    # Ready when its token shows; a server that exits fails the test at once.
+                    deadline = time.monotonic() + 180
+                    while client.replicas() != ["image"]:
+                        assert server.poll() is None, f"the image's stairs serve exited with {server.returncode}"
+                        assert time.monotonic() < deadline, "the image's replica did not come up in 180 s"
                     answer = client.plan({"stairs": {"steps": 1}, "rate_hz": 100})
                 assert answer.replica == "image"
                 assert set(answer.result["plans"]) == {"brachistochrone", "circular", "virtual_slope"}
@@ -46,7 +66,14 @@ def test_built_image_answers_a_plan_through_a_router() -> None:
                 assert health.returncode == 0, health.stderr
                 assert health.stdout.startswith("healthy: replica image")
             finally:
-                server.terminate()
+                # SIGTERM to the image's init, as a container engine sends it: tini forwards it
+                # to stairs serve, which drains and exits 0. (buildah run itself would answer a
+                # SIGTERM by killing the container.)
+                init = _descendant(server.pid, b"/usr/bin/tini")
+                if init is None:
+                    server.kill()
+                else:
+                    os.kill(init, signal.SIGTERM)
                 assert server.wait(120) == 0
     finally:
         subprocess.run([*BUILDAH, "rm", container], capture_output=True, check=False, timeout=120)
