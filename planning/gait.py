@@ -18,8 +18,6 @@ class Step:
         swing_from: tread the swing foot leaves (0 = landing).
         swing_to: tread it lands on.
         stance_tread: tread of the stance foot.
-        stance_lands: whether the stance foot is still rolling onto its tread during the
-            step's double support (it touched down at the end of the previous step).
     """
 
     index: int
@@ -28,7 +26,6 @@ class Step:
     swing_from: int
     swing_to: int
     stance_tread: int
-    stance_lands: bool
 
 
 def step_sequence(steps: int) -> list[Step]:
@@ -55,7 +52,6 @@ def step_sequence(steps: int) -> list[Step]:
                 swing_from=origin,
                 swing_to=target,
                 stance_tread=c - 1,
-                stance_lands=c > 1,
             )
         )
     return sequence

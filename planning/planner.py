@@ -115,7 +115,7 @@ class _Clock:
         self._last = now
 
 
-def plan(config: PlannerConfig, robot: BipedModel | None = None) -> Plan:
+def plan(config: PlannerConfig) -> Plan:
     """Plan the descent of ``config`` with every requested hip strategy.
 
     Raises:
@@ -123,7 +123,7 @@ def plan(config: PlannerConfig, robot: BipedModel | None = None) -> Plan:
         InfeasiblePlan: the stairs cannot be descended as asked; the message says why.
     """
     clock = _Clock()
-    model = robot if robot is not None else BipedModel.build(config.robot)
+    model = BipedModel.build(config.robot)
     legs = (config.robot.leg(1), config.robot.leg(2))
     stairs = config.stairs()
     steps = step_sequence(config.steps)

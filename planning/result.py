@@ -40,6 +40,7 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
         out["zmp_x"] = sp.zmp_x.tolist()
         out["support_x"] = {"min": sp.support[0].tolist(), "max": sp.support[1].tolist()}
     out["metrics"] = sp.metrics.as_dict()
+    out["ik"] = {"solver": request.ik, "max_iterations": int(sp.ik_iterations.max(initial=0))}
     out["hip"] = {
         "rest_height": sp.pose.height,
         "rest_forward": sp.pose.forward,
