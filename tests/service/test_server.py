@@ -121,30 +121,12 @@ def test_overload_is_immediate() -> None:
         replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "tiny", "--workers", "1", "--queue", "0"),
         client_session(port) as s,
     ):
-        accepted = threading.Event()
-        outcome: list[list[zenoh.Reply]] = []
-
-        def slow() -> None:
-            replies = s.get(
-                "stairs/plan",
-                payload=json.dumps({"rate_hz": 1000}).encode(),
-                consolidation=zenoh.ConsolidationMode.NONE,
-                timeout=60,
-            )
-            got = []
-            for r in replies:
-                got.append(r)
-                accepted.set()
-            outcome.append(got)
-
-        worker = threading.Thread(target=slow)
-        worker.start()
-        assert accepted.wait(30)
+        worker, got = _accepted_slow_request(s)
         with PlanClient(s) as client, pytest.raises(ServiceError) as err:
             client.plan(SMALL, attempts=1)
         assert err.value.code == "overload"
         worker.join(60)
-        assert json.loads(outcome[0][-1].ok.payload.to_bytes())["final"] is True
+        assert json.loads(got[-1].ok.payload.to_bytes())["final"] is True
 
 
 def test_two_replicas_share_the_load_and_survive_a_kill() -> None:
@@ -193,28 +175,38 @@ def test_no_replica_is_a_failure_not_silence() -> None:
         client.plan(SMALL)
 
 
+def _accepted_slow_request(session: zenoh.Session) -> tuple[threading.Thread, list[zenoh.Reply]]:
+    """Start the default 1 kHz plan in a thread; return once the replica has accepted it."""
+    accepted = threading.Event()
+    got: list[zenoh.Reply] = []
+
+    def request() -> None:
+        payload = json.dumps({"rate_hz": 1000}).encode()
+        for reply in session.get(
+            "stairs/plan", payload=payload, consolidation=zenoh.ConsolidationMode.NONE, timeout=60
+        ):
+            got.append(reply)
+            accepted.set()
+
+    worker = threading.Thread(target=request)
+    worker.start()
+    assert accepted.wait(30)
+    return worker, got
+
+
+def _worker_pids(pid: int) -> list[int]:
+    """The spawned pool workers of replica process ``pid``."""
+    children = [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+    return [c for c in children if "multiprocessing" in Path(f"/proc/{c}/cmdline").read_text()]
+
+
 def test_sigterm_finishes_the_request_then_exits_zero() -> None:
     port = free_port()
     with (
         replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "term", "--workers", "1") as r,
         client_session(port) as s,
     ):
-        accepted = threading.Event()
-        got: list[zenoh.Reply] = []
-
-        def request() -> None:
-            for reply in s.get(
-                "stairs/plan",
-                payload=json.dumps({"rate_hz": 1000}).encode(),
-                consolidation=zenoh.ConsolidationMode.NONE,
-                timeout=60,
-            ):
-                got.append(reply)
-                accepted.set()
-
-        worker = threading.Thread(target=request)
-        worker.start()
-        assert accepted.wait(30)
+        worker, got = _accepted_slow_request(s)
         r.process.send_signal(signal.SIGTERM)
         worker.join(60)
         assert r.process.wait(60) == 0
@@ -226,9 +218,7 @@ def test_sigterm_finishes_the_request_then_exits_zero() -> None:
 def test_workers_end_with_a_killed_replica() -> None:
     port = free_port()
     with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "orphans", "--workers", "2") as r:
-        pid = r.process.pid
-        children = [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
-        workers = [c for c in children if "multiprocessing" in Path(f"/proc/{c}/cmdline").read_text()]
+        workers = _worker_pids(r.process.pid)
         assert len(workers) >= 2
         r.process.send_signal(signal.SIGKILL)
         r.process.wait(30)
@@ -244,25 +234,8 @@ def test_a_crashed_worker_is_an_internal_error_and_the_replica_recovers() -> Non
         replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "crash", "--workers", "1") as r,
         client_session(port) as s,
     ):
-        pid = r.process.pid
-        children = [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
-        workers = [c for c in children if "multiprocessing" in Path(f"/proc/{c}/cmdline").read_text()]
-        accepted = threading.Event()
-        got: list[zenoh.Reply] = []
-
-        def request() -> None:
-            for reply in s.get(
-                "stairs/plan",
-                payload=json.dumps({"rate_hz": 1000}).encode(),
-                consolidation=zenoh.ConsolidationMode.NONE,
-                timeout=60,
-            ):
-                got.append(reply)
-                accepted.set()
-
-        worker = threading.Thread(target=request)
-        worker.start()
-        assert accepted.wait(30)
+        workers = _worker_pids(r.process.pid)
+        worker, got = _accepted_slow_request(s)
         for w in workers:
             os.kill(w, signal.SIGKILL)
         worker.join(60)
