@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import re
 import subprocess
+import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
@@ -55,6 +57,14 @@ def test_client_with_certificate_gets_plans_from_the_service(router: int, certs:
             answer = client.plan(SMALL)
         assert answer.replica == "secure"
         assert answer.result["final"] is True
+        # The container health check runs with the service certificate.
+        health = subprocess.run(
+            [str(Path(sys.executable).with_name("stairs")), "health", "--any"],
+            capture_output=True, text=True, timeout=60, check=False,
+            env={**os.environ, "ZENOH_CONFIG": str(service_config)},
+        )  # fmt: skip
+        assert health.returncode == 0, health.stderr
+        assert health.stdout == "healthy: replica secure\n"
 
 
 def test_client_without_certificate_cannot_connect(router: int, certs: Path) -> None:
