@@ -103,6 +103,12 @@ class PlanClient:
             self._changed.wait_for(lambda: bool(self._alive), timeout=self.discovery_timeout)
             return sorted(self._alive)
 
+    def wait_for_replicas(self, count: int, timeout: float) -> list[str]:
+        """Block until at least ``count`` replicas are alive or ``timeout`` [s] passes; the ids."""
+        with self._changed:
+            self._changed.wait_for(lambda: len(self._alive) >= count, timeout=timeout)
+            return sorted(self._alive)
+
     def info(self, replica: str | None = None) -> dict[str, Any]:
         """``<prefix>/info`` of one replica (any when None)."""
         key = f"{self.prefix}/info" if replica is None else f"{self.prefix}/replica/{replica}/info"

@@ -140,7 +140,8 @@ def test_two_replicas_share_the_load_and_survive_a_kill() -> None:
     ):
         assert wait_for_replicas(s, 2) == ["alpha", "beta"]
         client = PlanClient(s, timeout=60)
-        assert client.replicas() == ["alpha", "beta"]
+        # The client's own liveliness subscriber may hear the tokens a moment later.
+        assert client.wait_for_replicas(2, timeout=30) == ["alpha", "beta"]
         with ThreadPoolExecutor(4) as pool:
             answers = list(pool.map(lambda _: client.plan(SMALL), range(40)))
         assert len(answers) == 40
@@ -160,6 +161,10 @@ def test_two_replicas_share_the_load_and_survive_a_kill() -> None:
         assert all(x.result["final"] for x in done)
         # alpha had requests in flight when it died: those were retried on beta.
         assert any(x.attempts > 1 and x.replica == "beta" for x in done)
+        # alpha's token goes once the router notices the dead session.
+        deadline = time.monotonic() + 30
+        while client.replicas() != ["beta"] and time.monotonic() < deadline:
+            time.sleep(0.05)
         assert client.replicas() == ["beta"]
         client.close()
 
