@@ -89,23 +89,9 @@ def _blueprint(strategies: list[str]) -> rrb.Blueprint:
 
 
 def _metrics_markdown(plan: Plan) -> str:
-    from planning.result import PAPER_TABLE_IV
+    from service.table import comparison_table
 
-    lines = [
-        "| strategy | max hip height [m] | max abs acc [rad/s^2] | max abs jerk [rad/s^3] "
-        "| min clearance [m] | ZMP margin [m] |",
-        "|---|---|---|---|---|---|",
-    ]
-    for name, sp in plan.plans.items():
-        m, paper = sp.metrics, PAPER_TABLE_IV.get(name, {})
-        lines.append(
-            f"| {name} | {m.max_hip_height:.3f} ({paper.get('max_hip_height', float('nan')):.2f}) "
-            f"| {m.max_abs_joint_acc:.1f} ({paper.get('max_abs_joint_acc', float('nan')):.0f}) "
-            f"| {m.max_abs_joint_jerk:.0f} ({paper.get('max_abs_joint_jerk', float('nan')):.0f}) "
-            f"| {m.min_foot_clearance:.4f} | {m.zmp_margin:.4f} |"
-        )
-    lines.append("\nThe paper's Table IV in parentheses (approximate, its stairs unknown).")
-    return "\n".join(lines)
+    return comparison_table({name: sp.metrics.as_dict() for name, sp in plan.plans.items()}, markdown=True)
 
 
 def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_path: Path) -> None:

@@ -18,8 +18,11 @@ _COLUMNS = (
 )
 
 
-def comparison_table(metrics: Mapping[str, Mapping[str, float]]) -> str:
-    """One row per strategy (name -> metrics); the paper's value follows ours in parentheses."""
+def comparison_table(metrics: Mapping[str, Mapping[str, float]], markdown: bool = False) -> str:
+    """One row per strategy (name -> metrics); the paper's value follows ours in parentheses.
+
+    ``markdown`` gives a markdown table (the recording's metrics document) instead of text columns.
+    """
     header = ["strategy"] + [label for _, label, _ in _COLUMNS]
     rows = []
     for name, values in metrics.items():
@@ -31,8 +34,13 @@ def comparison_table(metrics: Mapping[str, Mapping[str, float]]) -> str:
                 cell += f" ({fmt.format(paper[key])})"
             row.append(cell)
         rows.append(row)
+    note = "(paper's Table IV in parentheses: approximate values for unstated stairs)"
+    if markdown:
+        table = [header, ["---"] * len(header), *rows]
+        cells = [[c.replace("|", "\\|") for c in r] for r in table]  # |acc| must not split a column
+        return "\n".join("| " + " | ".join(r) + " |" for r in cells) + "\n\n" + note
     widths = [max(len(r[i]) for r in [header, *rows]) for i in range(len(header))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in [header, *rows]]
     lines.insert(1, "  ".join("-" * w for w in widths))
-    lines.append("(paper's Table IV in parentheses: approximate values for unstated stairs)")
+    lines.append(note)
     return "\n".join(lines)
