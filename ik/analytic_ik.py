@@ -5,13 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from ik.ik_solver import IKSolution, IKSolver
-from planning.exceptions import TargetOutOfReach
 from robot.parameters import LegGeometry
 
 __all__ = ["AnalyticIK"]
-
-# Targets this far beyond full extension are rounding, not a request out of reach.
-_REACH_TOLERANCE = 1e-12
 
 
 class AnalyticIK(IKSolver):
@@ -27,17 +23,12 @@ class AnalyticIK(IKSolver):
 
     def solve(self, targets: np.ndarray, leg: LegGeometry, leg_index: int) -> IKSolution:
         targets = np.asarray(targets, dtype=float)
+        distance = self.check_reach(targets, leg, leg_index)
         u = targets[:, 0]
         v = -targets[:, 1]
-        distance = np.hypot(u, v)
-        reach = leg.reach
-        shortest = abs(leg.thigh - leg.shank)
-        bad = (distance > reach + _REACH_TOLERANCE) | (distance < shortest - _REACH_TOLERANCE) | ~np.isfinite(distance)
-        if np.any(bad):
-            index = int(np.argmax(bad))
-            raise TargetOutOfReach(leg_index, index, float(distance[index]), reach, shortest=shortest)
         cos_knee = (distance**2 - leg.thigh**2 - leg.shank**2) / (2.0 * leg.thigh * leg.shank)
         knee = np.arccos(np.clip(cos_knee, -1.0, 1.0))
         hip = np.arctan2(v, u) - np.arctan2(leg.shank * np.sin(knee), leg.thigh + leg.shank * np.cos(knee))
         residual = np.linalg.norm(self.forward(hip, knee, leg) - targets, axis=-1)
-        return IKSolution(hip, knee, residual, np.zeros(targets.shape[0], dtype=np.int64))
+        n = targets.shape[0]
+        return IKSolution(hip, knee, residual, np.zeros(n, dtype=np.int64), np.ones(n, dtype=bool))

@@ -7,9 +7,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from planning.exceptions import TargetOutOfReach
 from robot.parameters import LegGeometry
 
 __all__ = ["IKSolution", "IKSolver"]
+
+# Targets this far beyond full extension are rounding, not a request out of reach.
+_REACH_TOLERANCE = 1e-12
 
 
 @dataclass(frozen=True)
@@ -21,12 +25,14 @@ class IKSolution:
         knee: (n,) knee angle theta2 (or theta4), in [rad]; >= 0 is the human knee branch.
         residual: (n,) distance between the reached and the asked ankle position, in [m].
         iterations: (n,) solver iterations spent per sample (0 for closed form).
+        converged: (n,) whether the solver met its own stopping criterion at each sample.
     """
 
     hip: np.ndarray
     knee: np.ndarray
     residual: np.ndarray
     iterations: np.ndarray
+    converged: np.ndarray
 
 
 class IKSolver(abc.ABC):
@@ -51,3 +57,23 @@ class IKSolver(abc.ABC):
         x = leg.thigh * np.cos(hip) + leg.shank * np.cos(shank)
         z = -(leg.thigh * np.sin(hip) + leg.shank * np.sin(shank))
         return np.stack([x, z], axis=-1)
+
+    @staticmethod
+    def check_reach(targets: np.ndarray, leg: LegGeometry, leg_index: int) -> np.ndarray:
+        """Hip-to-target distances (n,) in [m]; raises TargetOutOfReach at the first bad one."""
+        distance = np.hypot(targets[:, 0], targets[:, 1])
+        shortest = abs(leg.thigh - leg.shank)
+        bad = (
+            (distance > leg.reach + _REACH_TOLERANCE)
+            | (distance < shortest - _REACH_TOLERANCE)
+            | ~np.isfinite(distance)
+        )
+        if np.any(bad):
+            index = int(np.argmax(bad))
+            raise TargetOutOfReach(leg_index, index, float(distance[index]), leg.reach, shortest=shortest)
+        return distance
+
+    @staticmethod
+    def wrap(angle: np.ndarray) -> np.ndarray:
+        """Angles in [rad] brought into [-pi, pi), the closed form's range on a human leg."""
+        return (angle + np.pi) % (2.0 * np.pi) - np.pi

@@ -5,6 +5,7 @@ from __future__ import annotations
 __all__ = [
     "CollisionError",
     "InfeasiblePlan",
+    "NoSolutionFound",
     "RequestError",
     "StairsError",
     "TargetOutOfReach",
@@ -88,3 +89,26 @@ class CollisionError(InfeasiblePlan):
             f"the foot of leg {leg} penetrates the stairs by {-clearance:.4f} m at t = {time:.4f} s; "
             "no collision-free swing exists for these stairs and foot parameters",
         )
+
+
+class NoSolutionFound(InfeasiblePlan):
+    """An inverse-kinematics solver found no acceptable joint angles for a sample.
+
+    Attributes:
+        solver: name of the solver.
+        leg: 1 or 2.
+        index: the first failing sample.
+        time: time of that sample, in [s] (None when unknown to the solver).
+        problem: what was wrong with the solver's answer there.
+    """
+
+    code = "ik"
+
+    def __init__(self, solver: str, leg: int, index: int, problem: str, time: float | None = None) -> None:
+        self.solver = solver
+        self.leg = leg
+        self.index = index
+        self.problem = problem
+        self.time = time
+        when = f"t = {time:.4f} s" if time is not None else f"sample {index}"
+        super().__init__("ik", f"solver {solver!r} failed for leg {leg} at {when}: {problem}")

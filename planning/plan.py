@@ -33,6 +33,7 @@ class StrategyPlan:
         pose: hip rest pose used (adaptive height, possibly lowered for reach).
         curves: per step, the solved hip curve parameters (empty for a step that holds the hip).
         ik_iterations: (2, n) solver iterations per sample and leg.
+        ik_residual: (2, n) solver-reported ankle error per sample and leg, in [m].
         metrics: figures of merit.
     """
 
@@ -47,6 +48,7 @@ class StrategyPlan:
     pose: HipPose
     curves: tuple[dict[str, float], ...]
     ik_iterations: np.ndarray
+    ik_residual: np.ndarray
     metrics: Metrics
 
 

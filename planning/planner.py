@@ -8,10 +8,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ik import IKSolver, make_solver
+from ik import SOLVERS, IKSolver, make_solver
 from planning.adaptive_height import KNEE_LIMIT, adaptive_pose, check_height, hip_ceiling
 from planning.clearance import foot_clearance
-from planning.exceptions import CollisionError, InfeasiblePlan, RequestError, TargetOutOfReach
+from planning.exceptions import CollisionError, InfeasiblePlan, NoSolutionFound, RequestError, TargetOutOfReach
 from planning.feet import AIRBORNE, FeetTrajectory
 from planning.gait import Step, step_sequence
 from planning.hip import STRATEGIES
@@ -50,6 +50,7 @@ class PlannerConfig:
         foot: foot angles (Table III).
         rate_hz: sampling rate in [Hz].
         ik: name of the inverse-kinematics solver.
+        ik_seed: seed of the neural solvers (same seed, same answers).
     """
 
     robot: BipedParameters = field(default_factory=BipedParameters)
@@ -61,6 +62,7 @@ class PlannerConfig:
     foot: FootParameters = field(default_factory=FootParameters)
     rate_hz: float = 1000.0
     ik: str = "analytic"
+    ik_seed: int = 0
 
     def __post_init__(self) -> None:
         lo, hi = LIMITS["rate_hz"]
@@ -78,7 +80,10 @@ class PlannerConfig:
                 )
         if len(set(self.strategies)) != len(self.strategies):
             raise RequestError("strategies", "lists a strategy twice")
-        make_solver(self.ik)
+        if self.ik not in SOLVERS:
+            make_solver(self.ik)  # raises the error that lists the valid names
+        if not 0 <= self.ik_seed < 2**63:
+            raise RequestError("ik_seed", f"must be within [0, 2^63), got {self.ik_seed}")
         t = self.timing
         phases = {"t1": t.t1, "tp": t.tp - t.t1, "t2": t.t2 - t.tp, "t_stop": t.t_stop - t.t2, "t3": t.t3 - t.t_stop}
         for name, span in phases.items():
@@ -135,7 +140,8 @@ def plan(config: PlannerConfig) -> Plan:
     clock.lap("curves")
     feet = FeetTrajectory.plan(t, steps, stairs, legs, config.foot, config.timing)
     clock.lap("sampling")
-    solver = make_solver(config.ik)
+    solver = make_solver(config.ik, config.ik_seed)
+    clock.lap("ik")  # building a neural solver imports torch: count it as IK time
     warnings: list[str] = []
     plans = {}
     for name in config.strategies:
@@ -180,6 +186,7 @@ def _plan_strategy(
     clock.lap("curves")
     joints = np.empty((t.size, 9))
     iterations = np.empty((2, t.size), dtype=np.int64)
+    residual = np.empty((2, t.size))
     for leg in (1, 2):
         try:
             sol = solver.solve(feet.ankle[leg - 1] - motion.hip, legs[leg - 1], leg)
@@ -187,10 +194,19 @@ def _plan_strategy(
             raise TargetOutOfReach(
                 err.leg, err.index, err.distance, err.reach, float(t[err.index]), err.shortest
             ) from None
+        except NoSolutionFound as err:
+            raise NoSolutionFound(err.solver, err.leg, err.index, err.problem, float(t[err.index])) from None
         col = 0 if leg == 1 else 2
         joints[:, col] = sol.hip
         joints[:, col + 1] = sol.knee
         iterations[leg - 1] = sol.iterations
+        residual[leg - 1] = sol.residual
+        if not np.all(sol.converged):
+            worst = int(np.argmax(np.where(sol.converged, -np.inf, sol.residual)))
+            warnings.append(
+                f"{name}: ik solver {solver.name!r} stopped unconverged at {int(np.sum(~sol.converged))} samples of "
+                f"leg {leg}; largest residual {sol.residual[worst]:.3g} m at t = {t[worst]:.4f} s"
+            )
     joints[:, 4] = 0.5 * math.pi
     joints[:, 5], joints[:, 6] = feet.sole[0], feet.toe[0]
     joints[:, 7], joints[:, 8] = feet.sole[1], feet.toe[1]
@@ -200,7 +216,7 @@ def _plan_strategy(
     clock.lap("kinematics")
     targets = {"A1": feet.ankle[0], "A2": feet.ankle[1]}
     ik_error = max(float(np.max(np.linalg.norm(points[k] - targets[k], axis=1))) for k in targets)
-    clearance = _clearance(points, feet, steps, stairs, t, config.timing.t3)
+    clearance = _clearance(points, feet, steps, stairs, t, config.timing.t3, residual)
     airborne = feet.contact == AIRBORNE
     min_clearance = float(np.min(clearance[airborne])) if np.any(airborne) else math.inf
     lo, hi = support_interval(points, feet.contact)
@@ -235,14 +251,25 @@ def _plan_strategy(
         pose=pose,
         curves=tuple(c.parameters if c is not None else {} for c in motion.curves),
         ik_iterations=iterations,
+        ik_residual=residual,
         metrics=metrics,
     )
 
 
 def _clearance(
-    points: dict[str, np.ndarray], feet: FeetTrajectory, steps: list[Step], stairs: Stairs, t: np.ndarray, period: float
+    points: dict[str, np.ndarray],
+    feet: FeetTrajectory,
+    steps: list[Step],
+    stairs: Stairs,
+    t: np.ndarray,
+    period: float,
+    ik_residual: np.ndarray,
 ) -> np.ndarray:
-    """Signed clearance per leg and sample; raises CollisionError on penetration."""
+    """Signed clearance per leg and sample; raises CollisionError on penetration.
+
+    A foot resting on a tread sits within its IK residual of it (1e-5 m for the paper's
+    networks), so only penetration deeper than that residual is a collision.
+    """
     profile = stairs.profile()
     step_of = np.minimum((t // period).astype(int), len(steps)) + 1
     out = np.empty((2, t.size))
@@ -256,7 +283,8 @@ def _clearance(
                 rows = np.flatnonzero(airborne & (step_of == step.index))
                 ignore[np.ix_(rows, np.array([2 * step.swing_from, 2 * step.swing_to]))] = True
         out[leg - 1] = foot_clearance(foot, profile, stairs.surface(foot[..., 0]), ignore, np.flatnonzero(airborne))
-        worst = int(np.argmin(out[leg - 1]))
-        if out[leg - 1, worst] < -1e-9:
+        depth = out[leg - 1] + ik_residual[leg - 1]
+        worst = int(np.argmin(depth))
+        if depth[worst] < -1e-9:
             raise CollisionError(leg, float(t[worst]), float(out[leg - 1, worst]))
     return out

@@ -100,6 +100,8 @@ class OutputsSpec(_Strict):
     targets: bool = True
     zmp: bool = True
     recording: bool = False
+    ik: bool = False
+    """Per-sample solver iterations and residuals [m] of both legs."""
 
 
 class PlanRequest(_Strict):
@@ -115,6 +117,7 @@ class PlanRequest(_Strict):
     foot: FootSpec = Field(default_factory=FootSpec)
     rate_hz: Annotated[float, Field(ge=LIMITS["rate_hz"][0], le=LIMITS["rate_hz"][1], allow_inf_nan=False)] = 1000.0
     ik: str = "analytic"
+    ik_seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
     outputs: OutputsSpec = Field(default_factory=OutputsSpec)
 
     @field_validator("ik")
@@ -137,6 +140,7 @@ class PlanRequest(_Strict):
             foot=FootParameters(**self.foot.model_dump()),
             rate_hz=self.rate_hz,
             ik=self.ik,
+            ik_seed=self.ik_seed,
         )
 
 

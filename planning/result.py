@@ -40,7 +40,16 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
         out["zmp_x"] = sp.zmp_x.tolist()
         out["support_x"] = {"min": sp.support[0].tolist(), "max": sp.support[1].tolist()}
     out["metrics"] = sp.metrics.as_dict()
-    out["ik"] = {"solver": request.ik, "max_iterations": int(sp.ik_iterations.max(initial=0))}
+    out["ik"] = {
+        "solver": request.ik,
+        "seed": request.ik_seed,
+        "max_iterations": int(sp.ik_iterations.max(initial=0)),
+        "mean_iterations": float(sp.ik_iterations.mean()) if sp.ik_iterations.size else 0.0,
+        "max_residual": float(sp.ik_residual.max(initial=0.0)),
+    }
+    if wanted.ik:
+        out["ik"]["iterations"] = {f"leg{k + 1}": sp.ik_iterations[k].tolist() for k in range(2)}
+        out["ik"]["residual"] = {f"leg{k + 1}": sp.ik_residual[k].tolist() for k in range(2)}
     out["hip"] = {
         "rest_height": sp.pose.height,
         "rest_forward": sp.pose.forward,

@@ -27,7 +27,10 @@ def _add_request_flags(p: argparse.ArgumentParser) -> None:
         help="hip strategy: brachistochrone, circular or virtual_slope (repeatable; default all)",
     )
     p.add_argument("--rate", type=float, dest="rate_hz", help="sampling rate [Hz] (default 1000)")
-    p.add_argument("--ik", help="inverse-kinematics solver (default analytic)")
+    p.add_argument(
+        "--ik", help="inverse-kinematics solver: analytic, neural, neural-paper or neural-amortised (default analytic)"
+    )
+    p.add_argument("--ik-seed", type=int, dest="ik_seed", help="seed of the neural IK solvers (default 0)")
     p.add_argument(
         "--theta-c0",
         dest="theta_c0",
@@ -122,7 +125,7 @@ def _request_data(args: argparse.Namespace) -> dict[str, Any]:
                     "foot.theta_c0", f"must be a number in rad or 'derive', got {args.theta_c0!r}"
                 ) from None
         data["foot"] = foot
-    for key in ("strategies", "rate_hz", "ik"):
+    for key in ("strategies", "rate_hz", "ik", "ik_seed"):
         value = getattr(args, key)
         if value is not None:
             data[key] = value

@@ -57,5 +57,7 @@ def test_out_of_reach_raises_with_the_sample() -> None:
 
 def test_unknown_solver_lists_choices() -> None:
     with pytest.raises(RequestError) as err:
-        make_solver("neural")
-    assert str(err.value) == "ik: unknown solver 'neural'; valid choices: analytic"
+        make_solver("pseudo-inverse")
+    assert str(err.value) == (
+        "ik: unknown solver 'pseudo-inverse'; valid choices: analytic, neural, neural-amortised, neural-paper"
+    )

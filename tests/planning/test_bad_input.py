@@ -35,7 +35,12 @@ def _fail(data: Any) -> StairsError:
         ({"rate_hz": 1}, "rate_hz: Input should be greater than or equal to 10 (got 1)"),
         ({"stairs": {"steps": 0}}, "stairs.steps: Input should be greater than or equal to 1 (got 0)"),
         ({"stairs": {"steps": 21}}, "stairs.steps: Input should be less than or equal to 20 (got 21)"),
-        ({"ik": "neural"}, "ik: unknown solver 'neural'; valid choices: analytic (got 'neural')"),
+        (
+            {"ik": "jacobian"},
+            "ik: unknown solver 'jacobian'; valid choices: analytic, neural, neural-amortised, neural-paper "
+            "(got 'jacobian')",
+        ),
+        ({"ik_seed": -1}, "ik_seed: Input should be greater than or equal to 0 (got -1)"),
         ({"robot": {"name": "atlas"}}, "robot.name: Input should be 'paper_toe_foot' (got 'atlas')"),
         ({"robot": {"links": {"l2": -1}}}, "robot.links.l2: Input should be greater than 0 (got -1)"),
         ({"stairs": {"height": 0.2}}, "stairs.height: Extra inputs are not permitted (got 0.2)"),
