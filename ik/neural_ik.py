@@ -12,10 +12,10 @@ from ik.ik_solver import IKSolution, IKSolver
 from planning.exceptions import NoSolutionFound
 from robot.parameters import LegGeometry
 
-__all__ = ["NeuralIK", "default_device"]
+__all__ = ["BRANCH_TOLERANCE", "NeuralIK", "default_device"]
 
-# A knee this far on the negative side is the other branch, not rounding around a straight knee.
-_BRANCH_TOLERANCE = 1e-6
+BRANCH_TOLERANCE = 1e-6
+"""A knee this far below zero, in [rad], is the backward branch, not rounding at a straight knee."""
 
 
 def default_device() -> torch.device:
@@ -39,6 +39,11 @@ class NeuralIK(IKSolver):
     def train(self, x: torch.Tensor, leg: LegGeometry, generator: torch.Generator) -> Training:
         """Train one network per target of ``x`` (n, 2) in [m]; the result is in target order."""
 
+    @staticmethod
+    def wrap_tensor(angle: torch.Tensor) -> torch.Tensor:
+        """:meth:`IKSolver.wrap` for tensors: angles in [rad] brought into [-pi, pi)."""
+        return torch.remainder(angle + torch.pi, 2.0 * torch.pi) - torch.pi
+
     def solve(self, targets: np.ndarray, leg: LegGeometry, leg_index: int) -> IKSolution:
         targets = np.asarray(targets, dtype=float)
         self.check_reach(targets, leg, leg_index)
@@ -47,7 +52,7 @@ class NeuralIK(IKSolver):
         angles = training.networks.angles(x).cpu().numpy()
         hip = self.wrap(angles[:, 0])
         knee = self.wrap(angles[:, 1])
-        wrong = knee < -_BRANCH_TOLERANCE
+        wrong = knee < -BRANCH_TOLERANCE
         if np.any(wrong):
             index = int(np.argmax(wrong))
             raise NoSolutionFound(

@@ -1,6 +1,10 @@
-"""Shared fixtures: one default plan, planned once per test session."""
+"""Shared fixtures: the default plan (closed-form and neural IK), planned once per test session."""
 
 from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from pathlib import Path
 
 import pytest
 
@@ -16,3 +20,28 @@ def default_config() -> PlannerConfig:
 @pytest.fixture(scope="session")
 def default_plan(default_config: PlannerConfig) -> Plan:
     return plan(default_config)
+
+
+@pytest.fixture(scope="session")
+def neural_plan() -> Plan:
+    """The default plan with the paper's neural IK (batched mode)."""
+    return plan(PlannerConfig(ik="neural"))
+
+
+@pytest.fixture(scope="session", params=["analytic", "neural"])
+def any_plan(request: pytest.FixtureRequest, default_plan: Plan) -> Plan:
+    """The default plan with each IK solver: the planner's properties must hold for both."""
+    return default_plan if request.param == "analytic" else request.getfixturevalue("neural_plan")
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _ik_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
+    """Trained amortised IK networks go to a per-session folder, never to the user's cache."""
+    path = tmp_path_factory.mktemp("ik-cache")
+    old = os.environ.get("STAIRS_CACHE_DIR")
+    os.environ["STAIRS_CACHE_DIR"] = str(path)
+    yield path
+    if old is None:
+        del os.environ["STAIRS_CACHE_DIR"]
+    else:
+        os.environ["STAIRS_CACHE_DIR"] = old

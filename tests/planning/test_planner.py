@@ -21,6 +21,11 @@ def _each(default_plan: Plan):
     return default_plan.plans.values()
 
 
+def _tol(plan: Plan) -> float:
+    """How close the ankles are to their targets: the IK solver's own residual, in [m]."""
+    return 1e-12 + max(float(sp.ik_residual.max()) for sp in plan.plans.values())
+
+
 def test_every_strategy_is_planned_in_order(default_plan: Plan) -> None:
     assert list(default_plan.plans) == ["brachistochrone", "circular", "virtual_slope"]
     for sp in _each(default_plan):
@@ -29,9 +34,9 @@ def test_every_strategy_is_planned_in_order(default_plan: Plan) -> None:
         np.testing.assert_allclose(np.diff(sp.t), 1e-3)
 
 
-def test_points_are_forward_kinematics_of_the_joints(default_plan: Plan) -> None:
-    p = default_plan.robot.parameters
-    for sp in _each(default_plan):
+def test_points_are_forward_kinematics_of_the_joints(any_plan: Plan) -> None:
+    p = any_plan.robot.parameters
+    for sp in _each(any_plan):
         th, hip = sp.joints, sp.points["H"]
         for leg, (a, b, la, lb) in {1: (0, 1, p.l1, p.l2), 2: (2, 3, p.l3, p.l4)}.items():
             ankle = hip + np.stack(
@@ -46,54 +51,61 @@ def test_points_are_forward_kinematics_of_the_joints(default_plan: Plan) -> None
         np.testing.assert_allclose(sp.points["U"] - hip, np.tile([0.0, p.l5], (hip.shape[0], 1)), atol=1e-12)
 
 
-def test_link_lengths_stay_constant(default_plan: Plan) -> None:
-    p = default_plan.robot.parameters
+def test_link_lengths_stay_constant(any_plan: Plan) -> None:
+    p = any_plan.robot.parameters
     pairs = {("H", "K1"): p.l1, ("K1", "A1"): p.l2, ("A1", "S1"): p.l6, ("S1", "T1"): p.l7,
              ("H", "K2"): p.l3, ("K2", "A2"): p.l4, ("A2", "S2"): p.l8, ("S2", "T2"): p.l9}  # fmt: skip
-    for sp in _each(default_plan):
+    for sp in _each(any_plan):
         for (a, b), length in pairs.items():
             np.testing.assert_allclose(np.linalg.norm(sp.points[a] - sp.points[b], axis=1), length, atol=1e-12)
 
 
-def test_ik_reaches_the_planned_ankles(default_plan: Plan) -> None:
-    for sp in _each(default_plan):
-        for name in ("A1", "A2"):
-            assert np.max(np.linalg.norm(sp.points[name] - sp.targets[name], axis=1)) < 1e-12
-        assert sp.metrics.max_ik_error < 1e-12
+def test_ik_reaches_the_planned_ankles(any_plan: Plan) -> None:
+    tol = _tol(any_plan)
+    assert tol <= 1e-5 + 1e-12  # closed form: rounding; neural: the paper's threshold
+    for sp in _each(any_plan):
+        worst = 0.0
+        for leg, name in ((1, "A1"), (2, "A2")):
+            error = np.linalg.norm(sp.points[name] - sp.targets[name], axis=1)
+            # Pinocchio's ankle agrees with the solver's own residual report, sample by sample.
+            np.testing.assert_allclose(error, sp.ik_residual[leg - 1], atol=1e-12)
+            worst = max(worst, float(error.max()))
+        assert sp.metrics.max_ik_error == pytest.approx(worst, abs=1e-15)
 
 
-def test_every_pose_is_within_reach(default_plan: Plan) -> None:
-    p = default_plan.robot.parameters
-    for sp in _each(default_plan):
+def test_every_pose_is_within_reach(any_plan: Plan) -> None:
+    p = any_plan.robot.parameters
+    for sp in _each(any_plan):
         for leg, reach in ((1, p.l1 + p.l2), (2, p.l3 + p.l4)):
             assert np.all(np.linalg.norm(sp.points["H"] - sp.points[f"A{leg}"], axis=1) <= reach)
-        assert np.all(sp.joints[:, [1, 3]] >= 0.2 - 1e-9)  # knee limit, human branch
+        # Knee limit, human branch; the networks' 1e-5 m ankle error moves a knee by < 1e-3 rad.
+        assert np.all(sp.joints[:, [1, 3]] >= 0.2 - (1e-9 if _tol(any_plan) < 1e-9 else 1e-3))
 
 
-def test_stance_foot_does_not_move_in_single_support(default_plan: Plan) -> None:
+def test_stance_foot_does_not_move_in_single_support(any_plan: Plan) -> None:
     steps = step_sequence(3)
-    for sp in _each(default_plan):
+    for sp in _each(any_plan):
         for step in steps:
             t0 = (step.index - 1) * TIMING.t3
             rows = (sp.t >= t0 + TIMING.t2) & (sp.t <= t0 + TIMING.t3)
             for name in ("A", "S", "T"):
                 pts = sp.points[f"{name}{step.stance_leg}"][rows]
-                assert np.ptp(pts, axis=0).max() < 1e-12
+                assert np.ptp(pts, axis=0).max() < 2.0 * _tol(any_plan)
 
 
-def test_swing_foot_lands_flat_on_its_tread(default_plan: Plan) -> None:
-    stairs = default_plan.stairs
-    for sp in _each(default_plan):
+def test_swing_foot_lands_flat_on_its_tread(any_plan: Plan) -> None:
+    stairs = any_plan.stairs
+    for sp in _each(any_plan):
         for step in step_sequence(3):
             # After the landing double support of the next step the foot is flat on its tread.
             i = int(np.searchsorted(sp.t, step.index * TIMING.t3 + TIMING.t2 - 1e-9))
             leg = step.swing_leg
             ankle = stairs.ankle(step.swing_to)
-            np.testing.assert_allclose(sp.points[f"A{leg}"][i], ankle, atol=1e-12)
+            np.testing.assert_allclose(sp.points[f"A{leg}"][i], ankle, atol=_tol(any_plan))
             np.testing.assert_allclose(
                 sp.points[f"T{leg}"][i],
-                ankle + np.array([default_plan.robot.parameters.leg(leg).foot, 0.0]),
-                atol=1e-12,
+                ankle + np.array([any_plan.robot.parameters.leg(leg).foot, 0.0]),
+                atol=_tol(any_plan),
             )
             # The whole foot is on that tread, in front of its riser and behind its nosing.
             assert stairs.nosing(step.swing_to - 1) < ankle[0]
@@ -101,55 +113,57 @@ def test_swing_foot_lands_flat_on_its_tread(default_plan: Plan) -> None:
                 assert ankle[0] + 0.17 < stairs.nosing(step.swing_to)
 
 
-def test_feet_never_penetrate_the_stairs(default_plan: Plan) -> None:
+def test_feet_never_penetrate_the_stairs(any_plan: Plan) -> None:
     # Independent of the clearance code: points every millimetre along each foot link.
-    stairs = default_plan.stairs
+    stairs = any_plan.stairs
     u = np.linspace(0.0, 1.0, 121)[None, :, None]
-    for sp in _each(default_plan):
+    for sp in _each(any_plan):
         for leg in (1, 2):
             for a, b in (("A", "S"), ("S", "T")):
                 pa, pb = sp.points[f"{a}{leg}"][:, None, :], sp.points[f"{b}{leg}"][:, None, :]
                 pts = pa + u * (pb - pa)
-                assert np.all(pts[..., 1] >= stairs.surface(pts[..., 0]) - 1e-9)
-        assert np.all(sp.clearance[default_plan.feet.contact == AIRBORNE] >= 0.0)
-        assert sp.metrics.min_foot_clearance > 0.0
+                assert np.all(pts[..., 1] >= stairs.surface(pts[..., 0]) - 1e-9 - _tol(any_plan))
+        assert np.all(sp.clearance[any_plan.feet.contact == AIRBORNE] >= -_tol(any_plan))
+        assert sp.metrics.min_foot_clearance > -_tol(any_plan)  # a lifting foot sits within its IK error
 
 
-def test_starts_and_ends_standing(default_plan: Plan) -> None:
-    stairs = default_plan.stairs
-    for sp in _each(default_plan):
+def test_starts_and_ends_standing(any_plan: Plan) -> None:
+    stairs = any_plan.stairs
+    for sp in _each(any_plan):
         for leg in (1, 2):
-            np.testing.assert_allclose(sp.points[f"A{leg}"][0], [0.0, 0.0], atol=1e-12)
-            np.testing.assert_allclose(sp.points[f"A{leg}"][-1], stairs.ankle(3), atol=1e-12)
+            np.testing.assert_allclose(sp.points[f"A{leg}"][0], [0.0, 0.0], atol=_tol(any_plan))
+            np.testing.assert_allclose(sp.points[f"A{leg}"][-1], stairs.ankle(3), atol=_tol(any_plan))
         # At rest: the quintic start moves ~1e-9 m in the first millisecond; any motion that does
         # not start from rest would move ~1e-4 m.
+        # Each neural sample may sit anywhere within its residual of the target: allow twice that.
         dt = sp.t[1] - sp.t[0]
+        still = 1e-4 + 2.0 * (_tol(any_plan) - 1e-12) / dt
         for name in POINTS:
-            assert np.linalg.norm(sp.points[name][1] - sp.points[name][0]) / dt < 1e-4
-            assert np.linalg.norm(sp.points[name][-1] - sp.points[name][-2]) / dt < 1e-4
+            assert np.linalg.norm(sp.points[name][1] - sp.points[name][0]) / dt < still
+            assert np.linalg.norm(sp.points[name][-1] - sp.points[name][-2]) / dt < still
 
 
-def test_legs_alternate_and_numbers_stay_with_the_leg(default_plan: Plan) -> None:
-    sp = default_plan.plans["brachistochrone"]
+def test_legs_alternate_and_numbers_stay_with_the_leg(any_plan: Plan) -> None:
+    sp = any_plan.plans["brachistochrone"]
     for step in step_sequence(3):
         t0 = (step.index - 1) * TIMING.t3
         rows = (sp.t > t0 + TIMING.t2) & (sp.t < t0 + TIMING.t3)
         moving, still = (1, 2) if step.swing_leg == 1 else (2, 1)
         assert np.ptp(sp.points[f"A{moving}"][rows, 0]) > 0.2
-        assert np.ptp(sp.points[f"A{still}"][rows, 0]) < 1e-12
+        assert np.ptp(sp.points[f"A{still}"][rows, 0]) < 2.0 * _tol(any_plan)
     assert [s.swing_leg for s in step_sequence(3)] == [1, 2, 1, 2]
 
 
-def test_zmp_stays_in_the_support_polygon(default_plan: Plan) -> None:
-    for sp in _each(default_plan):
+def test_zmp_stays_in_the_support_polygon(any_plan: Plan) -> None:
+    for sp in _each(any_plan):
         assert sp.metrics.zmp_margin > 0.0
         assert np.all(sp.support[0] <= sp.zmp_x + 1e-12)
         assert np.all(sp.zmp_x <= sp.support[1] + 1e-12)
 
 
-def test_hip_follows_its_curve_between_rest_poses(default_plan: Plan) -> None:
-    stairs = default_plan.stairs
-    for sp in _each(default_plan):
+def test_hip_follows_its_curve_between_rest_poses(any_plan: Plan) -> None:
+    stairs = any_plan.stairs
+    for sp in _each(any_plan):
         for step in step_sequence(3)[1:]:
             i = round(((step.index - 1) * TIMING.t3 + TIMING.t_stop) * 1000)
             want = stairs.ankle(step.stance_tread) + np.array([sp.pose.forward, sp.pose.height])

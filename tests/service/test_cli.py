@@ -136,3 +136,31 @@ def test_unreachable_service_and_busy_port_are_errors_not_tracebacks(capsys: pyt
     assert err.startswith(
         f"stairs: error: zenoh: cannot serve on zenoh: Can not create a new TCP listener bound to tcp/127.0.0.1:{port}"
     )
+
+
+@pytest.mark.parametrize(("solver", "accuracy"), [("neural", 1e-5), ("neural-amortised", 1e-9)])
+def test_plan_with_a_neural_solver_reports_its_iterations_and_residuals(
+    tmp_path: Path, solver: str, accuracy: float
+) -> None:
+    out = tmp_path / "plan.json"
+    config = tmp_path / "request.json"
+    config.write_text(json.dumps({"outputs": {"ik": True}}))
+    args = ["plan", *FAST, "--strategy", "circular", "--ik", solver, "--ik-seed", "3", "--config", str(config)]
+    assert main([*args, "--json", str(out), "--quiet"]) == 0
+    doc = json.loads(out.read_text())
+    assert doc["request"]["ik"] == solver
+    assert doc["request"]["ik_seed"] == 3
+    plan_doc = doc["plans"]["circular"]
+    ik = plan_doc["ik"]
+    assert ik["solver"] == solver
+    assert ik["seed"] == 3
+    residual = np.array([ik["residual"]["leg1"], ik["residual"]["leg2"]])
+    iterations = np.array([ik["iterations"]["leg1"], ik["iterations"]["leg2"]])
+    assert residual.shape == iterations.shape == (2, len(plan_doc["t"]))
+    assert 0.0 < residual.max() == ik["max_residual"] < accuracy
+    assert iterations.max() == ik["max_iterations"] > 0
+    # The metric is measured independently (Pinocchio's ankles against the targets).
+    points, targets = plan_doc["points"], plan_doc["targets"]
+    error = max(np.linalg.norm(np.array(points[a]) - np.array(targets[a]), axis=1).max() for a in ("A1", "A2"))
+    assert plan_doc["metrics"]["max_ik_error"] == pytest.approx(error, abs=1e-15)
+    assert error == pytest.approx(residual.max(), abs=1e-12)

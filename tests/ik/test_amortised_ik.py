@@ -1,0 +1,77 @@
+"""Amortised neural IK: one trained network per leg, refined, cached on disk."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+import ik.workspace_network as workspace
+from ik.amortised_ik import AmortisedIK
+from ik.workspace_network import WorkspaceNetwork, cache_dir
+from planning.exceptions import TargetOutOfReach
+from planning.plan import Plan
+from robot.parameters import LegGeometry
+
+
+def test_every_sample_of_the_default_plan_matches_the_closed_form(default_plan: Plan) -> None:
+    solver = AmortisedIK()
+    for sp in default_plan.plans.values():
+        for leg, col in ((1, 0), (2, 2)):
+            targets = sp.targets[f"A{leg}"] - sp.points["H"]
+            sol = solver.solve(targets, default_plan.robot.parameters.leg(leg), leg)
+            assert float(sol.residual.max()) < 1e-9
+            np.testing.assert_allclose(sol.hip, sp.joints[:, col], atol=1e-6, rtol=0.0)
+            np.testing.assert_allclose(sol.knee, sp.joints[:, col + 1], atol=1e-6, rtol=0.0)
+            assert int(sol.iterations.max()) <= 6
+
+
+def test_the_trained_network_is_cached_on_disk_and_reused(default_plan: Plan, monkeypatch: pytest.MonkeyPatch) -> None:
+    leg = default_plan.robot.parameters.leg(1)
+    targets = default_plan.plans["circular"].targets["A1"][::97] - default_plan.plans["circular"].points["H"][::97]
+    first = AmortisedIK().solve(targets, leg, 1)
+    path = cache_dir() / "ik" / f"{WorkspaceNetwork.key(leg, 0)}.pt"
+    assert path.is_file()
+    # A new process: nothing in memory, and training is not allowed, so it must load the file.
+    monkeypatch.setattr(workspace, "_loaded", {})
+
+    def no_training(self: WorkspaceNetwork, seed: int) -> float:
+        raise AssertionError("retrained although a cached network exists")
+
+    monkeypatch.setattr(WorkspaceNetwork, "fit", no_training)
+    again = AmortisedIK().solve(targets, leg, 1)
+    np.testing.assert_array_equal(first.hip, again.hip)
+    np.testing.assert_array_equal(first.knee, again.knee)
+
+
+def test_cache_key_follows_the_geometry_and_the_seed() -> None:
+    a = LegGeometry(0.4, 0.4, 0.12, 0.05)
+    assert WorkspaceNetwork.key(a, 0) == WorkspaceNetwork.key(LegGeometry(0.4, 0.4, 0.2, 0.1), 0)  # feet irrelevant
+    assert WorkspaceNetwork.key(a, 0) != WorkspaceNetwork.key(LegGeometry(0.4, 0.41, 0.12, 0.05), 0)
+    assert WorkspaceNetwork.key(a, 0) != WorkspaceNetwork.key(a, 1)
+
+
+def test_cache_dir_honours_the_environment(monkeypatch: pytest.MonkeyPatch, tmp_path) -> None:
+    monkeypatch.setenv("STAIRS_CACHE_DIR", str(tmp_path / "here"))
+    assert cache_dir() == tmp_path / "here"
+    monkeypatch.delenv("STAIRS_CACHE_DIR")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert cache_dir() == tmp_path / "xdg" / "stairs-descent"
+
+
+def test_out_of_reach_raises_the_solver_error(default_plan: Plan) -> None:
+    leg = default_plan.robot.parameters.leg(1)
+    with pytest.raises(TargetOutOfReach) as err:
+        AmortisedIK().solve(np.array([[0.0, -0.5], [0.3, -0.8]]), leg, 1)
+    assert (err.value.leg, err.value.index) == (1, 1)
+
+
+def test_answers_are_on_the_human_branch_across_the_workspace(default_plan: Plan) -> None:
+    leg = default_plan.robot.parameters.leg(1)
+    net = WorkspaceNetwork.for_leg(leg, 0, torch.device("cpu"))
+    targets = net.sample_targets(5000, torch.Generator().manual_seed(11)).double().numpy()
+    distance = np.linalg.norm(targets, axis=1)
+    keep = distance < leg.reach_at_knee(0.05)  # away from the straight-knee singularity
+    sol = AmortisedIK().solve(targets[keep], leg, 1)
+    assert float(sol.residual.max()) < 1e-9
+    assert np.all(sol.knee > 0.0)
