@@ -4,6 +4,9 @@ ARG BASE_IMAGE=python:3.11-slim
 FROM ${BASE_IMAGE}
 # Optional: a CA bundle for pip where the build network intercepts TLS (deploy/build-image.sh sets it).
 ARG PIP_CERT
+# Optional: a torch wheel index; https://download.pytorch.org/whl/cpu gives a CPU-only image
+# (PyPI's default torch wheel carries CUDA, several GB).
+ARG TORCH_INDEX_URL
 
 # tini forwards SIGTERM to `stairs serve`, which then finishes in-flight requests and exits 0;
 # libgomp1 is the OpenMP runtime that the Pinocchio and CasADi wheels load.
@@ -22,15 +25,21 @@ COPY deploy/zenoh/service.json5 /etc/stairs/zenoh.json5
 
 # A virtual environment works on both the official Python image and a plain Debian base.
 RUN python3 -m venv /opt/stairs/venv \
+    && if [ -n "$TORCH_INDEX_URL" ]; then /opt/stairs/venv/bin/pip install --no-cache-dir --index-url "$TORCH_INDEX_URL" "torch>=2.4"; fi \
     && /opt/stairs/venv/bin/pip install --no-cache-dir . \
-    && groupadd --system --gid 10001 stairs && useradd --system --uid 10001 --gid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin stairs
+    && groupadd --system --gid 10001 stairs && useradd --system --uid 10001 --gid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin stairs \
+    && mkdir -p /var/cache/stairs && chown 10001:10001 /var/cache/stairs
 
 ENV PATH=/opt/stairs/venv/bin:$PATH \
     ZENOH_CONFIG=/etc/stairs/zenoh.json5 \
     CI=1 \
-    PYTHONUNBUFFERED=1
+    PYTHONUNBUFFERED=1 \
+    STAIRS_CACHE_DIR=/var/cache/stairs
 USER 10001:10001
 WORKDIR /tmp
+# Train the amortised IK network of the paper's robot now, so the first such request is fast;
+# it doubles as a smoke test of the installed planner.
+RUN stairs plan --ik neural-amortised --steps 1 --rate 100 --quiet
 EXPOSE 7447
 HEALTHCHECK --interval=30s --timeout=10s --start-period=60s --retries=3 CMD ["stairs", "health"]
 ENTRYPOINT ["/usr/bin/tini", "--"]

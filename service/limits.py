@@ -26,6 +26,9 @@ class ServiceLimits:
         max_rate_hz: highest sampling rate, in [Hz].
         max_duration_s: longest descent, in [s].
         max_samples: most samples over all strategies of one request.
+        max_paper_ik_samples: most samples over all strategies with ``ik: neural-paper``, which
+            trains one network per leg and instant, one after another (~6 ms each on a 2-core
+            CPU): 20 000 keep such a request within about 4 minutes.
         workers: planning processes.
         queue: requests waiting beyond those being planned; more get "overload".
     """
@@ -35,6 +38,7 @@ class ServiceLimits:
     max_rate_hz: float = 2000.0
     max_duration_s: float = 120.0
     max_samples: int = 300_000
+    max_paper_ik_samples: int = 20_000
     workers: int = 2
     queue: int = 8
 
@@ -60,6 +64,13 @@ class ServiceLimits:
                 "rate_hz",
                 f"{samples} samples over all strategies exceed this service's limit of {self.max_samples}; "
                 "lower rate_hz or plan fewer strategies or steps",
+            )
+        if request.ik == "neural-paper" and samples > self.max_paper_ik_samples:
+            raise LimitExceeded(
+                "ik",
+                f"'neural-paper' trains one network per instant in sequence; {samples} samples over all strategies "
+                f"exceed this service's limit of {self.max_paper_ik_samples} for it; use 'neural' (the same networks, "
+                "batched) or lower rate_hz",
             )
 
     def as_dict(self) -> dict[str, float]:

@@ -62,6 +62,20 @@ def test_service_equals_in_process_and_streams_in_order(tmp_path: Path) -> None:
         _verify_rrd(recording.payload.to_bytes(), tmp_path)
 
 
+def test_neural_ik_in_the_service_equals_in_process() -> None:
+    # Workers are spawned processes: torch loads there, and the seed makes them agree exactly.
+    port = free_port()
+    request = {"stairs": {"steps": 1}, "rate_hz": 100, "strategies": ["circular"], "ik": "neural", "ik_seed": 5}
+    with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "nn", "--workers", "1"), client_session(port) as s:
+        with PlanClient(s) as client:
+            result = client.plan(request)
+    ref = plan(PlannerConfig(steps=1, rate_hz=100.0, strategies=("circular",), ik="neural", ik_seed=5))
+    got = result.result["plans"]["circular"]
+    assert got["ik"]["solver"] == "neural"
+    np.testing.assert_array_equal(np.array(got["joints"]["theta1"]), ref.plans["circular"].joints[:, 0])
+    assert got["metrics"] == ref.plans["circular"].metrics.as_dict()
+
+
 def test_large_recording_and_default_consolidation(tmp_path: Path) -> None:
     port = free_port()
     with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "big", "--workers", "1"), client_session(port) as s:
@@ -87,6 +101,7 @@ def test_large_recording_and_default_consolidation(tmp_path: Path) -> None:
         ({"strategies": ["spline"]}, "schema", "strategies.0", "Input should be 'brachistochrone', 'circular' or 'virtual_slope' (got 'spline')"),
         ({"stairs": {"rise": 0.19, "tread": 0.28}, "foot": {"theta_c0": None}, "strategies": ["brachistochrone"], "rate_hz": 50}, "infeasible", "stairs", None),
         ({"stairs": {"steps": 20}, "rate_hz": 2000}, "limits", "rate_hz", None),
+        ({"ik": "neural-paper"}, "limits", "ik", "'neural-paper' trains one network per instant in sequence; 46503 samples over all strategies exceed this service's limit of 20000 for it; use 'neural' (the same networks, batched) or lower rate_hz"),
         (b"x" * 70_000, "limits", None, "request of 70000 bytes exceeds the limit of 65536"),
         (b"[" * 20_000 + b"]" * 20_000, "not_json", None, "request is nested too deeply to be read"),
         ({"stairs": {"tread": 0.15}}, "schema", "stairs.tread", None),
