@@ -66,9 +66,12 @@ def test_neural_ik_in_the_service_equals_in_process() -> None:
     # Workers are spawned processes: torch loads there, and the seed makes them agree exactly.
     port = free_port()
     request = {"stairs": {"steps": 1}, "rate_hz": 100, "strategies": ["circular"], "ik": "neural", "ik_seed": 5}
-    with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "nn", "--workers", "1"), client_session(port) as s:
-        with PlanClient(s) as client:
-            result = client.plan(request)
+    with (
+        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "nn", "--workers", "1"),
+        client_session(port) as s,
+        PlanClient(s) as client,
+    ):
+        result = client.plan(request)
     ref = plan(PlannerConfig(steps=1, rate_hz=100.0, strategies=("circular",), ik="neural", ik_seed=5))
     got = result.result["plans"]["circular"]
     assert got["ik"]["solver"] == "neural"
