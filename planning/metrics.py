@@ -55,6 +55,10 @@ class Metrics:
             of the solved joints and its planned target, in [m].
         zmp_margin: least distance of the one-mass ZMP inside the support polygon, in [m]
             (negative: outside).
+        zmp_margin_multibody: the same for the ZMP of the full multibody model (all link
+            masses and inertias, from the rate of centroidal momentum), in [m].
+        max_com_hip_distance: largest distance between the true centre of mass of the full
+            model and the hip, which the one-mass model assumes to coincide, in [m].
     """
 
     max_hip_height: float
@@ -63,6 +67,8 @@ class Metrics:
     min_foot_clearance: float
     max_ik_error: float
     zmp_margin: float
+    zmp_margin_multibody: float
+    max_com_hip_distance: float
 
     def as_dict(self) -> dict[str, float]:
         return {k: float(v) for k, v in asdict(self).items()}

@@ -35,6 +35,10 @@ class StrategyPlan:
         ik_iterations: (2, n) solver iterations per sample and leg.
         ik_residual: (2, n) solver-reported ankle error per sample and leg, in [m].
         metrics: figures of merit.
+        com: (n, 3) true centre of mass of the full model (the real robot, or the paper's
+            nine links), in [m].
+        zmp_x_multibody: (n,) ZMP x of the full model, in [m].
+        configuration: (n, nq) the real robot's Pinocchio configurations (None for the paper's).
     """
 
     strategy: str
@@ -50,6 +54,9 @@ class StrategyPlan:
     ik_iterations: np.ndarray
     ik_residual: np.ndarray
     metrics: Metrics
+    com: np.ndarray
+    zmp_x_multibody: np.ndarray
+    configuration: np.ndarray | None
 
 
 @dataclass(frozen=True)

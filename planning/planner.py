@@ -20,8 +20,11 @@ from planning.metrics import Metrics, joint_derivatives, support_interval
 from planning.plan import Plan, StrategyPlan
 from planning.stairs import Stairs
 from planning.timing import FootParameters, Timing
+from planning.whole_body import centroidal_zmp, real_ankles, solve_real_robot
+from robot.catalogue import PAPER_ROBOT, ROBOT_NAMES
 from robot.model import POINTS, BipedModel
 from robot.parameters import BipedParameters, LegGeometry
+from robot.real_robot import RealRobot
 
 __all__ = ["LIMITS", "PlannerConfig", "plan"]
 
@@ -51,6 +54,8 @@ class PlannerConfig:
         rate_hz: sampling rate in [Hz].
         ik: name of the inverse-kinematics solver.
         ik_seed: seed of the neural solvers (same seed, same answers).
+        robot_name: ``paper_toe_foot`` (the planar biped of ``robot``) or a real biped of
+            example-robot-data, whose derived planar geometry ``robot`` must then be.
     """
 
     robot: BipedParameters = field(default_factory=BipedParameters)
@@ -63,8 +68,13 @@ class PlannerConfig:
     rate_hz: float = 1000.0
     ik: str = "analytic"
     ik_seed: int = 0
+    robot_name: str = PAPER_ROBOT
 
     def __post_init__(self) -> None:
+        if self.robot_name not in ROBOT_NAMES:
+            raise RequestError(
+                "robot.name", f"unknown robot {self.robot_name!r}; valid choices: {', '.join(ROBOT_NAMES)}"
+            )
         lo, hi = LIMITS["rate_hz"]
         if not math.isfinite(self.rate_hz) or not lo <= self.rate_hz <= hi:
             raise RequestError("rate_hz", f"must be within [{lo:g}, {hi:g}] Hz, got {self.rate_hz!r}")
@@ -143,10 +153,17 @@ def plan(config: PlannerConfig) -> Plan:
     solver = make_solver(config.ik, config.ik_seed)
     clock.lap("ik")  # building a neural solver imports torch: count it as IK time
     warnings: list[str] = []
+    real = RealRobot.load(config.robot_name) if config.robot_name != PAPER_ROBOT else None
+    if real is not None and not real.description.toe_joint:
+        warnings.append(
+            f"{real.name} has no toe joint: flat-foot double support (foot.theta_a = 0); "
+            "the foot turns only about its toe tip (foot.theta_b)"
+        )
+    clock.lap("setup")
     plans = {}
     for name in config.strategies:
         plans[name] = _plan_strategy(
-            name, t, dt, steps, stairs, legs, config, model, feet, initial_pose, solver, warnings, clock
+            name, t, dt, steps, stairs, legs, config, model, feet, initial_pose, solver, warnings, clock, real
         )
     return Plan(model, stairs, feet, plans, clock.stages, warnings)
 
@@ -165,15 +182,23 @@ def _plan_strategy(
     solver: IKSolver,
     warnings: list[str],
     clock: _Clock,
+    real: RealRobot | None,
 ) -> StrategyPlan:
     strategy = STRATEGIES[name]
     pose = initial
     motion = HipMotion.plan(t, steps, stairs, config.timing, pose, strategy)
     # Lower the whole hip path until both legs reach their ankles everywhere: the paper's
     # adaptive height, applied to the strategy's own curve.
+    reach_legs, reach_ankles = legs, feet.ankle
+    if real is not None:
+        # A real ankle sits above its sole point: check the reach of the real thigh and shank.
+        h = real.geometry.ankle_height
+        reach_legs = tuple(LegGeometry(g.thigh, g.shank - h, g.sole, g.toe) for g in legs)  # type: ignore[assignment]
+        reach_ankles = real_ankles(feet.ankle, feet.sole, h)
     for attempt in range(_MAX_LOWERING_PASSES + 1):
         ceiling = np.minimum(
-            hip_ceiling(motion.hip, feet.ankle[0], legs[0], 1, t), hip_ceiling(motion.hip, feet.ankle[1], legs[1], 2, t)
+            hip_ceiling(motion.hip, reach_ankles[0], reach_legs[0], 1, t),
+            hip_ceiling(motion.hip, reach_ankles[1], reach_legs[1], 2, t),
         )
         excess = float(np.max(motion.hip[:, 1] - ceiling))
         if excess <= 1e-12:
@@ -211,9 +236,20 @@ def _plan_strategy(
     joints[:, 5], joints[:, 6] = feet.sole[0], feet.toe[0]
     joints[:, 7], joints[:, 8] = feet.sole[1], feet.toe[1]
     clock.lap("ik")
-    xyz = model.points(model.configuration(motion.hip, joints))
+    q_planar = model.configuration(motion.hip, joints)
+    xyz = model.points(q_planar)
     points = {p: xyz[:, i] for i, p in enumerate(POINTS)}
     clock.lap("kinematics")
+    if real is None:
+        full_model, q_full, configuration = model.model, q_planar, None
+    else:
+        try:
+            configuration = solve_real_robot(real, points, t).q
+        except NoSolutionFound as err:
+            raise NoSolutionFound(err.solver, err.leg, err.index, f"{name}: {err.problem}", err.time) from None
+        full_model, q_full = real.model, configuration
+    clock.lap("whole_body")
+    com, zmp_multibody = centroidal_zmp(full_model, q_full, t, points, feet.contact)
     targets = {"A1": feet.ankle[0], "A2": feet.ankle[1]}
     ik_error = max(float(np.max(np.linalg.norm(points[k] - targets[k], axis=1))) for k in targets)
     clearance = _clearance(points, feet, steps, stairs, t, config.timing.t3, residual)
@@ -221,6 +257,8 @@ def _plan_strategy(
     min_clearance = float(np.min(clearance[airborne])) if np.any(airborne) else math.inf
     lo, hi = support_interval(points, feet.contact)
     margin = float(np.min(np.minimum(motion.zmp - lo, hi - motion.zmp)))
+    margin_multibody = float(np.min(np.minimum(zmp_multibody - lo, hi - zmp_multibody)))
+    hip_xyz = np.column_stack([points["H"][:, 0], np.zeros(t.size), points["H"][:, 1]])
     _, acc, jerk = joint_derivatives(joints[:, :4], dt)
     hip = points["H"]
     metrics = Metrics(
@@ -230,6 +268,8 @@ def _plan_strategy(
         min_foot_clearance=min_clearance,
         max_ik_error=ik_error,
         zmp_margin=margin,
+        zmp_margin_multibody=margin_multibody,
+        max_com_hip_distance=float(np.max(np.linalg.norm(com - hip_xyz, axis=1))),
     )
     if pose.height < initial.height - 1e-9:
         warnings.append(
@@ -238,6 +278,10 @@ def _plan_strategy(
         )
     if margin < 0.0:
         warnings.append(f"{name}: the one-mass ZMP leaves the support polygon by {-margin:.4f} m")
+    if margin_multibody < 0.0:
+        warnings.append(
+            f"{name}: the multibody ZMP (all link masses) leaves the support polygon by {-margin_multibody:.4f} m"
+        )
     clock.lap("metrics")
     return StrategyPlan(
         strategy=name,
@@ -253,6 +297,9 @@ def _plan_strategy(
         ik_iterations=iterations,
         ik_residual=residual,
         metrics=metrics,
+        com=com,
+        zmp_x_multibody=zmp_multibody,
+        configuration=configuration,
     )
 
 

@@ -5,13 +5,14 @@ from __future__ import annotations
 import json
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ik import SOLVERS
 from planning.exceptions import RequestError
 from planning.hip import STRATEGIES
 from planning.planner import LIMITS, PlannerConfig
 from planning.timing import FootParameters, Timing
+from robot.catalogue import PAPER_ROBOT, REAL_ROBOTS
 from robot.parameters import BipedParameters
 
 __all__ = ["PlanRequest", "parse_request"]
@@ -59,11 +60,22 @@ class Masses(_Strict):
 
 
 class RobotSpec(_Strict):
-    """Which robot, with optional overrides of any link length or mass."""
+    """Which robot: the paper's (with optional overrides of any link length or mass) or a
+    biped of example-robot-data, whose geometry comes from its model (docs/robots.md)."""
 
-    name: Literal["paper_toe_foot"] = "paper_toe_foot"
+    name: Literal["paper_toe_foot", "talos_legs", "romeo", "g1"] = "paper_toe_foot"
     links: Links = Field(default_factory=Links)
     masses: Masses = Field(default_factory=Masses)
+
+    @model_validator(mode="after")
+    def _overrides_only_for_the_paper_robot(self) -> RobotSpec:
+        if self.name != PAPER_ROBOT:
+            for section in ("links", "masses"):
+                if getattr(self, section).model_fields_set:
+                    raise ValueError(
+                        f"{section} overrides apply to {PAPER_ROBOT} only; {self.name} takes its own from its model"
+                    )
+        return self
 
 
 class StairsSpec(_Strict):
@@ -102,6 +114,8 @@ class OutputsSpec(_Strict):
     recording: bool = False
     ik: bool = False
     """Per-sample solver iterations and residuals [m] of both legs."""
+    configuration: bool = False
+    """A real robot's Pinocchio configurations per sample (base pose, then its joints in [rad])."""
 
 
 class PlanRequest(_Strict):
@@ -128,8 +142,26 @@ class PlanRequest(_Strict):
         return value
 
     def to_config(self) -> PlannerConfig:
-        """The planner's validated configuration (raises RequestError for bad values)."""
-        robot = BipedParameters(**self.robot.links.model_dump(), **self.robot.masses.model_dump())
+        """The planner's validated configuration (raises RequestError for bad values).
+
+        A real robot plans with its derived planar geometry; without a toe joint its foot
+        cannot turn about S, so ``foot.theta_a`` is 0 unless given (and must then be 0).
+        """
+        foot = self.foot.model_dump()
+        if self.robot.name == PAPER_ROBOT:
+            robot = BipedParameters(**self.robot.links.model_dump(), **self.robot.masses.model_dump())
+        else:
+            from robot.real_robot import RealRobot  # loads example-robot-data: real robots only
+
+            robot = RealRobot.load(self.robot.name).parameters()
+            if not REAL_ROBOTS[self.robot.name].toe_joint:
+                if "theta_a" in self.foot.model_fields_set and self.foot.theta_a != 0.0:
+                    raise RequestError(
+                        "foot.theta_a",
+                        f"{self.robot.name} has no toe joint, so its foot cannot turn about S: must be 0, "
+                        f"got {self.foot.theta_a!r}",
+                    )
+                foot["theta_a"] = 0.0
         return PlannerConfig(
             robot=robot,
             rise=self.stairs.rise,
@@ -137,10 +169,11 @@ class PlanRequest(_Strict):
             steps=self.stairs.steps,
             strategies=tuple(self.strategies),
             timing=Timing(**self.timing.model_dump()),
-            foot=FootParameters(**self.foot.model_dump()),
+            foot=FootParameters(**foot),
             rate_hz=self.rate_hz,
             ik=self.ik,
             ik_seed=self.ik_seed,
+            robot_name=self.robot.name,
         )
 
 

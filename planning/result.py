@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import asdict
 from typing import Any
 
 import numpy as np
@@ -9,6 +10,7 @@ import numpy as np
 from planning.plan import Plan, StrategyPlan
 from planning.request import PlanRequest
 from planning.stairs import TOE_SETBACK
+from robot.catalogue import PAPER_ROBOT
 from robot.model import POINTS
 
 __all__ = ["PAPER_TABLE_IV", "result_document"]
@@ -47,6 +49,8 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
         "mean_iterations": float(sp.ik_iterations.mean()) if sp.ik_iterations.size else 0.0,
         "max_residual": float(sp.ik_residual.max(initial=0.0)),
     }
+    if wanted.configuration and sp.configuration is not None:
+        out["configuration"] = sp.configuration.tolist()
     if wanted.ik:
         out["ik"]["iterations"] = {f"leg{k + 1}": sp.ik_iterations[k].tolist() for k in range(2)}
         out["ik"]["residual"] = {f"leg{k + 1}": sp.ik_residual[k].tolist() for k in range(2)}
@@ -65,13 +69,22 @@ def result_document(request: PlanRequest, plan: Plan, timing: dict[str, float] |
         timing: stage timings [s] to report; defaults to the plan's own.
     """
     stairs = plan.stairs
+    used = plan.robot.parameters
+    robot: dict[str, Any] = {
+        "name": request.robot.name,
+        "links": {f"l{i}": getattr(used, f"l{i}") for i in range(1, 10)},
+        "masses": {f"m{i}": getattr(used, f"m{i}") for i in range(1, 10)},
+    }
+    if request.robot.name != PAPER_ROBOT:
+        from robot.real_robot import RealRobot
+
+        real = RealRobot.load(request.robot.name)
+        robot["summary"] = real.description.summary
+        robot["geometry"] = asdict(real.geometry)
+        robot["leg_joints"] = [list(leg.joints) for leg in real.description.legs]
     return {
         "request": request.model_dump(mode="json"),
-        "robot": {
-            "name": request.robot.name,
-            "links": request.robot.links.model_dump(),
-            "masses": request.robot.masses.model_dump(),
-        },
+        "robot": robot,
         "stairs": {
             "rise": stairs.rise,
             "tread": stairs.tread,

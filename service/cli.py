@@ -17,6 +17,9 @@ __all__ = ["main"]
 
 def _add_request_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", type=Path, help="request as a JSON file; flags below override it")
+    p.add_argument(
+        "--robot", help="robot: paper_toe_foot (default) or a biped of example-robot-data (stairs robots lists them)"
+    )
     p.add_argument("--rise", type=float, help="stair rise [m] (default 0.17)")
     p.add_argument("--tread", type=float, help="stair tread [m] (default 0.29)")
     p.add_argument("--steps", type=int, help="number of rises (default 3)")
@@ -74,6 +77,7 @@ def _parser() -> argparse.ArgumentParser:
     h.add_argument("--any", action="store_true", help="accept a replica on any host")
     h.add_argument("--timeout", type=float, default=5.0, help="seconds to wait for the answer")
 
+    sub.add_parser("robots", help="list the robots and their derived sagittal geometry")
     v = sub.add_parser("view", help="open a recording in the rerun viewer of the installed rerun-sdk")
     v.add_argument("file", type=Path, help="a .rrd file written by stairs plan --rrd or stairs request --rrd")
 
@@ -110,6 +114,8 @@ def _request_data(args: argparse.Namespace) -> dict[str, Any]:
             raise StairsError("config", f"{args.config} is not valid JSON: {err}") from None
         if not isinstance(data, dict):
             raise StairsError("config", f"{args.config} must hold a JSON object")
+    if args.robot is not None:
+        data["robot"] = {**_section(data, "robot"), "name": args.robot}
     flags = {k: getattr(args, k) for k in ("rise", "tread", "steps") if getattr(args, k) is not None}
     if flags:
         data["stairs"] = {**_section(data, "stairs"), **flags}
@@ -351,6 +357,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _view(args)
         if args.command == "health":
             return _health(args)
+        if args.command == "robots":
+            from service.robot_table import robot_table
+
+            print(robot_table())
+            return 0
     except StairsError as err:
         print(f"stairs: error: {err}", file=sys.stderr)
         return 2

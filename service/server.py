@@ -19,6 +19,7 @@ import zenoh
 from planning.exceptions import RequestError, StairsError
 from planning.hip import STRATEGIES
 from planning.request import parse_request
+from robot.catalogue import ROBOT_NAMES
 from service.limits import LimitExceeded, ServiceLimits
 from service.worker import plan_request, start_worker, warm_up
 
@@ -120,7 +121,7 @@ class PlanningServer:
             "version": metadata.version("stairs-descent"),
             "replica": self.replica,
             "prefix": self.prefix,
-            "robots": ["paper_toe_foot"],
+            "robots": list(ROBOT_NAMES),
             "strategies": list(STRATEGIES),
             "ik": sorted(SOLVERS),
             "limits": self.limits.as_dict(),

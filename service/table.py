@@ -15,6 +15,8 @@ _COLUMNS = (
     ("min_foot_clearance", "min clearance [m]", "{:.4f}"),
     ("max_ik_error", "max IK error [m]", "{:.1e}"),
     ("zmp_margin", "ZMP margin [m]", "{:.4f}"),
+    ("zmp_margin_multibody", "multibody ZMP margin [m]", "{:.4f}"),
+    ("max_com_hip_distance", "CoM-hip [m]", "{:.3f}"),
 )
 
 

@@ -41,7 +41,18 @@ def _fail(data: Any) -> StairsError:
             "(got 'jacobian')",
         ),
         ({"ik_seed": -1}, "ik_seed: Input should be greater than or equal to 0 (got -1)"),
-        ({"robot": {"name": "atlas"}}, "robot.name: Input should be 'paper_toe_foot' (got 'atlas')"),
+        (
+            {"robot": {"name": "atlas"}},
+            "robot.name: Input should be 'paper_toe_foot', 'talos_legs', 'romeo' or 'g1' (got 'atlas')",
+        ),
+        (
+            {"robot": {"name": "g1", "links": {"l1": 0.5}}},
+            "robot: links overrides apply to paper_toe_foot only; g1 takes its own from its model",
+        ),
+        (
+            {"robot": {"name": "talos_legs"}, "foot": {"theta_a": 0.3}},
+            "foot.theta_a: talos_legs has no toe joint, so its foot cannot turn about S: must be 0, got 0.3",
+        ),
         ({"robot": {"links": {"l2": -1}}}, "robot.links.l2: Input should be greater than 0 (got -1)"),
         ({"stairs": {"height": 0.2}}, "stairs.height: Extra inputs are not permitted (got 0.2)"),
         (

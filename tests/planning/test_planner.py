@@ -175,7 +175,7 @@ def test_strategy_subset_and_rate() -> None:
     assert list(result.plans) == ["virtual_slope"]
     sp = result.plans["virtual_slope"]
     assert sp.t.size == round((2 * TIMING.t3 + TIMING.t2) * 100) + 1
-    assert set(result.timing) == {"setup", "sampling", "curves", "ik", "kinematics", "metrics"}
+    assert set(result.timing) == {"setup", "sampling", "curves", "ik", "kinematics", "whole_body", "metrics"}
 
 
 def test_steps_repeat_exactly_at_a_rate_that_does_not_divide_the_step() -> None:

@@ -40,3 +40,12 @@ def test_schema_strategies_are_the_planners() -> None:
 
 def test_theta_c0_null_means_derive() -> None:
     assert parse_request({"foot": {"theta_c0": None}}).to_config().foot.theta_c0 is None
+
+
+def test_the_schema_names_every_known_robot() -> None:
+    import typing
+
+    from planning.request import RobotSpec
+    from robot.catalogue import ROBOT_NAMES
+
+    assert typing.get_args(RobotSpec.model_fields["name"].annotation) == ROBOT_NAMES

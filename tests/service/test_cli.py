@@ -39,6 +39,7 @@ def test_plan_writes_json_recording_and_plots(tmp_path: Path, capsys: pytest.Cap
     assert all(len(bra["points"][p]) == n for p in POINTS)
     assert set(bra["metrics"]) == {
         "max_hip_height", "max_abs_joint_acc", "max_abs_joint_jerk", "min_foot_clearance", "max_ik_error", "zmp_margin",
+        "zmp_margin_multibody", "max_com_hip_distance",
     }  # fmt: skip
     np.testing.assert_allclose(np.array(bra["points"]["A1"]), np.array(bra["targets"]["A1"]), atol=1e-12)
     profile = np.array(doc["stairs"]["profile"])
@@ -164,3 +165,26 @@ def test_plan_with_a_neural_solver_reports_its_iterations_and_residuals(
     error = max(np.linalg.norm(np.array(points[a]) - np.array(targets[a]), axis=1).max() for a in ("A1", "A2"))
     assert plan_doc["metrics"]["max_ik_error"] == pytest.approx(error, abs=1e-15)
     assert error == pytest.approx(residual.max(), abs=1e-12)
+
+
+def test_robots_lists_every_robot_with_its_derived_geometry(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["robots"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split(" | ")[0].lstrip("| ") for line in lines[2:]] == [
+        "paper_toe_foot (Table I)", "talos_legs", "romeo", "g1",
+    ]  # fmt: skip
+    talos = lines[3].split(" | ")
+    assert talos[2:4] == ["0.380", "0.325"]  # thigh and shank of TALOS, from its URDF
+
+
+def test_a_real_robot_the_gait_does_not_fit_is_an_error_not_a_traceback(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "plan.json"
+    assert main(["plan", *FAST, "--robot", "g1", "--strategy", "circular", "--json", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(
+        "stairs: error: ik: solver 'whole-body' failed for leg 1 at t = 0.0000 s: circular: the g1 sole"
+    )
+    assert "left_ankle_pitch_joint (-0.873 rad, limits [-0.873, 0.524])" in err
+    assert not out.exists()

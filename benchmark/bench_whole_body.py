@@ -1,0 +1,65 @@
+"""Whole-body leg IK of a real robot against the planar closed form, on the same plan.
+
+Run: .venv/bin/python benchmark/bench_whole_body.py [--robot talos_legs]
+
+Plans the default stairs (circular hip, 1 kHz) with the robot's derived planar geometry,
+then times, per sample, the planar closed form for both legs and the robot's whole-body IK
+(two 6-joint legs to 6-D sole poses, damped least squares on Pinocchio frame Jacobians,
+warm-started). The whole-body IK runs on the samples before the first one the robot cannot
+follow (docs/robots.md); the script says how many that is.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import time
+
+import numpy as np
+
+from ik.analytic_ik import AnalyticIK
+from planning.exceptions import NoSolutionFound
+from planning.planner import PlannerConfig, plan
+from planning.timing import FootParameters
+from planning.whole_body import sole_targets
+from robot.real_robot import RealRobot
+from robot.whole_body_ik import WholeBodyIK
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--robot", default="talos_legs")
+    args = parser.parse_args()
+    robot = RealRobot.load(args.robot)
+    config = PlannerConfig(robot=robot.parameters(), strategies=("circular",), foot=FootParameters(0.0, 1.0472))
+    sp = plan(config).plans["circular"]
+    points, t = sp.points, sp.t
+    base = np.zeros((t.size, 3))
+    base[:, 0] = points["H"][:, 0] - robot.geometry.hip_offset[0]
+    base[:, 2] = points["H"][:, 1] - robot.geometry.hip_offset[1]
+    soles = sole_targets(robot, points)
+    ik = WholeBodyIK(robot)
+    try:
+        ik.solve(base, soles, t)
+        n = t.size
+    except NoSolutionFound as err:
+        n = err.index
+    start = time.perf_counter()
+    sol = ik.solve(base[:n], (soles[0][:n], soles[1][:n]), t[:n])
+    whole = (time.perf_counter() - start) / n
+    analytic = AnalyticIK()
+    start = time.perf_counter()
+    for leg in (1, 2):
+        analytic.solve(sp.targets[f"A{leg}"][:n] - points["H"][:n], config.robot.leg(leg), leg)
+    closed = (time.perf_counter() - start) / n
+    print(f"machine: {platform.processor() or platform.machine()}, {args.robot}, {n} of {t.size} samples followed")
+    print("| solver | us per sample (both legs) | iterations mean / max | max sole error [m] |")
+    print("|---|---|---|---|")
+    print(f"| whole-body DLS | {whole * 1e6:.1f} | {sol.iterations.mean():.2f} / {sol.iterations.max()} | "
+          f"{sol.position_error.max():.1e} |")  # fmt: skip
+    print(f"| planar closed form | {closed * 1e6:.3f} | 0 / 0 | - |")
+    print(f"ratio whole-body / closed form: {whole / closed:.0f}")
+
+
+if __name__ == "__main__":
+    main()

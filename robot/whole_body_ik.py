@@ -1,0 +1,137 @@
+"""Inverse kinematics of a real biped's legs: damped least squares on Pinocchio frame Jacobians."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from planning.exceptions import NoSolutionFound
+from robot.real_robot import RealRobot
+
+__all__ = ["WholeBodyIK", "WholeBodySolution"]
+
+# Hip and ankle pitch of the initial crouch, in [rad]; the knee bends twice as much. The listed
+# robots flex hips and ankles negatively and knees positively about their pitch axes.
+_CROUCH = 0.3
+
+
+@dataclass(frozen=True)
+class WholeBodySolution:
+    """Joint trajectories of a real robot.
+
+    Attributes:
+        q: (n, nq) configurations (base pose, legs solved, other joints neutral).
+        position_error: (2, n) distance of each sole frame from its target, in [m].
+        rotation_error: (2, n) angle between each sole frame and its target, in [rad].
+        iterations: (n,) solver iterations per sample.
+    """
+
+    q: np.ndarray
+    position_error: np.ndarray
+    rotation_error: np.ndarray
+    iterations: np.ndarray
+
+
+class WholeBodyIK:
+    """Both legs of a real robot to 6-D sole targets, base pose given, sample by sample.
+
+    Each leg's six joints drive its sole frame to the target pose: the error is
+    ``log6(oMf^-1 oMdes)`` and the step the damped least-squares solution of the frame Jacobian
+    (with the log's Jacobian), as in Pinocchio's own CLIK example. Samples are warm-started from
+    the previous one, joints are clamped to their limits after each step, and a sample that does
+    not reach its target within ``max_iterations`` is a :class:`NoSolutionFound` naming the leg,
+    the time, the error and the joints at their limits.
+
+    Args:
+        tolerance: accepted sole position error in [m] (rotation error in [rad] alike).
+        damping: Levenberg-Marquardt damping of the least-squares step.
+    """
+
+    name = "whole-body"
+
+    def __init__(self, robot: RealRobot, tolerance: float = 1e-9, damping: float = 1e-8, max_iterations: int = 50):
+        self.robot = robot
+        self.tolerance = tolerance
+        self.damping = damping
+        self.max_iterations = max_iterations
+
+    def solve(self, base: np.ndarray, soles: tuple[list[pin.SE3], list[pin.SE3]], t: np.ndarray) -> WholeBodySolution:
+        """Configurations for base positions (n, 3) in [m] (upright) and sole targets per leg."""
+        robot = self.robot
+        model = robot.model
+        data = model.createData()
+        n = base.shape[0]
+        lower, upper = model.lowerPositionLimit, model.upperPositionLimit
+        q = self.crouch()
+        out = np.empty((n, model.nq))
+        pos_err = np.empty((2, n))
+        rot_err = np.empty((2, n))
+        iterations = np.zeros(n, dtype=np.int64)
+        eye = self.damping * np.eye(6)
+        for i in range(n):
+            q[:3] = base[i]
+            q[3:7] = (0.0, 0.0, 0.0, 1.0)
+            for k in range(self.max_iterations + 1):
+                pin.forwardKinematics(model, data, q)
+                errors = []
+                for leg in (0, 1):
+                    fid = robot.sole_ids[leg]
+                    current = pin.updateFramePlacement(model, data, fid)
+                    delta = current.actInv(soles[leg][i])
+                    errors.append(pin.log6(delta).vector)
+                worst = max(float(np.abs(e).max()) for e in errors)
+                if worst < self.tolerance or k == self.max_iterations:
+                    break
+                pin.computeJointJacobians(model, data, q)
+                for leg in (0, 1):
+                    fid = robot.sole_ids[leg]
+                    delta = data.oMf[fid].actInv(soles[leg][i])
+                    jac = pin.getFrameJacobian(model, data, fid, pin.LOCAL)[:, robot.leg_v[leg]]
+                    jac = pin.Jlog6(delta.inverse()) @ jac
+                    step = jac.T @ np.linalg.solve(jac @ jac.T + eye, errors[leg])
+                    idx = robot.leg_q[leg]
+                    q[idx] = np.clip(q[idx] + step, lower[idx], upper[idx])
+            iterations[i] = k
+            for leg in (0, 1):
+                pos_err[leg, i] = float(np.linalg.norm(errors[leg][:3]))
+                rot_err[leg, i] = float(np.linalg.norm(errors[leg][3:]))
+            outside = any(
+                np.any(q[robot.leg_q[leg]] < lower[robot.leg_q[leg]] - 1e-9)
+                or np.any(q[robot.leg_q[leg]] > upper[robot.leg_q[leg]] + 1e-9)
+                for leg in (0, 1)
+            )
+            if worst >= self.tolerance or outside:
+                leg = 0 if np.abs(errors[0]).max() >= np.abs(errors[1]).max() else 1
+                raise NoSolutionFound(
+                    self.name, leg + 1, i, self._why(q, leg, pos_err[leg, i], rot_err[leg, i]), float(t[i])
+                )
+            out[i] = q
+        return WholeBodySolution(out, pos_err, rot_err, iterations)
+
+    def crouch(self) -> np.ndarray:
+        """The first sample's initial guess: knees bent forward, so the solver starts on the
+        human branch (from straight legs it may bend a knee backwards, beyond its limits)."""
+        model, robot = self.robot.model, self.robot
+        q = robot.neutral()
+        for leg in robot.description.legs:
+            for jname, angle in ((leg.hip, -_CROUCH), (leg.knee, 2.0 * _CROUCH), (leg.ankle, -_CROUCH)):
+                j = model.joints[model.getJointId(jname)].idx_q
+                q[j] = np.clip(angle, model.lowerPositionLimit[j], model.upperPositionLimit[j])
+        return q
+
+    def _why(self, q: np.ndarray, leg: int, position: float, rotation: float) -> str:
+        model = self.robot.model
+        idx = self.robot.leg_q[leg]
+        names = self.robot.description.legs[leg].joints
+        at = [
+            f"{n} ({q[j]:.3f} rad, limits [{model.lowerPositionLimit[j]:.3f}, {model.upperPositionLimit[j]:.3f}])"
+            for n, j in zip(names, idx, strict=True)
+            if q[j] <= model.lowerPositionLimit[j] + 1e-9 or q[j] >= model.upperPositionLimit[j] - 1e-9
+        ]  # fmt: skip
+        limits = f"; at or beyond their limits: {', '.join(at)}" if at else ""
+        return (
+            f"the {self.robot.name} sole stays {position:.3g} m and {rotation:.3g} rad from its target "
+            f"after {self.max_iterations} iterations{limits}"
+        )
