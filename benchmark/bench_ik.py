@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import time
 from collections.abc import Callable
 
 import numpy as np
 import pinocchio as pin
 import torch
+from machine import cpu_name
 
 from ik.amortised_ik import AmortisedIK
 from ik.analytic_ik import AnalyticIK
@@ -35,17 +35,6 @@ from ik.workspace_network import WorkspaceNetwork
 from planning.planner import PlannerConfig, plan
 from robot.model import BipedModel
 from robot.parameters import LegGeometry
-
-
-def _cpu() -> str:
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 class PinocchioDLS(IKSolver):
@@ -145,7 +134,7 @@ def main() -> None:
 
     base = {r["solver"]: r["us_per_sample"] for r in rows_out}
     paper = base.get("neural-paper")
-    print(f"machine: {_cpu()}, {torch.get_num_threads()} torch threads, device {default_device()}")
+    print(f"machine: {cpu_name()}, {torch.get_num_threads()} torch threads, device {default_device()}")
     if torch.cuda.is_available():
         print(f"gpu: {torch.cuda.get_device_name()}")
     print(f"targets: {n} ({n // 2} per leg) from the default plan at 1 kHz")
@@ -162,7 +151,7 @@ def main() -> None:
     print(f"\namortised inference + refinement on 1e6 samples: {1e6 / dt_big:.3g} samples/s ({dt_big:.2f} s)")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"machine": _cpu(), "device": str(default_device()), "samples": n, "rows": rows_out,
+            json.dump({"machine": cpu_name(), "device": str(default_device()), "samples": n, "rows": rows_out,
                        "amortised_samples_per_s": 1e6 / dt_big, "prepare_s": prepare}, f, indent=2)  # fmt: skip
 
 

@@ -17,22 +17,12 @@ import statistics
 import time
 
 import numpy as np
+from machine import cpu_name
 
 from planning.planner import PlannerConfig, plan
 from planning.request import parse_request
 from planning.result import result_document
 from service.recording import build_recording
-
-
-def _cpu() -> str:
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def _closed_form_points(hip: np.ndarray, th: np.ndarray, lengths: tuple[float, ...]) -> np.ndarray:
@@ -75,7 +65,7 @@ def main() -> None:
         start = time.perf_counter()
         size = len(build_recording(default, "bench"))
         record_times.append(time.perf_counter() - start)
-    print(f"machine: {_cpu()}, {platform.python_implementation()} {platform.python_version()}")
+    print(f"machine: {cpu_name()}, {platform.python_implementation()} {platform.python_version()}")
     print(f"plan: brachistochrone, 3 steps, 1 kHz, {n} samples, {args.repeat} repeats after 3 warm-up runs\n")
     print("| stage | median [ms] | best [ms] | per sample [us] (median) |")
     print("|---|---:|---:|---:|")

@@ -12,10 +12,10 @@ follow (docs/robots.md); the script says how many that is.
 from __future__ import annotations
 
 import argparse
-import platform
 import time
 
 import numpy as np
+from machine import cpu_name
 
 from ik.analytic_ik import AnalyticIK
 from planning.exceptions import NoSolutionFound
@@ -52,7 +52,7 @@ def main() -> None:
     for leg in (1, 2):
         analytic.solve(sp.targets[f"A{leg}"][:n] - points["H"][:n], config.robot.leg(leg), leg)
     closed = (time.perf_counter() - start) / n
-    print(f"machine: {platform.processor() or platform.machine()}, {args.robot}, {n} of {t.size} samples followed")
+    print(f"machine: {cpu_name()}, {args.robot}, {n} of {t.size} samples followed")
     print("| solver | us per sample (both legs) | iterations mean / max | max sole error [m] |")
     print("|---|---|---|---|")
     print(f"| whole-body DLS | {whole * 1e6:.1f} | {sol.iterations.mean():.2f} / {sol.iterations.max()} | "
