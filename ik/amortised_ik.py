@@ -14,8 +14,10 @@ from robot.parameters import LegGeometry
 
 __all__ = ["AmortisedIK"]
 
-REFINE_STEPS = 6
-"""Most Gauss-Newton steps after the network's guess (three or four suffice in the workspace)."""
+REFINE_STEPS = 40
+"""Most Gauss-Newton steps after the network's guess: 3-5 in the workspace; a knee within
+0.01 rad of straight takes ~11, an exactly straight one ~19 (all samples stop together once
+every one is refined)."""
 
 ACCURACY = 1e-9
 """Largest accepted ankle error after refinement, in [m]."""
@@ -39,8 +41,10 @@ class AmortisedIK(IKSolver):
         self.device = torch.device(device) if device is not None else default_device()
 
     def solve(self, targets: np.ndarray, leg: LegGeometry, leg_index: int) -> IKSolution:
-        targets = np.asarray(targets, dtype=float)
+        targets = self.as_targets(targets)
         self.check_reach(targets, leg, leg_index)
+        if not len(targets):
+            return self.empty()
         net = WorkspaceNetwork.for_leg(leg, self.seed, self.device)
         x = torch.as_tensor(targets, dtype=torch.float64, device=self.device)
         with torch.no_grad():
@@ -48,7 +52,7 @@ class AmortisedIK(IKSolver):
         hip, knee, residual, steps = refine(guess[:, 0], guess[:, 1], x, leg, REFINE_STEPS)
         hip_np, knee_np = self.wrap(hip.cpu().numpy()), self.wrap(knee.cpu().numpy())
         residual_np = residual.cpu().numpy()
-        bad = (residual_np > ACCURACY) | (knee_np < 0.0)
+        bad = ~(residual_np <= ACCURACY) | (knee_np < 0.0)  # NaN is bad too
         if np.any(bad):
             k = int(np.argmax(bad))
             raise NoSolutionFound(

@@ -22,7 +22,7 @@ class AnalyticIK(IKSolver):
     name = "analytic"
 
     def solve(self, targets: np.ndarray, leg: LegGeometry, leg_index: int) -> IKSolution:
-        targets = np.asarray(targets, dtype=float)
+        targets = self.as_targets(targets)
         distance = self.check_reach(targets, leg, leg_index)
         u = targets[:, 0]
         v = -targets[:, 1]

@@ -50,12 +50,16 @@ def train(networks: InstantNetworks, x: torch.Tensor, leg: LegGeometry) -> Train
     Each network follows its own gradient descent ``W <- W - a dE/dW`` and stops on its own
     (threshold or iteration cap); finished networks leave the working set, so the cost follows
     the networks still training. One guard, not in the paper: a network whose loss rose on its
-    last step halves its own step ``a`` for the rest of this instant. Warm-started networks sit at
-    the edge of stability (a * largest Hessian eigenvalue close to 2) and, without the guard,
-    fall into a period-2 oscillation that never converges (docs/ik.md has the measurements).
+    last step halves its own step ``a``, which then grows back by 5 % per falling step up to the
+    paper's rate. Warm-started networks sit at the edge of stability (a * largest Hessian
+    eigenvalue close to 2) and, without the guard, fall into a period-2 oscillation that never
+    converges (docs/ik.md has the measurements).
     """
     n = networks.size
     device = x.device
+    if n == 0:
+        empty = torch.zeros(0, dtype=torch.float64, device=device)
+        return Training(networks.clone(), torch.zeros(0, dtype=torch.int64, device=device), empty)
     out = networks.clone()
     iterations = torch.zeros(n, dtype=torch.int64, device=device)
     final = torch.empty(n, dtype=torch.float64, device=device)

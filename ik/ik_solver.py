@@ -59,6 +59,20 @@ class IKSolver(abc.ABC):
         return np.stack([x, z], axis=-1)
 
     @staticmethod
+    def as_targets(targets: np.ndarray) -> np.ndarray:
+        """``targets`` as an (n, 2) float array; any other shape is a programming error."""
+        out = np.asarray(targets, dtype=float)
+        if out.ndim != 2 or out.shape[1] != 2:
+            raise ValueError(f"targets must have shape (n, 2), got {out.shape}")
+        return out
+
+    @staticmethod
+    def empty() -> IKSolution:
+        """The solution for no targets."""
+        none = np.zeros(0)
+        return IKSolution(none, none, none, np.zeros(0, dtype=np.int64), np.zeros(0, dtype=bool))
+
+    @staticmethod
     def check_reach(targets: np.ndarray, leg: LegGeometry, leg_index: int) -> np.ndarray:
         """Hip-to-target distances (n,) in [m]; raises TargetOutOfReach at the first bad one."""
         distance = np.hypot(targets[:, 0], targets[:, 1])

@@ -45,8 +45,10 @@ class NeuralIK(IKSolver):
         return torch.remainder(angle + torch.pi, 2.0 * torch.pi) - torch.pi
 
     def solve(self, targets: np.ndarray, leg: LegGeometry, leg_index: int) -> IKSolution:
-        targets = np.asarray(targets, dtype=float)
+        targets = self.as_targets(targets)
         self.check_reach(targets, leg, leg_index)
+        if not len(targets):
+            return self.empty()
         x = torch.as_tensor(targets, dtype=torch.float64, device=self.device)
         training = self.train(x, leg, torch.Generator().manual_seed(self.seed))
         angles = training.networks.angles(x).cpu().numpy()

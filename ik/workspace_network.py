@@ -7,6 +7,7 @@ import json
 import logging
 import math
 import os
+import pickle
 import tempfile
 from pathlib import Path
 
@@ -119,26 +120,56 @@ class WorkspaceNetwork(nn.Module):
         """The trained network of this leg: from memory, from the disk cache, or trained now
         (a few seconds) and written to the cache for the next process."""
         key = cls.key(leg, seed)
-        if key in _loaded:
-            return _loaded[key].to(device)
-        net = cls(leg)
-        path = cache_dir() / "ik" / f"{key}.pt"
-        if path.is_file():
-            net.load_state_dict(torch.load(path, map_location="cpu", weights_only=True))
-        else:
-            net.fit(seed)
-            _save(net, path)
-        net.eval()
-        _loaded[key] = net
-        return net.to(device)
+        cached = _loaded.get(key)
+        if cached is None:
+            cached = cls(leg)
+            path = cache_dir() / "ik" / f"{key}.pt"
+            if not _load(cached, path):
+                cached.fit(seed)
+                _save(cached, path)
+            cached.eval()
+            _loaded[key] = cached  # kept on the CPU; other devices get their own copy
+        if device.type == "cpu":
+            return cached
+        copy = cls(leg)
+        copy.load_state_dict(cached.state_dict())
+        return copy.eval().to(device)
+
+
+def _load(net: WorkspaceNetwork, path: Path) -> bool:
+    """Fill ``net`` from ``path``; False (and a warning) when absent or unreadable."""
+    if not path.is_file():
+        return False
+    try:
+        net.load_state_dict(torch.load(path, map_location="cpu", weights_only=True))
+    except (
+        OSError,
+        RuntimeError,
+        EOFError,
+        ValueError,
+        KeyError,
+        pickle.UnpicklingError,
+    ) as err:  # torch's load errors
+        _log.warning("ignoring the unreadable IK network cache %s (%s); retraining", path, err)
+        return False
+    return True
 
 
 def _save(net: WorkspaceNetwork, path: Path) -> None:
-    # Write then rename, so that concurrent workers never read a half-written file.
+    # Write, flush to disk, then rename: concurrent workers never read a half-written file.
+    temporary: str | None = None
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         with tempfile.NamedTemporaryFile(dir=path.parent, suffix=".tmp", delete=False) as f:
+            temporary = f.name
             torch.save(net.state_dict(), f)
-        os.replace(f.name, path)
-    except OSError as err:
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(temporary, 0o644)  # readable by other users sharing the cache
+        os.replace(temporary, path)
+        temporary = None
+    except (OSError, RuntimeError) as err:
         _log.warning("cannot cache the IK network in %s (%s); it will be retrained next time", path.parent, err)
+    finally:
+        if temporary is not None:
+            Path(temporary).unlink(missing_ok=True)

@@ -63,6 +63,9 @@ class TargetOutOfReach(InfeasiblePlan):
         self.time = time
         self.shortest = shortest
         when = f"t = {time:.4f} s" if time is not None else f"sample {index}"
+        if distance != distance or distance in (float("inf"), float("-inf")):  # NaN or inf
+            super().__init__("stairs", f"leg {leg} has a non-finite ankle target at {when}")
+            return
         why = (
             f"{distance:.4f} m < {shortest:.4f} m, the closest a fully bent knee brings it"
             if distance < shortest

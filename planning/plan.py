@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from planning.collision import FootDistance
 from planning.feet import FeetTrajectory
 from planning.hip_motion import HipPose
 from planning.metrics import Metrics
@@ -39,6 +40,8 @@ class StrategyPlan:
             nine links), in [m].
         zmp_x_multibody: (n,) ZMP x of the full model, in [m].
         configuration: (n, nq) the real robot's Pinocchio configurations (None for the paper's).
+        foot_distance: per leg, coal's distance of the swinging foot from the stairs and its
+            closest instant (planning/collision.py).
     """
 
     strategy: str
@@ -57,6 +60,7 @@ class StrategyPlan:
     com: np.ndarray
     zmp_x_multibody: np.ndarray
     configuration: np.ndarray | None
+    foot_distance: tuple[FootDistance, FootDistance]
 
 
 @dataclass(frozen=True)

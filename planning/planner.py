@@ -11,6 +11,7 @@ import numpy as np
 from ik import SOLVERS, IKSolver, make_solver
 from planning.adaptive_height import KNEE_LIMIT, adaptive_pose, check_height, hip_ceiling
 from planning.clearance import foot_clearance
+from planning.collision import StairsCollision
 from planning.exceptions import CollisionError, InfeasiblePlan, NoSolutionFound, RequestError, TargetOutOfReach
 from planning.feet import AIRBORNE, FeetTrajectory
 from planning.gait import Step, step_sequence
@@ -39,6 +40,9 @@ MAX_SAMPLES = 2_000_000
 """Most samples over all strategies of one plan (about 1.5 GB of points and joints)."""
 
 _MAX_LOWERING_PASSES = 6
+
+IK_ALLOWANCE = 1e-5
+"""Largest IK residual, in [m], that the collision checks forgive (the paper's network threshold)."""
 
 
 @dataclass(frozen=True)
@@ -252,7 +256,14 @@ def _plan_strategy(
     com, zmp_multibody = centroidal_zmp(full_model, q_full, t, points, feet.contact)
     targets = {"A1": feet.ankle[0], "A2": feet.ankle[1]}
     ik_error = max(float(np.max(np.linalg.norm(points[k] - targets[k], axis=1))) for k in targets)
-    clearance = _clearance(points, feet, steps, stairs, t, config.timing.t3, residual)
+    ignore = _ignore_masks(feet, steps, t, config.timing.t3, stairs.profile().shape[0] - 1)
+    clearance = _clearance(points, feet, stairs, ignore, t, residual)
+    distances = StairsCollision(model, stairs).distances(q_planar, feet.contact == AIRBORNE, ignore)
+    for leg, d in enumerate(distances, start=1):
+        inside = d.depth - np.minimum(residual[leg - 1], IK_ALLOWANCE)
+        if np.max(inside) > 1e-9:
+            i = int(np.argmax(inside))
+            raise CollisionError(leg, float(t[i]), -float(d.depth[i]))
     airborne = feet.contact == AIRBORNE
     min_clearance = float(np.min(clearance[airborne])) if np.any(airborne) else math.inf
     lo, hi = support_interval(points, feet.contact)
@@ -300,37 +311,47 @@ def _plan_strategy(
         com=com,
         zmp_x_multibody=zmp_multibody,
         configuration=configuration,
+        foot_distance=distances,
     )
+
+
+def _ignore_masks(feet: FeetTrajectory, steps: list[Step], t: np.ndarray, period: float, segments: int) -> np.ndarray:
+    """(2, n, segments): per leg and sample, the outline segments a swinging foot may touch by
+    design (the treads it leaves from and lands on)."""
+    step_of = np.minimum((t // period).astype(int), len(steps)) + 1
+    ignore = np.zeros((2, t.size, segments), dtype=bool)
+    for leg in (1, 2):
+        airborne = feet.contact[leg - 1] == AIRBORNE
+        for step in steps:
+            if step.swing_leg == leg:
+                rows = np.flatnonzero(airborne & (step_of == step.index))
+                ignore[leg - 1][np.ix_(rows, np.array([2 * step.swing_from, 2 * step.swing_to]))] = True
+    return ignore
 
 
 def _clearance(
     points: dict[str, np.ndarray],
     feet: FeetTrajectory,
-    steps: list[Step],
     stairs: Stairs,
+    ignore: np.ndarray,
     t: np.ndarray,
-    period: float,
     ik_residual: np.ndarray,
 ) -> np.ndarray:
     """Signed clearance per leg and sample; raises CollisionError on penetration.
 
     A foot resting on a tread sits within its IK residual of it (1e-5 m for the paper's
-    networks), so only penetration deeper than that residual is a collision.
+    networks), so only penetration deeper than that residual, and never more than
+    IK_ALLOWANCE, is a collision: an unconverged sample does not excuse a deeper one.
     """
     profile = stairs.profile()
-    step_of = np.minimum((t // period).astype(int), len(steps)) + 1
     out = np.empty((2, t.size))
     for leg in (1, 2):
         foot = np.stack([points[f"A{leg}"], points[f"S{leg}"], points[f"T{leg}"]], axis=1)
-        # The treads a swinging foot leaves and lands on are where it touches by design.
-        ignore = np.zeros((t.size, profile.shape[0] - 1), dtype=bool)
         airborne = feet.contact[leg - 1] == AIRBORNE
-        for step in steps:
-            if step.swing_leg == leg:
-                rows = np.flatnonzero(airborne & (step_of == step.index))
-                ignore[np.ix_(rows, np.array([2 * step.swing_from, 2 * step.swing_to]))] = True
-        out[leg - 1] = foot_clearance(foot, profile, stairs.surface(foot[..., 0]), ignore, np.flatnonzero(airborne))
-        depth = out[leg - 1] + ik_residual[leg - 1]
+        out[leg - 1] = foot_clearance(
+            foot, profile, stairs.surface(foot[..., 0]), ignore[leg - 1], np.flatnonzero(airborne)
+        )
+        depth = out[leg - 1] + np.minimum(ik_residual[leg - 1], IK_ALLOWANCE)
         worst = int(np.argmin(depth))
         if depth[worst] < -1e-9:
             raise CollisionError(leg, float(t[worst]), float(out[leg - 1, worst]))

@@ -42,6 +42,9 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
         out["zmp_x"] = sp.zmp_x.tolist()
         out["support_x"] = {"min": sp.support[0].tolist(), "max": sp.support[1].tolist()}
     out["metrics"] = sp.metrics.as_dict()
+    out["foot_distance"] = {
+        f"leg{k + 1}": {"min_distance": d.minimum, "time": float(sp.t[d.index])} for k, d in enumerate(sp.foot_distance)
+    }
     out["ik"] = {
         "solver": request.ik,
         "seed": request.ik_seed,

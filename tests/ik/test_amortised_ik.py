@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import torch
 
 import ik.workspace_network as workspace
 from ik.amortised_ik import AmortisedIK
+from ik.analytic_ik import AnalyticIK
 from ik.workspace_network import WorkspaceNetwork, cache_dir
 from planning.exceptions import TargetOutOfReach
 from planning.plan import Plan
@@ -44,6 +47,48 @@ def test_the_trained_network_is_cached_on_disk_and_reused(default_plan: Plan, mo
     np.testing.assert_array_equal(first.knee, again.knee)
 
 
+def test_an_unreadable_cache_file_is_retrained_and_replaced(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    monkeypatch.setenv("STAIRS_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(workspace, "_loaded", {})
+    leg = LegGeometry(0.4, 0.4, 0.12, 0.05)
+    path = tmp_path / "ik" / f"{WorkspaceNetwork.key(leg, 0)}.pt"
+    path.parent.mkdir(parents=True)
+    path.write_bytes(b"not a torch file")
+    fitted: list[int] = []
+    monkeypatch.setattr(WorkspaceNetwork, "fit", lambda self, seed: fitted.append(seed) or 0.0)
+    WorkspaceNetwork.for_leg(leg, 0, torch.device("cpu"))
+    assert fitted == [0]
+    assert "ignoring the unreadable IK network cache" in caplog.text
+    assert path.stat().st_size > 100  # replaced by a real state dict
+
+
+def test_other_devices_get_their_own_copy() -> None:
+    leg = LegGeometry(0.4, 0.4, 0.12, 0.05)
+    cpu = WorkspaceNetwork.for_leg(leg, 0, torch.device("cpu"))
+    meta = WorkspaceNetwork.for_leg(leg, 0, torch.device("meta"))
+    assert meta is not cpu
+    assert next(cpu.parameters()).device.type == "cpu"
+    assert next(meta.parameters()).device.type == "meta"
+
+
+def test_straight_and_nearly_straight_knees_are_refined_exactly() -> None:
+    leg = LegGeometry(0.4, 0.4, 0.12, 0.05)
+    knees = np.array([0.0, 0.01, 0.03, 0.05, 0.2])
+    targets = AnalyticIK.forward(np.full(5, 1.4), knees, leg)
+    sol = AmortisedIK().solve(targets, leg, 1)
+    assert float(sol.residual.max()) < 1e-9
+    np.testing.assert_allclose(sol.knee[1:], knees[1:], atol=1e-6)
+    assert abs(float(sol.knee[0])) < 1e-5  # at full stretch the knee is only pinned to sqrt(error)
+
+
+def test_no_target_and_one_target() -> None:
+    leg = LegGeometry(0.4, 0.4, 0.12, 0.05)
+    assert AmortisedIK().solve(np.zeros((0, 2)), leg, 1).hip.shape == (0,)
+    assert float(AmortisedIK().solve(np.array([[0.1, -0.7]]), leg, 1).residual[0]) < 1e-9
+
+
 def test_cache_key_follows_the_geometry_and_the_seed() -> None:
     a = LegGeometry(0.4, 0.4, 0.12, 0.05)
     assert WorkspaceNetwork.key(a, 0) == WorkspaceNetwork.key(LegGeometry(0.4, 0.4, 0.2, 0.1), 0)  # feet irrelevant
@@ -51,7 +96,7 @@ def test_cache_key_follows_the_geometry_and_the_seed() -> None:
     assert WorkspaceNetwork.key(a, 0) != WorkspaceNetwork.key(a, 1)
 
 
-def test_cache_dir_honours_the_environment(monkeypatch: pytest.MonkeyPatch, tmp_path) -> None:
+def test_cache_dir_honours_the_environment(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
     monkeypatch.setenv("STAIRS_CACHE_DIR", str(tmp_path / "here"))
     assert cache_dir() == tmp_path / "here"
     monkeypatch.delenv("STAIRS_CACHE_DIR")

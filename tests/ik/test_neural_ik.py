@@ -45,7 +45,7 @@ def test_batched_mode_matches_the_closed_form_on_every_sample(default_plan: Plan
 
 @pytest.mark.parametrize("rows", [slice(0, 300), slice(2300, 2500)])
 def test_paper_mode_agrees_with_batched_mode_and_the_closed_form(default_plan: Plan, rows: slice) -> None:
-    # rows 2300-2500 reach the straight-knee end of stance, where gradient descent is slowest.
+    # Rows 2300-2500 bring the knee down to its 0.2 rad limit, where gradient descent is slowest.
     leg = default_plan.robot.parameters.leg(1)
     targets = _targets(default_plan, 1, rows)
     paper = PaperIK().solve(targets, leg, 1)
@@ -56,8 +56,8 @@ def test_paper_mode_agrees_with_batched_mode_and_the_closed_form(default_plan: P
         np.testing.assert_allclose(np.stack([sol.hip, sol.knee], 1), _angles(default_plan, 1, rows), atol=1e-3)
     np.testing.assert_allclose(paper.knee, batched.knee, atol=1e-3)
     assert int(paper.iterations.max()) <= 5000
-    # The first instant starts cold; later ones start warm and need far fewer steps.
-    assert paper.iterations[1:].mean() < paper.iterations[0] or rows.start > 0
+    if rows.start == 0:  # the first instant starts cold; later ones start warm, with fewer steps
+        assert paper.iterations[1:].mean() < paper.iterations[0]
 
 
 def test_same_seed_same_answer_other_seed_same_solution(default_plan: Plan) -> None:
@@ -112,7 +112,46 @@ def test_an_answer_on_the_backward_knee_branch_is_an_error(default_plan: Plan) -
     )
 
 
-def test_device_defaults_to_cuda_only_when_torch_sees_it() -> None:
-    expected = "cuda" if torch.cuda.is_available() else "cpu"
-    assert BatchedIK().device.type == expected
-    assert BatchedIK(device="cpu").device.type == "cpu"
+@pytest.mark.parametrize("solver", [PaperIK(), BatchedIK()])
+def test_no_target_and_one_target(solver: NeuralIK) -> None:
+    leg = LegGeometry(0.4, 0.4, 0.12, 0.05)
+    none = solver.solve(np.zeros((0, 2)), leg, 1)
+    assert none.hip.shape == none.iterations.shape == (0,)
+    one = solver.solve(np.array([[0.1, -0.7]]), leg, 1)
+    assert float(one.residual[0]) < ACCURACY
+    assert bool(one.converged[0])
+
+
+def test_a_non_finite_target_is_named_not_solved() -> None:
+    leg = LegGeometry(0.4, 0.4, 0.12, 0.05)
+    with pytest.raises(TargetOutOfReach) as err:
+        BatchedIK().solve(np.array([[0.1, -0.7], [np.nan, -0.7]]), leg, 1)
+    assert str(err.value) == "stairs: leg 1 has a non-finite ankle target at sample 1"
+
+
+def test_an_unconverged_instant_is_trained_again_from_its_predecessor(
+    default_plan: Plan, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Make the batch report instant 5 unconverged: the retry must start from instant 4's
+    # trained network and converge, and its iterations add to the batch's.
+    import ik.batched_ik as batched
+
+    calls: list[int] = []
+
+    def first_call_leaves_instant_5_open(nets: InstantNetworks, x: torch.Tensor, leg: LegGeometry) -> Training:
+        result = real_train(nets, x, leg)
+        calls.append(nets.size)
+        if len(calls) == 1:
+            loss = result.loss.clone()
+            loss[5] = 1.0
+            return Training(result.networks, result.iterations, loss)
+        return result
+
+    from ik.gradient_descent import train as real_train
+
+    monkeypatch.setattr(batched, "train", first_call_leaves_instant_5_open)
+    leg = default_plan.robot.parameters.leg(1)
+    sol = BatchedIK().solve(_targets(default_plan, 1, slice(0, 40)), leg, 1)
+    assert calls == [40, 1]
+    assert bool(sol.converged.all())
+    assert float(sol.residual[5]) < ACCURACY

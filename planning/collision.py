@@ -1,0 +1,133 @@
+"""Foot-to-stairs distances with coal, through a Pinocchio GeometryModel of feet and stairs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from planning.stairs import Stairs
+from robot.model import BipedModel
+
+__all__ = ["FOOT_RADIUS", "SLAB", "FootDistance", "StairsCollision"]
+
+SLAB = 1e-6
+"""Thickness of each tread and riser slab, in [m]: the slab's outer face is the stair surface.
+Thin, so that a riser's slab does not reach back under its tread (the toe leaves a tread 1 cm
+behind its nosing)."""
+
+FOOT_RADIUS = 1e-6
+"""Radius of the capsule around each planar foot link, in [m] (added back to every distance)."""
+
+_WIDTH = 2.0  # [m] across the stairs: wider than any foot, so the y extent never matters
+
+
+@dataclass(frozen=True)
+class FootDistance:
+    """Least distance of one foot from the stairs over a plan.
+
+    Attributes:
+        distance: (n,) per-sample distance in [m] from the stair surfaces that count (inf
+            where not checked).
+        minimum: the least of them, in [m]. index: its sample.
+        depth: (n,) how deep the foot is inside the stair volume, in [m] (0: outside).
+    """
+
+    distance: np.ndarray
+    minimum: float
+    index: int
+    depth: np.ndarray
+
+
+class StairsCollision:
+    """The stairs as one coal box per outline segment (tread or riser), the feet as capsules.
+
+    The stair outline of :meth:`Stairs.profile` becomes slabs of thickness SLAB behind each
+    segment, fixed to the universe of a ``pinocchio.GeometryModel``; each foot link (A-S and
+    S-T) of the paper's model is a capsule of radius FOOT_RADIUS on its joint. Distances come
+    from ``pinocchio.computeDistances`` (coal's GJK/EPA), one pair per foot link and segment.
+    A segment can be left out per sample (the treads a swinging foot leaves and lands on),
+    as the planar check does. Thin slabs measure distance, not depth, so the solid stairs are
+    also there, one box under each tread, never left out: a foot overlapping one of them by
+    more than rounding is inside the stairs.
+    """
+
+    def __init__(self, model: BipedModel, stairs: Stairs) -> None:
+        self.model = model.model
+        self.geometry = pin.GeometryModel()
+        profile = stairs.profile()
+        self.segments = profile.shape[0] - 1
+        for k in range(self.segments):
+            (xa, za), (xb, zb) = profile[k], profile[k + 1]
+            horizontal = abs(za - zb) < 1e-12
+            size = (abs(xb - xa), _WIDTH, SLAB) if horizontal else (SLAB, _WIDTH, abs(za - zb))
+            # The slab lies below a tread and behind a riser (-x: the stairs descend along +x),
+            # its outer face on the outline.
+            centre = (
+                np.array([0.5 * (xa + xb), 0.0, za - 0.5 * SLAB])
+                if horizontal
+                else np.array([xa - 0.5 * SLAB, 0.0, 0.5 * (za + zb)])
+            )
+            obj = pin.GeometryObject(f"segment{k}", 0, pin.SE3(np.eye(3), centre), coal.Box(*size))
+            self.geometry.addGeometryObject(obj)
+        bottom = float(profile[-1, 1]) - 1.0
+        self.solids = []
+        for k in range(0, profile.shape[0] - 1, 2):  # segment 2k is a tread, from x0 to x1
+            (x0, z), (x1, _) = profile[k], profile[k + 1]
+            centre = np.array([0.5 * (x0 + x1), 0.0, 0.5 * (z + bottom)])
+            box = coal.Box(x1 - x0, _WIDTH, z - bottom)
+            self.solids.append(
+                self.geometry.addGeometryObject(
+                    pin.GeometryObject(f"solid{k // 2}", 0, pin.SE3(np.eye(3), centre), box)
+                )
+            )
+        p = model.parameters
+        self.links: list[tuple[int, int]] = []  # (leg, geometry id)
+        for leg, (sole, toe) in ((1, (p.l6, p.l7)), (2, (p.l8, p.l9))):
+            for joint, length in ((f"A{leg}", sole), (f"S{leg}", toe)):
+                jid = self.model.getJointId(joint)
+                # The capsule's axis is its local z; the link runs along the joint's local x.
+                turn = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.5 * np.pi, 0.0), np.array([0.5 * length, 0.0, 0.0]))
+                gid = self.geometry.addGeometryObject(
+                    pin.GeometryObject(f"foot{leg}_{joint}", jid, turn, coal.Capsule(FOOT_RADIUS, length))
+                )
+                self.links.append((leg, gid))
+        self.pairs: dict[tuple[int, int], int] = {}
+        for _, gid in self.links:
+            for k in [*range(self.segments), *self.solids]:
+                self.geometry.addCollisionPair(pin.CollisionPair(gid, k))
+                self.pairs[(gid, k)] = len(self.pairs)
+
+    def distances(self, q: np.ndarray, check: np.ndarray, ignore: np.ndarray) -> tuple[FootDistance, FootDistance]:
+        """Per-foot distances for configurations ``q`` (n, nq).
+
+        Args:
+            check: (2, n) True where a foot's distance is wanted (where it swings).
+            ignore: (2, n, segments) True where a segment does not count for that foot.
+        """
+        data = self.model.createData()
+        gdata = self.geometry.createData()
+        n = q.shape[0]
+        out = np.full((2, n), np.inf)
+        depth = np.zeros((2, n))
+        for i in np.flatnonzero(check.any(axis=0)):
+            pin.updateGeometryPlacements(self.model, data, self.geometry, gdata, q[i])
+            pin.computeDistances(self.geometry, gdata)
+            results = gdata.distanceResults
+            for leg, gid in self.links:
+                if not check[leg - 1, i]:
+                    continue
+                for k in range(self.segments):
+                    if not ignore[leg - 1, i, k]:
+                        d = results[self.pairs[(gid, k)]].min_distance + FOOT_RADIUS
+                        out[leg - 1, i] = min(out[leg - 1, i], d)
+                for k in self.solids:
+                    d = results[self.pairs[(gid, k)]].min_distance + FOOT_RADIUS
+                    depth[leg - 1, i] = max(depth[leg - 1, i], -d)
+        feet = []
+        for leg in (0, 1):
+            index = int(np.argmin(out[leg]))
+            feet.append(FootDistance(out[leg], float(out[leg, index]), index, depth[leg]))
+        return feet[0], feet[1]

@@ -1,0 +1,86 @@
+"""Foot-to-stairs distances with coal against hand computations and the planar clearance."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from planning.collision import SLAB, FootDistance, StairsCollision
+from planning.feet import AIRBORNE
+from planning.plan import Plan
+from planning.stairs import Stairs
+from robot.model import BipedModel
+
+MODEL = BipedModel.build()
+STAIRS = Stairs(0.17, 0.29, 2, MODEL.parameters.leg(1).foot)
+
+
+def _pose(ankle: tuple[float, float], foot_angle: float = 0.0) -> np.ndarray:
+    """A configuration with foot 1 flat (or turned by ``foot_angle``, toe down) at ``ankle``;
+    leg 2 folded high out of the way."""
+    hip = np.array([[ankle[0] - 0.1, ankle[1] + 0.7]])
+    joints = np.zeros((1, 9))
+    # Leg 1: reach the ankle with the closed form (thigh and shank 0.4 m).
+    d = np.array(ankle) - hip[0]
+    u, v = d[0], -d[1]
+    knee = math.acos((u * u + v * v - 0.32) / 0.32)
+    joints[0, 0] = math.atan2(v, u) - math.atan2(0.4 * math.sin(knee), 0.4 + 0.4 * math.cos(knee))
+    joints[0, 1] = knee
+    joints[0, 2], joints[0, 3] = -0.5, 2.5  # leg 2 folded up behind
+    joints[0, 4] = 0.5 * math.pi
+    joints[0, 5] = joints[0, 6] = foot_angle
+    joints[0, 7] = joints[0, 8] = 0.0
+    return MODEL.configuration(hip, joints)
+
+
+def _foot(q: np.ndarray) -> FootDistance:
+    collision = StairsCollision(MODEL, STAIRS)
+    check = np.array([[True], [False]])
+    ignore = np.zeros((2, 1, collision.segments), dtype=bool)
+    return collision.distances(q, check, ignore)[0]
+
+
+def _distance(q: np.ndarray) -> float:
+    foot = _foot(q)
+    assert foot.depth[0] == pytest.approx(0.0, abs=2 * SLAB)  # outside the stairs
+    return foot.minimum
+
+
+def test_a_flat_foot_above_the_landing_is_its_height_away() -> None:
+    assert _distance(_pose((-0.1, 0.05))) == pytest.approx(0.05, abs=2 * SLAB)
+
+
+def test_a_foot_in_front_of_a_riser_is_its_horizontal_gap_away() -> None:
+    # The heel (ankle A) is the rearmost foot point, 0.03 m ahead of the landing's riser face
+    # at x = nosing(0) and 0.06 m above tread 1: the riser is the nearest surface.
+    x = STAIRS.nosing(0) + 0.03
+    z = -STAIRS.rise + 0.06  # 6 cm above tread 1, so the riser (3 cm) is nearer
+    assert _distance(_pose((x, z))) == pytest.approx(0.03, abs=2 * SLAB)
+
+
+def test_a_foot_through_a_tread_is_inside_the_stairs_by_its_depth() -> None:
+    foot = _foot(_pose((-0.1, -0.02)))
+    assert foot.depth[0] == pytest.approx(0.02, abs=2 * SLAB)
+    assert foot.minimum == pytest.approx(0.02, abs=2 * SLAB)  # the surface distance stays unsigned
+
+
+def test_a_toe_down_foot_is_nearest_by_its_toe_tip() -> None:
+    angle = 0.5
+    z = 0.1
+    leg = MODEL.parameters.leg(1)
+    toe_height = z - leg.foot * math.sin(angle)
+    assert _distance(_pose((-0.3, z), foot_angle=angle)) == pytest.approx(toe_height, abs=2 * SLAB)
+
+
+def test_coal_agrees_with_the_planar_clearance_on_every_swinging_sample(default_plan: Plan) -> None:
+    airborne = default_plan.feet.contact == AIRBORNE
+    for sp in default_plan.plans.values():
+        for leg in (0, 1):
+            coal_d = sp.foot_distance[leg].distance[airborne[leg]]
+            np.testing.assert_allclose(coal_d, sp.clearance[leg][airborne[leg]], atol=2 * SLAB)
+            assert sp.foot_distance[leg].minimum == pytest.approx(sp.metrics.min_foot_clearance, abs=2 * SLAB) or (
+                sp.foot_distance[leg].minimum > sp.metrics.min_foot_clearance
+            )
+            assert airborne[leg, sp.foot_distance[leg].index]
