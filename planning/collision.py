@@ -29,10 +29,12 @@ class FootDistance:
     """Least distance of one foot from the stairs over a plan.
 
     Attributes:
-        distance: (n,) per-sample distance in [m] from the stair surfaces that count (inf
-            where not checked).
+        distance: (n,) per-sample distance in [m] from the stair surfaces that count, >= 0
+            (inf where not checked).
         minimum: the least of them, in [m]. index: its sample.
-        depth: (n,) how deep the foot is inside the stair volume, in [m] (0: outside).
+        depth: (n,) penetration into the solid steps, in [m] (0: outside): coal's depth,
+            the least translation that separates the foot from one step box, which can be
+            less than the depth of the foot's lowest point (the planar check reports that).
     """
 
     distance: np.ndarray
@@ -121,7 +123,7 @@ class StairsCollision:
                     continue
                 for k in range(self.segments):
                     if not ignore[leg - 1, i, k]:
-                        d = results[self.pairs[(gid, k)]].min_distance + FOOT_RADIUS
+                        d = max(results[self.pairs[(gid, k)]].min_distance + FOOT_RADIUS, 0.0)
                         out[leg - 1, i] = min(out[leg - 1, i], d)
                 for k in self.solids:
                     d = results[self.pairs[(gid, k)]].min_distance + FOOT_RADIUS

@@ -7,6 +7,7 @@ __all__ = [
     "InfeasiblePlan",
     "NoSolutionFound",
     "RequestError",
+    "RobotCannotFollow",
     "StairsError",
     "TargetOutOfReach",
 ]
@@ -106,6 +107,7 @@ class NoSolutionFound(InfeasiblePlan):
     """
 
     code = "ik"
+    at = "ik"  # the request field to blame
 
     def __init__(self, solver: str, leg: int, index: int, problem: str, time: float | None = None) -> None:
         self.solver = solver
@@ -114,4 +116,12 @@ class NoSolutionFound(InfeasiblePlan):
         self.problem = problem
         self.time = time
         when = f"t = {time:.4f} s" if time is not None else f"sample {index}"
-        super().__init__("ik", f"solver {solver!r} failed for leg {leg} at {when}: {problem}")
+        super().__init__(self.at, f"solver {solver!r} failed for leg {leg} at {when}: {problem}")
+
+
+class RobotCannotFollow(NoSolutionFound):
+    """A real robot's legs cannot follow the planned feet within their joint limits: the robot
+    is the problem, not the IK solver chosen by ``ik``."""
+
+    code = "infeasible"
+    at = "robot.name"

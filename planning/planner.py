@@ -12,7 +12,14 @@ from ik import SOLVERS, IKSolver, make_solver
 from planning.adaptive_height import KNEE_LIMIT, adaptive_pose, check_height, hip_ceiling
 from planning.clearance import foot_clearance
 from planning.collision import StairsCollision
-from planning.exceptions import CollisionError, InfeasiblePlan, NoSolutionFound, RequestError, TargetOutOfReach
+from planning.exceptions import (
+    CollisionError,
+    InfeasiblePlan,
+    NoSolutionFound,
+    RequestError,
+    RobotCannotFollow,
+    TargetOutOfReach,
+)
 from planning.feet import AIRBORNE, FeetTrajectory
 from planning.gait import Step, step_sequence
 from planning.hip import STRATEGIES
@@ -96,6 +103,10 @@ class PlannerConfig:
             raise RequestError("strategies", "lists a strategy twice")
         if self.ik not in SOLVERS:
             make_solver(self.ik)  # raises the error that lists the valid names
+        if self.robot_name != PAPER_ROBOT and self.robot != RealRobot.load(self.robot_name).parameters():
+            raise RequestError(
+                "robot", f"{self.robot_name} plans with the geometry derived from its model (RealRobot.parameters())"
+            )
         if not 0 <= self.ik_seed < 2**63:
             raise RequestError("ik_seed", f"must be within [0, 2^63), got {self.ik_seed}")
         t = self.timing
@@ -249,8 +260,8 @@ def _plan_strategy(
     else:
         try:
             configuration = solve_real_robot(real, points, t).q
-        except NoSolutionFound as err:
-            raise NoSolutionFound(err.solver, err.leg, err.index, f"{name}: {err.problem}", err.time) from None
+        except RobotCannotFollow as err:
+            raise RobotCannotFollow(err.solver, err.leg, err.index, f"{name}: {err.problem}", err.time) from None
         full_model, q_full = real.model, configuration
     clock.lap("whole_body")
     com, zmp_multibody = centroidal_zmp(full_model, q_full, t, points, feet.contact)

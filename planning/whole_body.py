@@ -73,8 +73,9 @@ def centroidal_zmp(
     From the centroidal momentum ``h = (p, L)`` (``pin.computeCentroidalMomentum``, velocities by
     finite differences of ``q``) and its rate by central differences: with ``f = dp/dt + M g e_z``
     the ground reaction, zero horizontal moment about the ZMP on the ground plane ``z0`` gives
-    ``x_zmp = c_x - ((c_z - z0) dp_x/dt + dL_y/dt) / f_z``. The ground plane is the lowest sole in
-    contact at that sample. A static pose gives the CoM projection, a point mass the one-mass ZMP.
+    ``x_zmp = c_x - ((c_z - z0) dp_x/dt + dL_y/dt) / f_z``. The ground plane is the lowest point
+    (A, S or T) of the feet in contact at that sample. A static pose gives the CoM projection,
+    a point mass the one-mass ZMP.
     """
     data = model.createData()
     n = q.shape[0]
@@ -91,7 +92,9 @@ def centroidal_zmp(
         com[i] = data.com[0]
     rate = np.asarray(np.gradient(momentum, t, axis=0)) if n > 1 else np.zeros_like(momentum)
     mass = float(pin.computeTotalMass(model))
-    heights = np.stack([np.where(contact[k] == AIRBORNE, np.inf, points[f"A{k + 1}"][:, 1]) for k in (0, 1)])
+    # The lowest point of each foot in contact (A when flat; S or T when it turns about them).
+    lowest = [np.min([points[f"{p}{k + 1}"][:, 1] for p in "AST" if f"{p}{k + 1}" in points], axis=0) for k in (0, 1)]
+    heights = np.stack([np.where(contact[k] == AIRBORNE, np.inf, lowest[k]) for k in (0, 1)])
     z0 = heights.min(axis=0)
     fz = rate[:, 2] + mass * GRAVITY
     zmp = com[:, 0] - ((com[:, 2] - z0) * rate[:, 0] + rate[:, 4]) / fz

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from planning.exceptions import NoSolutionFound
+from planning.exceptions import RobotCannotFollow
 from robot.real_robot import RealRobot
 
 __all__ = ["WholeBodyIK", "WholeBodySolution"]
@@ -41,8 +41,8 @@ class WholeBodyIK:
     ``log6(oMf^-1 oMdes)`` and the step the damped least-squares solution of the frame Jacobian
     (with the log's Jacobian), as in Pinocchio's own CLIK example. Samples are warm-started from
     the previous one, joints are clamped to their limits after each step, and a sample that does
-    not reach its target within ``max_iterations`` is a :class:`NoSolutionFound` naming the leg,
-    the time, the error and the joints at their limits.
+    not reach its target within ``max_iterations`` is a :class:`RobotCannotFollow` naming the
+    leg, the time, the error and the joints at their limits.
 
     Args:
         tolerance: accepted sole position error in [m] (rotation error in [rad] alike).
@@ -82,6 +82,8 @@ class WholeBodyIK:
                     delta = current.actInv(soles[leg][i])
                     errors.append(pin.log6(delta).vector)
                 worst = max(float(np.abs(e).max()) for e in errors)
+                if not all(np.all(np.isfinite(e)) for e in errors):
+                    worst = np.inf  # a NaN error must not pass for a small one
                 if worst < self.tolerance or k == self.max_iterations:
                     break
                 pin.computeJointJacobians(model, data, q)
@@ -102,9 +104,9 @@ class WholeBodyIK:
                 or np.any(q[robot.leg_q[leg]] > upper[robot.leg_q[leg]] + 1e-9)
                 for leg in (0, 1)
             )
-            if worst >= self.tolerance or outside:
+            if not worst < self.tolerance or outside or not np.all(np.isfinite(q)):
                 leg = 0 if np.abs(errors[0]).max() >= np.abs(errors[1]).max() else 1
-                raise NoSolutionFound(
+                raise RobotCannotFollow(
                     self.name, leg + 1, i, self._why(q, leg, pos_err[leg, i], rot_err[leg, i]), float(t[i])
                 )
             out[i] = q

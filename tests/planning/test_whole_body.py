@@ -45,6 +45,21 @@ def test_a_point_mass_gives_the_cart_table_zmp() -> None:
     np.testing.assert_allclose(zmp[inner], expected[inner], atol=2e-6)
 
 
+def test_spinning_up_about_the_com_moves_the_zmp_by_the_angular_momentum_rate() -> None:
+    # A 2 kg body turning about y through its own CoM with angular acceleration 3 rad/s^2 and
+    # I_yy = 0.05 kg m^2: the CoM stays put, so x_zmp = c_x - I_yy alpha / (M g) exactly.
+    model = pin.Model()
+    joint = model.addJoint(0, pin.JointModelRY(), pin.SE3(np.eye(3), np.array([0.1, 0.0, 0.9])), "spin")
+    model.appendBodyToJoint(joint, pin.Inertia(2.0, np.zeros(3), np.diag([0.05, 0.05, 0.05])), pin.SE3.Identity())
+    t = np.arange(0.0, 0.5, 1e-3)
+    q = (0.5 * 3.0 * t**2)[:, None]
+    points, contact = _ground(t.size)
+    com, zmp = centroidal_zmp(model, q, t, points, contact)
+    np.testing.assert_allclose(com, np.tile([0.1, 0.0, 0.9], (t.size, 1)), atol=1e-15)
+    inner = slice(2, -2)
+    np.testing.assert_allclose(zmp[inner], 0.1 - 0.05 * 3.0 / (2.0 * GRAVITY), atol=1e-9)
+
+
 def test_true_com_of_the_paper_robot_is_the_mass_weighted_link_midpoints(default_plan: Plan) -> None:
     p = default_plan.robot.parameters
     links = [("H", "K1", p.m1), ("K1", "A1", p.m2), ("H", "K2", p.m3), ("K2", "A2", p.m4), ("H", "U", p.m5),
@@ -61,13 +76,13 @@ def test_true_com_of_the_paper_robot_is_the_mass_weighted_link_midpoints(default
 def test_a_real_robot_that_cannot_follow_the_gait_is_refused_with_the_joint_and_time() -> None:
     # Romeo's ankle dorsiflexes at most 0.524 rad; the paper's rest pose on these stairs needs
     # about 1 rad with the stance foot flat (docs/robots.md), so the very first sample fails.
-    from planning.exceptions import NoSolutionFound
+    from planning.exceptions import RobotCannotFollow
     from planning.planner import plan
     from planning.request import parse_request
 
     config = parse_request({"robot": {"name": "romeo"}, "strategies": ["circular"], "rate_hz": 100}).to_config()
     assert config.foot.theta_a == 0.0
-    with pytest.raises(NoSolutionFound) as err:
+    with pytest.raises(RobotCannotFollow) as err:
         plan(config)
     assert (err.value.leg, err.value.time) == (1, 0.0)
     assert "circular: the romeo sole stays" in str(err.value)

@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from planning.exceptions import NoSolutionFound
+from planning.exceptions import RobotCannotFollow
 from robot.real_robot import RealRobot
 from robot.whole_body_ik import WholeBodyIK
 
@@ -54,9 +54,21 @@ def test_an_unreachable_sole_is_an_error_naming_leg_time_and_limits() -> None:
     robot = RealRobot.load("talos_legs")
     _, base, soles = _trajectory(robot, 3)
     far = pin.SE3(soles[1][2].rotation, soles[1][2].translation - np.array([0.0, 0.0, 0.3]))
-    with pytest.raises(NoSolutionFound) as err:
+    with pytest.raises(RobotCannotFollow) as err:
         WholeBodyIK(robot).solve(base, (soles[0], [soles[1][0], soles[1][1], far]), np.array([0.0, 0.5, 1.0]))
     assert (err.value.leg, err.value.index, err.value.time) == (2, 2, 1.0)
     message = str(err.value)
-    assert message.startswith("ik: solver 'whole-body' failed for leg 2 at t = 1.0000 s: the talos_legs sole stays")
+    assert err.value.code == "infeasible"
+    assert message.startswith(
+        "robot.name: solver 'whole-body' failed for leg 2 at t = 1.0000 s: the talos_legs sole stays"
+    )
     assert "at or beyond their limits: leg_right_4_joint (0.000 rad, limits [0.000, 2.618])" in message
+
+
+def test_a_non_finite_target_is_an_error_not_nan_joints() -> None:
+    robot = RealRobot.load("talos_legs")
+    _, base, soles = _trajectory(robot, 3)
+    bad = pin.SE3(soles[1][1].rotation, np.array([np.nan, 0.0, 0.0]))
+    with pytest.raises(RobotCannotFollow) as err:
+        WholeBodyIK(robot).solve(base, (soles[0], [soles[1][0], bad, soles[1][2]]), np.array([0.0, 0.5, 1.0]))
+    assert (err.value.leg, err.value.index) == (2, 1)

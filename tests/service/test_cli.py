@@ -184,7 +184,7 @@ def test_a_real_robot_the_gait_does_not_fit_is_an_error_not_a_traceback(
     assert main(["plan", *FAST, "--robot", "g1", "--strategy", "circular", "--json", str(out)]) == 2
     err = capsys.readouterr().err
     assert err.startswith(
-        "stairs: error: ik: solver 'whole-body' failed for leg 1 at t = 0.0000 s: circular: the g1 sole"
+        "stairs: error: robot.name: solver 'whole-body' failed for leg 1 at t = 0.0000 s: circular: the g1 sole"
     )
     assert "left_ankle_pitch_joint (-0.873 rad, limits [-0.873, 0.524])" in err
     assert not out.exists()
