@@ -48,6 +48,10 @@ MAX_SAMPLES = 2_000_000
 
 _MAX_LOWERING_PASSES = 6
 
+COAL_BROAD_PHASE = 0.05
+"""Coal measures a swinging foot's distance only where the planar clearance is under this, in
+[m]: the least distance and any penetration are always there, and it saves most coal queries."""
+
 IK_ALLOWANCE = 1e-5
 """Largest IK residual, in [m], that the collision checks forgive (the paper's network threshold)."""
 
@@ -269,7 +273,9 @@ def _plan_strategy(
     ik_error = max(float(np.max(np.linalg.norm(points[k] - targets[k], axis=1))) for k in targets)
     ignore = _ignore_masks(feet, steps, t, config.timing.t3, stairs.profile().shape[0] - 1)
     clearance = _clearance(points, feet, stairs, ignore, t, residual)
-    distances = StairsCollision(model, stairs).distances(q_planar, feet.contact == AIRBORNE, ignore)
+    # Broad phase: coal looks only where the planar check finds a foot near the stairs.
+    near = (feet.contact == AIRBORNE) & (clearance < COAL_BROAD_PHASE)
+    distances = StairsCollision(model, stairs).distances(q_planar, near, ignore)
     for leg, d in enumerate(distances, start=1):
         inside = d.depth - np.minimum(residual[leg - 1], IK_ALLOWANCE)
         if np.max(inside) > 1e-9:

@@ -10,6 +10,7 @@ import pytest
 from planning.collision import SLAB, FootDistance, StairsCollision
 from planning.feet import AIRBORNE
 from planning.plan import Plan
+from planning.planner import COAL_BROAD_PHASE
 from planning.stairs import Stairs
 from robot.model import BipedModel
 
@@ -74,12 +75,15 @@ def test_a_toe_down_foot_is_nearest_by_its_toe_tip() -> None:
     assert _distance(_pose((-0.3, z), foot_angle=angle)) == pytest.approx(toe_height, abs=2 * SLAB)
 
 
-def test_coal_agrees_with_the_planar_clearance_on_every_swinging_sample(default_plan: Plan) -> None:
+def test_coal_agrees_with_the_planar_clearance_wherever_a_swinging_foot_is_near(default_plan: Plan) -> None:
     airborne = default_plan.feet.contact == AIRBORNE
     for sp in default_plan.plans.values():
         for leg in (0, 1):
-            coal_d = sp.foot_distance[leg].distance[airborne[leg]]
-            np.testing.assert_allclose(coal_d, sp.clearance[leg][airborne[leg]], atol=2 * SLAB)
+            near = airborne[leg] & (sp.clearance[leg] < COAL_BROAD_PHASE)
+            checked = np.isfinite(sp.foot_distance[leg].distance)
+            np.testing.assert_array_equal(checked, near)  # the broad phase, no more, no less
+            assert near.sum() > 1000
+            np.testing.assert_allclose(sp.foot_distance[leg].distance[near], sp.clearance[leg][near], atol=2 * SLAB)
             planar = sp.clearance[leg][airborne[leg]]
             assert sp.foot_distance[leg].minimum == pytest.approx(float(planar.min()), abs=2 * SLAB)
             assert airborne[leg, sp.foot_distance[leg].index]
