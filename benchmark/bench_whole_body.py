@@ -14,16 +14,14 @@ from __future__ import annotations
 import argparse
 import time
 
-import numpy as np
 from machine import cpu_name
 
 from ik.analytic_ik import AnalyticIK
-from planning.exceptions import NoSolutionFound
+from planning.exceptions import RobotCannotFollow
 from planning.planner import PlannerConfig, plan
 from planning.timing import FootParameters
-from planning.whole_body import sole_targets
+from planning.whole_body import solve_real_robot
 from robot.real_robot import RealRobot
-from robot.whole_body_ik import WholeBodyIK
 
 
 def main() -> None:
@@ -34,18 +32,13 @@ def main() -> None:
     config = PlannerConfig(robot=robot.parameters(), strategies=("circular",), foot=FootParameters(0.0, 1.0472))
     sp = plan(config).plans["circular"]
     points, t = sp.points, sp.t
-    base = np.zeros((t.size, 3))
-    base[:, 0] = points["H"][:, 0] - robot.geometry.hip_offset[0]
-    base[:, 2] = points["H"][:, 1] - robot.geometry.hip_offset[1]
-    soles = sole_targets(robot, points)
-    ik = WholeBodyIK(robot)
     try:
-        ik.solve(base, soles, t)
+        solve_real_robot(robot, points, t)
         n = t.size
-    except NoSolutionFound as err:
+    except RobotCannotFollow as err:
         n = err.index
     start = time.perf_counter()
-    sol = ik.solve(base[:n], (soles[0][:n], soles[1][:n]), t[:n])
+    sol = solve_real_robot(robot, {k: v[:n] for k, v in points.items()}, t[:n])
     whole = (time.perf_counter() - start) / n
     analytic = AnalyticIK()
     start = time.perf_counter()

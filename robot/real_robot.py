@@ -6,13 +6,14 @@ import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from planning.exceptions import RequestError
 from robot.catalogue import REAL_ROBOTS
-from robot.parameters import BipedParameters
+from robot.parameters import BipedParameters, LegGeometry
 from robot.robot_description import LegChain, RobotDescription
 
 __all__ = ["RealRobot", "SagittalGeometry"]
@@ -124,9 +125,9 @@ def _load(name: str) -> RealRobot:
         return int(model.getJointId(jname))
 
     legs = description.legs
-    geometry_per_leg = [_leg_geometry(model, data, wrapper.collision_model, leg, joint) for leg in legs]
+    per_leg = [_leg_geometry(model, data, wrapper.collision_model, leg, joint) for leg in legs]
     thigh, shank, ankle_h, front, back, hip, _, knee_limit = (
-        float(np.mean([g[k] for g in geometry_per_leg])) for k in range(8)
+        float(np.mean(values)) for values in zip(*per_leg, strict=True)
     )
     hip_x = float(np.mean([data.oMi[joint(leg.hip)].translation[0] for leg in legs]))
     hip_z = float(np.mean([data.oMi[joint(leg.hip)].translation[2] for leg in legs]))
@@ -138,9 +139,9 @@ def _load(name: str) -> RealRobot:
         foot_front=front,
         foot_back=back,
         hip_height_max=hip,
-        hip_height_min=ankle_h + math.sqrt(thigh**2 + shank**2 + 2 * thigh * shank * math.cos(bend)),
+        hip_height_min=ankle_h + LegGeometry(thigh, shank, front, 0.0).reach_at_knee(bend),
         hip_offset=(hip_x, hip_z),
-        leg_y=(geometry_per_leg[0][6], geometry_per_leg[1][6]),
+        leg_y=(per_leg[0].sole_y, per_leg[1].sole_y),
         knee_limit=knee_limit,
     )
     leg_q = tuple(np.array([model.joints[joint(j)].idx_q for j in leg.joints]) for leg in legs)
@@ -148,9 +149,9 @@ def _load(name: str) -> RealRobot:
     sole_ids = tuple(int(model.getFrameId(leg.sole)) for leg in legs)
     masses = _segment_masses(model, legs, joint)
     offsets = []
-    for leg, g in zip(legs, geometry_per_leg, strict=True):
+    for leg, g in zip(legs, per_leg, strict=True):
         ankle = data.oMi[joint(leg.ankle)].translation
-        foot_point = pin.SE3(np.eye(3), np.array([ankle[0], g[6], ankle[2] - g[2]]))
+        foot_point = pin.SE3(np.eye(3), np.array([ankle[0], g.sole_y, ankle[2] - g.ankle_height]))
         offsets.append(foot_point.inverse() * data.oMf[model.getFrameId(leg.sole)])
     return RealRobot(
         description, model, wrapper.collision_model, wrapper.visual_model, str(wrapper.urdf), geometry,
@@ -158,9 +159,22 @@ def _load(name: str) -> RealRobot:
     )  # fmt: skip
 
 
+class _LegMeasures(NamedTuple):
+    """One leg's measures at the neutral pose, in [m] and [rad] (SagittalGeometry averages them)."""
+
+    thigh: float
+    shank: float
+    ankle_height: float
+    foot_front: float
+    foot_back: float
+    hip_height: float
+    sole_y: float
+    knee_limit: float
+
+
 def _leg_geometry(
     model: pin.Model, data: pin.Data, collision: pin.GeometryModel, leg: LegChain, joint: Callable[[str], int]
-) -> tuple[float, ...]:
+) -> _LegMeasures:
     hip = data.oMi[joint(leg.hip)].translation
     knee = data.oMi[joint(leg.knee)].translation
     ankle = data.oMi[joint(leg.ankle)].translation
@@ -183,7 +197,7 @@ def _leg_geometry(
     idx = model.joints[knee_id].idx_q
     # The knee bends one way; its limit on that side is how far it can bend.
     knee_limit = max(abs(float(model.upperPositionLimit[idx])), abs(float(model.lowerPositionLimit[idx])))
-    return (
+    return _LegMeasures(
         float(np.linalg.norm((knee - hip)[sagittal])),
         float(np.linalg.norm((ankle - knee)[sagittal])),
         float(ankle[2] - sole_z),

@@ -75,12 +75,10 @@ class WholeBodyIK:
             q[3:7] = (0.0, 0.0, 0.0, 1.0)
             for k in range(self.max_iterations + 1):
                 pin.forwardKinematics(model, data, q)
-                errors = []
-                for leg in (0, 1):
-                    fid = robot.sole_ids[leg]
-                    current = pin.updateFramePlacement(model, data, fid)
-                    delta = current.actInv(soles[leg][i])
-                    errors.append(pin.log6(delta).vector)
+                deltas = [
+                    pin.updateFramePlacement(model, data, robot.sole_ids[leg]).actInv(soles[leg][i]) for leg in (0, 1)
+                ]
+                errors = [pin.log6(delta).vector for delta in deltas]
                 worst = max(float(np.abs(e).max()) for e in errors)
                 if not all(np.all(np.isfinite(e)) for e in errors):
                     worst = np.inf  # a NaN error must not pass for a small one
@@ -88,10 +86,8 @@ class WholeBodyIK:
                     break
                 pin.computeJointJacobians(model, data, q)
                 for leg in (0, 1):
-                    fid = robot.sole_ids[leg]
-                    delta = data.oMf[fid].actInv(soles[leg][i])
-                    jac = pin.getFrameJacobian(model, data, fid, pin.LOCAL)[:, robot.leg_v[leg]]
-                    jac = pin.Jlog6(delta.inverse()) @ jac
+                    jac = pin.getFrameJacobian(model, data, robot.sole_ids[leg], pin.LOCAL)[:, robot.leg_v[leg]]
+                    jac = pin.Jlog6(deltas[leg].inverse()) @ jac
                     step = jac.T @ np.linalg.solve(jac @ jac.T + eye, errors[leg])
                     idx = robot.leg_q[leg]
                     q[idx] = np.clip(q[idx] + step, lower[idx], upper[idx])
