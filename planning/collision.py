@@ -10,6 +10,7 @@ import pinocchio as pin
 
 from planning.stairs import Stairs
 from robot.model import BipedModel
+from robot.real_robot import RealRobot
 
 __all__ = ["FOOT_RADIUS", "SLAB", "FootDistance", "StairsCollision"]
 
@@ -44,20 +45,30 @@ class FootDistance:
 
 
 class StairsCollision:
-    """The stairs as one coal box per outline segment (tread or riser), the feet as capsules.
+    """The stairs as one coal box per outline segment (tread or riser), and the feet.
 
     The stair outline of :meth:`Stairs.profile` becomes slabs of thickness SLAB behind each
-    segment, fixed to the universe of a ``pinocchio.GeometryModel``; each foot link (A-S and
-    S-T) of the paper's model is a capsule of radius FOOT_RADIUS on its joint. Distances come
-    from ``pinocchio.computeDistances`` (coal's GJK/EPA), one pair per foot link and segment.
+    segment, fixed to the universe of a ``pinocchio.GeometryModel``; the feet are geometry
+    objects on the model's joints (:meth:`planar`: a capsule of radius FOOT_RADIUS per link
+    A-S and S-T of the paper's model; :meth:`real`: a real robot's own foot collision
+    geometry, or its foot meshes where it has none). Distances come from
+    ``pinocchio.computeDistances`` (coal's GJK/EPA), one pair per foot object and segment.
     A segment can be left out per sample (the treads a swinging foot leaves and lands on),
     as the planar check does. Thin slabs measure distance, not depth, so the solid stairs are
     also there, one box under each tread, never left out: a foot overlapping one of them by
     more than rounding is inside the stairs.
+
+    Args:
+        model: the kinematic model the configurations are for.
+        feet: (leg 1 or 2, geometry object on one of ``model``'s joints) for each foot part.
+        padding: added to every coal distance, in [m] (the capsules' radius).
     """
 
-    def __init__(self, model: BipedModel, stairs: Stairs) -> None:
-        self.model = model.model
+    def __init__(
+        self, model: pin.Model, feet: list[tuple[int, pin.GeometryObject]], stairs: Stairs, padding: float = 0.0
+    ) -> None:
+        self.model = model
+        self.padding = padding
         self.geometry = pin.GeometryModel()
         profile = stairs.profile()
         self.segments = profile.shape[0] - 1
@@ -85,25 +96,52 @@ class StairsCollision:
                     pin.GeometryObject(f"solid{k // 2}", 0, pin.SE3(np.eye(3), centre), box)
                 )
             )
-        p = model.parameters
         self.links: list[tuple[int, int]] = []  # (leg, geometry id)
-        for leg, (sole, toe) in ((1, (p.l6, p.l7)), (2, (p.l8, p.l9))):
-            for joint, length in ((f"A{leg}", sole), (f"S{leg}", toe)):
-                jid = self.model.getJointId(joint)
-                # The capsule's axis is its local z; the link runs along the joint's local x.
-                turn = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.5 * np.pi, 0.0), np.array([0.5 * length, 0.0, 0.0]))
-                gid = self.geometry.addGeometryObject(
-                    pin.GeometryObject(f"foot{leg}_{joint}", jid, turn, coal.Capsule(FOOT_RADIUS, length))
-                )
-                self.links.append((leg, gid))
+        for leg, obj in feet:
+            self.links.append((leg, self.geometry.addGeometryObject(obj)))
         self.pairs: dict[tuple[int, int], int] = {}
         for _, gid in self.links:
             for k in [*range(self.segments), *self.solids]:
                 self.geometry.addCollisionPair(pin.CollisionPair(gid, k))
                 self.pairs[(gid, k)] = len(self.pairs)
 
+    @classmethod
+    def planar(cls, model: BipedModel, stairs: Stairs) -> StairsCollision:
+        """The paper's feet: a thin capsule along each foot link."""
+        p = model.parameters
+        feet = []
+        for leg, (sole, toe) in ((1, (p.l6, p.l7)), (2, (p.l8, p.l9))):
+            for joint, length in ((f"A{leg}", sole), (f"S{leg}", toe)):
+                jid = model.model.getJointId(joint)
+                # The capsule's axis is its local z; the link runs along the joint's local x.
+                turn = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.5 * np.pi, 0.0), np.array([0.5 * length, 0.0, 0.0]))
+                feet.append(
+                    (leg, pin.GeometryObject(f"foot{leg}_{joint}", jid, turn, coal.Capsule(FOOT_RADIUS, length)))
+                )
+        return cls(model.model, feet, stairs, FOOT_RADIUS)
+
+    @classmethod
+    def real(cls, robot: RealRobot, stairs: Stairs) -> StairsCollision:
+        """A real robot's feet: the geometry its model puts on each foot joint.
+
+        A mesh counts as its convex hull: an outer bound of the foot (so no collision is
+        missed), and coal measures a hull against a box in ~13 us where the mesh takes ~5 ms.
+        """
+        feet = []
+        for leg, chain in enumerate(robot.description.legs, start=1):
+            jid = robot.model.getJointId(chain.joints[-1])
+            for obj in robot.foot_geometry.geometryObjects:
+                if obj.parentJoint != jid:
+                    continue
+                shape = obj.geometry
+                if isinstance(shape, coal.BVHModelBase):
+                    shape.buildConvexHull(False, "Qt")
+                    shape = shape.convex
+                feet.append((leg, pin.GeometryObject(obj.name, jid, obj.placement, shape)))
+        return cls(robot.model, feet, stairs)
+
     def distances(self, q: np.ndarray, check: np.ndarray, ignore: np.ndarray) -> tuple[FootDistance, FootDistance]:
-        """Per-foot distances for configurations ``q`` (n, nq).
+        """Per-foot distances for configurations ``q`` (n, nq) of the model.
 
         Args:
             check: (2, n) True where a foot's distance is wanted (where it swings).
@@ -123,10 +161,10 @@ class StairsCollision:
                     continue
                 for k in range(self.segments):
                     if not ignore[leg - 1, i, k]:
-                        d = max(results[self.pairs[(gid, k)]].min_distance + FOOT_RADIUS, 0.0)
+                        d = max(results[self.pairs[(gid, k)]].min_distance + self.padding, 0.0)
                         out[leg - 1, i] = min(out[leg - 1, i], d)
                 for k in self.solids:
-                    d = results[self.pairs[(gid, k)]].min_distance + FOOT_RADIUS
+                    d = results[self.pairs[(gid, k)]].min_distance + self.padding
                     depth[leg - 1, i] = max(depth[leg - 1, i], -d)
         feet = []
         for leg in (0, 1):

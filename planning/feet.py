@@ -74,8 +74,15 @@ class FeetTrajectory:
         # once per leg over the whole time grid and pick the rows each step needs.
         lifts = [lift_off(tau, leg, foot, timing) for leg in legs]
         lands = [lift_off(timing.t2 - tau, leg, foot, timing) for leg in legs]
-        contact_lift = np.where(tau < timing.t1, SOLE_PIVOT, TOE_PIVOT)
-        contact_land = np.where(timing.t2 - tau < timing.t1, SOLE_PIVOT, TOE_PIVOT)
+        if foot.rigid:
+            # A rigid foot pivots on its toe tip as soon as it leaves flat.
+            contact_lift = np.where(tau > 0.0, TOE_PIVOT, FLAT)
+            contact_land = np.where(timing.t2 - tau > 0.0, TOE_PIVOT, FLAT)
+        else:
+            contact_lift = np.where(tau < timing.t1, SOLE_PIVOT, TOE_PIVOT)
+            contact_land = np.where(timing.t2 - tau < timing.t1, SOLE_PIVOT, TOE_PIVOT)
+        # The foot keeps its lift-off link angles through the swing.
+        _, sole_swing, toe_swing = lift_off(np.array([timing.t2]), legs[0], foot, timing)
         # Steps are contiguous in time: rows [begin, split) lift off, [split, end) swing.
         begins = np.searchsorted(index, np.arange(len(steps) + 1), side="left")
         ends = np.searchsorted(index, np.arange(len(steps) + 1), side="right")
@@ -97,8 +104,8 @@ class FeetTrajectory:
             contact[w, lift] = contact_lift[lift]
             fly = slice(splits[k], ends[k])
             ankle[w, fly] = path.ankle(swing_s[fly])
-            sole[w, fly] = 0.0
-            toe[w, fly] = foot.theta_b
+            sole[w, fly] = sole_swing[0]
+            toe[w, fly] = toe_swing[0]
             contact[w, fly] = AIRBORNE
             # From the next step on, until the foot moves again, it stands on its target; the
             # landing double support takes the next step's first t2 seconds.
@@ -114,13 +121,22 @@ class FeetTrajectory:
             contact[w, land] = contact_land[land]
             t0 = (step.index - 1) * period
             t_blend = timing.t2 + (timing.t3 - timing.t2) * float(np.interp(path.blend, smoothstep(s_grid), s_grid))
+            if foot.rigid:
+                turns = [
+                    PhaseEvent(t0, step.swing_leg, "lift-off: foot rotation about T"),
+                    PhaseEvent(t0 + period, step.swing_leg, "landing: foot rotation about T"),
+                ]
+            else:
+                turns = [
+                    PhaseEvent(t0, step.swing_leg, "lift-off: sole rotation about S"),
+                    PhaseEvent(t0 + timing.t1, step.swing_leg, "lift-off: toe rotation about T"),
+                    PhaseEvent(t0 + period, step.swing_leg, "landing: toe rotation about T"),
+                    PhaseEvent(t0 + period + timing.t2 - timing.t1, step.swing_leg, "landing: sole rotation about S"),
+                ]
             events += [
-                PhaseEvent(t0, step.swing_leg, "lift-off: sole rotation about S"),
-                PhaseEvent(t0 + timing.t1, step.swing_leg, "lift-off: toe rotation about T"),
+                *turns,
                 PhaseEvent(t0 + timing.t2, step.swing_leg, "swing: Bezier bridge"),
                 PhaseEvent(t0 + t_blend, step.swing_leg, "swing: cycloid"),
-                PhaseEvent(t0 + period, step.swing_leg, "landing: toe rotation about T"),
-                PhaseEvent(t0 + period + timing.t2 - timing.t1, step.swing_leg, "landing: sole rotation about S"),
                 PhaseEvent(t0 + period + timing.t2, step.swing_leg, "stance: foot flat"),
             ]
         events.sort(key=lambda e: (e.time, e.leg))

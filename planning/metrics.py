@@ -24,17 +24,20 @@ def joint_derivatives(theta: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndar
     return velocity, acceleration, jerk
 
 
-def support_interval(points: dict[str, np.ndarray], contact: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def support_interval(
+    points: dict[str, np.ndarray], contact: np.ndarray, heel: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
     """x-extent [m] of the support polygon at each sample: the hull of all ground contacts.
 
-    A flat foot touches from A to T, a foot turning about S from S to T, a foot on its toe
+    A flat foot touches from its heel (``heel`` [m] behind A: a real foot extends behind its
+    ankle, the paper's ends at A) to T, a foot turning about S from S to T, a foot on its toe
     at T only, a swing foot nowhere.
     """
     lows, highs = [], []
     for leg in (1, 2):
         state = contact[leg - 1]
         a, s, t = (points[f"{name}{leg}"][:, 0] for name in "AST")
-        lo = np.where(state == FLAT, a, np.where(state == SOLE_PIVOT, s, t))
+        lo = np.where(state == FLAT, a - heel, np.where(state == SOLE_PIVOT, s, t))
         airborne = state == AIRBORNE
         lows.append(np.where(airborne, np.inf, np.minimum(lo, t)))
         highs.append(np.where(airborne, -np.inf, np.maximum(lo, t)))

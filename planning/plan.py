@@ -11,6 +11,7 @@ from planning.feet import FeetTrajectory
 from planning.hip_motion import HipPose
 from planning.metrics import Metrics
 from planning.stairs import Stairs
+from robot.catalogue import PAPER_ROBOT
 from robot.model import BipedModel
 
 __all__ = ["Plan", "StrategyPlan"]
@@ -74,6 +75,8 @@ class Plan:
         plans: strategy name -> plan, in request order.
         timing: stage name -> seconds spent, measured in-process.
         warnings: what the caller should know (reduced hip height, ZMP outside support, ...).
+        robot_name: ``paper_toe_foot`` or the real biped planned for (``robot`` is then its
+            planar model, and each strategy's ``configuration`` its joints).
     """
 
     robot: BipedModel
@@ -82,3 +85,4 @@ class Plan:
     plans: dict[str, StrategyPlan]
     timing: dict[str, float] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
+    robot_name: str = PAPER_ROBOT

@@ -107,10 +107,14 @@ class PlannerConfig:
             raise RequestError("strategies", "lists a strategy twice")
         if self.ik not in SOLVERS:
             make_solver(self.ik)  # raises the error that lists the valid names
-        if self.robot_name != PAPER_ROBOT and self.robot != RealRobot.load(self.robot_name).parameters():
-            raise RequestError(
-                "robot", f"{self.robot_name} plans with the geometry derived from its model (RealRobot.parameters())"
-            )
+        if self.robot_name != PAPER_ROBOT:
+            real = RealRobot.load(self.robot_name)
+            if self.robot != real.parameters():
+                raise RequestError(
+                    "robot", f"{self.robot_name} plans with the geometry derived from its model (RealRobot.parameters())"
+                )
+            if not real.description.toe_joint and not self.foot.rigid:
+                raise RequestError("foot.rigid", f"{self.robot_name} has no toe joint: its foot must be rigid")
         if not 0 <= self.ik_seed < 2**63:
             raise RequestError("ik_seed", f"must be within [0, 2^63), got {self.ik_seed}")
         t = self.timing
@@ -175,8 +179,8 @@ def plan(config: PlannerConfig) -> Plan:
     real = RealRobot.load(config.robot_name) if config.robot_name != PAPER_ROBOT else None
     if real is not None and not real.description.toe_joint:
         warnings.append(
-            f"{real.name} has no toe joint: flat-foot double support (foot.theta_a = 0); "
-            "the foot turns only about its toe tip (foot.theta_b)"
+            f"{real.name} has no toe joint: its rigid foot rolls about its toe tip from the start of double "
+            f"support to foot.theta_b = {config.foot.theta_b:.4f} rad at lift-off (foot.theta_a = 0)"
         )
     clock.lap("setup")
     plans = {}
@@ -184,7 +188,7 @@ def plan(config: PlannerConfig) -> Plan:
         plans[name] = _plan_strategy(
             name, t, dt, steps, stairs, legs, config, model, feet, initial_pose, solver, warnings, clock, real
         )
-    return Plan(model, stairs, feet, plans, clock.stages, warnings)
+    return Plan(model, stairs, feet, plans, clock.stages, warnings, config.robot_name)
 
 
 def _plan_strategy(
@@ -273,9 +277,14 @@ def _plan_strategy(
     ik_error = max(float(np.max(np.linalg.norm(points[k] - targets[k], axis=1))) for k in targets)
     ignore = _ignore_masks(feet, steps, t, config.timing.t3, stairs.profile().shape[0] - 1)
     clearance = _clearance(points, feet, stairs, ignore, t, residual)
-    # Broad phase: coal looks only where the planar check finds a foot near the stairs.
-    near = (feet.contact == AIRBORNE) & (clearance < COAL_BROAD_PHASE)
-    distances = StairsCollision(model, stairs).distances(q_planar, near, ignore)
+    # Broad phase: coal looks only where the planar check finds a foot near the stairs; a real
+    # foot reaches at most foot_reach beyond the planar one.
+    if real is None:
+        near = (feet.contact == AIRBORNE) & (clearance < COAL_BROAD_PHASE)
+        distances = StairsCollision.planar(model, stairs).distances(q_planar, near, ignore)
+    else:
+        near = (feet.contact == AIRBORNE) & (clearance < COAL_BROAD_PHASE + real.geometry.foot_reach)
+        distances = StairsCollision.real(real, stairs).distances(q_full, near, ignore)
     for leg, d in enumerate(distances, start=1):
         inside = d.depth - np.minimum(residual[leg - 1], IK_ALLOWANCE)
         if np.max(inside) > 1e-9:
@@ -283,7 +292,7 @@ def _plan_strategy(
             raise CollisionError(leg, float(t[i]), -float(d.depth[i]))
     airborne = feet.contact == AIRBORNE
     min_clearance = float(np.min(clearance[airborne])) if np.any(airborne) else math.inf
-    lo, hi = support_interval(points, feet.contact)
+    lo, hi = support_interval(points, feet.contact, 0.0 if real is None else real.geometry.foot_back)
     margin = float(np.min(np.minimum(motion.zmp - lo, hi - motion.zmp)))
     margin_multibody = float(np.min(np.minimum(zmp_multibody - lo, hi - zmp_multibody)))
     hip_xyz = np.column_stack([points["H"][:, 0], np.zeros(t.size), points["H"][:, 1]])

@@ -63,7 +63,7 @@ class RobotSpec(_Strict):
     """Which robot: the paper's (with optional overrides of any link length or mass) or a
     biped of example-robot-data, whose geometry comes from its model (docs/robots.md)."""
 
-    name: Literal["paper_toe_foot", "talos_legs", "romeo", "g1"] = "paper_toe_foot"
+    name: Literal["paper_toe_foot", "talos_legs", "romeo", "g1", "human"] = "paper_toe_foot"
     links: Links = Field(default_factory=Links)
     masses: Masses = Field(default_factory=Masses)
 
@@ -144,8 +144,9 @@ class PlanRequest(_Strict):
     def to_config(self) -> PlannerConfig:
         """The planner's validated configuration (raises RequestError for bad values).
 
-        A real robot plans with its derived planar geometry; without a toe joint its foot
-        cannot turn about S, so ``foot.theta_a`` is 0 unless given (and must then be 0).
+        A real robot plans with its derived planar geometry; without a toe joint its foot is
+        rigid: it cannot turn about S, so ``foot.theta_a`` is 0 unless given (and must then be
+        0), and ``foot.theta_b`` defaults to the robot's toe-off angle (docs/robots.md).
         """
         foot = self.foot.model_dump()
         if self.robot.name == PAPER_ROBOT:
@@ -162,6 +163,9 @@ class PlanRequest(_Strict):
                         f"got {self.foot.theta_a!r}",
                     )
                 foot["theta_a"] = 0.0
+                foot["rigid"] = True
+                if "theta_b" not in self.foot.model_fields_set:
+                    foot["theta_b"] = REAL_ROBOTS[self.robot.name].toe_off
         return PlannerConfig(
             robot=robot,
             rise=self.stairs.rise,

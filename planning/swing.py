@@ -31,7 +31,8 @@ def lift_off(
     during [t1, t2] the toe link turns about T up to theta_b while the sole link returns to
     level, halfway back at tp. Each angle follows a quintic with zero end velocity and
     acceleration (the sole's return through the time warp of :func:`sole_return`). The ankle
-    follows from eq. 1-2 with absolute link angles.
+    follows from eq. 1-2 with absolute link angles. A rigid foot (``foot.rigid``) turns as one
+    body about T, from flat at 0 to theta_b at t2, on one quintic.
 
     Args:
         tau: times in [s] from the step's start, within [0, t2].
@@ -40,10 +41,14 @@ def lift_off(
         (ankle (n, 2) in [m], theta_sole (n,), theta_toe (n,) in [rad]).
     """
     tau = np.asarray(tau, dtype=float)
-    rise = smoothstep_between(tau, 0.0, timing.t1)
-    fall = smoothstep(sole_return(tau, timing))
-    theta_sole = foot.theta_a * (rise - fall)
-    theta_toe = foot.theta_b * smoothstep_between(tau, timing.t1, timing.t2)
+    if foot.rigid:
+        theta_toe = foot.theta_b * smoothstep_between(tau, 0.0, timing.t2)
+        theta_sole = theta_toe
+    else:
+        rise = smoothstep_between(tau, 0.0, timing.t1)
+        fall = smoothstep(sole_return(tau, timing))
+        theta_sole = foot.theta_a * (rise - fall)
+        theta_toe = foot.theta_b * smoothstep_between(tau, timing.t1, timing.t2)
     ankle = np.empty((tau.size, 2))
     ankle[:, 0] = leg.foot - leg.toe * np.cos(theta_toe) - leg.sole * np.cos(theta_sole)
     ankle[:, 1] = leg.toe * np.sin(theta_toe) + leg.sole * np.sin(theta_sole)

@@ -68,13 +68,22 @@ class FootParameters:
         theta_b: toe rotation about T during [t1, t2]; 0 means flat-foot double support.
         theta_c0: cycloid parameter where the swing leaves the Bezier bridge, in [pi, 2 pi);
             None derives it from the stairs (docs/model.md).
+        rigid: the foot has no toe joint (a real robot's): sole and toe links turn together
+            about T, from flat at the start of double support to theta_b at lift-off (and
+            back on landing), so the heel rises while the hip moves ahead; theta_a must be 0.
     """
 
     theta_a: float = math.pi / 3.0
     theta_b: float = math.pi / 3.0
     theta_c0: float | None = math.pi + 0.01
+    rigid: bool = False
 
     def __post_init__(self) -> None:
+        if self.rigid and self.theta_a != 0.0:
+            raise RequestError(
+                "foot.theta_a",
+                f"a rigid foot (no toe joint) cannot turn about S: must be 0, got {self.theta_a!r}",
+            )
         for name in ("theta_a", "theta_b"):
             value = getattr(self, name)
             if not math.isfinite(value) or not 0.0 <= value < 0.5 * math.pi:

@@ -29,6 +29,7 @@ REAL_ROBOTS: dict[str, RobotDescription] = {
             )
             for side in ("left", "right")
         ),
+        toe_off=0.5,
     ),
     "romeo": RobotDescription(
         "romeo",
@@ -44,6 +45,7 @@ REAL_ROBOTS: dict[str, RobotDescription] = {
             )
             for s in ("L", "R")
         ),
+        toe_off=0.3,
     ),
     "g1": RobotDescription(
         "g1",
@@ -66,6 +68,23 @@ REAL_ROBOTS: dict[str, RobotDescription] = {
             )
             for s in ("left", "right")
         ),
+        toe_off=0.3,
+    ),
+    "human": RobotDescription(
+        "human",
+        "human body model of example-robot-data (1.75 m, 74.7 kg)",
+        tuple(  # type: ignore[arg-type]
+            _leg(
+                f"{s}_",
+                ("hip_Z", "hip_X", "hip_Y", "knee_Z", "ankle_Z", "ankle_X"),
+                "hip_Z",
+                "knee_Z",
+                "ankle_Z",
+                f"{s}_foot",
+            )
+            for s in ("left", "right")
+        ),
+        toe_off=0.8,
     ),
 }
 """Loader name -> description; leg 1 is the left leg."""

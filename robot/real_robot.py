@@ -38,6 +38,11 @@ class SagittalGeometry:
         hip_offset: (x, z) of the hip point relative to the base frame, in [m].
         leg_y: lateral position of each sole relative to the base, in [m].
         knee_limit: largest knee bend the joint limits allow, in [rad].
+        ankle_dorsiflexion: how far the ankle pitch joint lifts the toes towards the shank, and
+        ankle_plantarflexion: how far it lowers them, from the neutral pose, in [rad].
+        foot_reach: farthest point of the foot geometry, in the sagittal plane, from the
+            planar foot (the segment from the sole point under the ankle to the toe tip), in [m]; a real foot is at most this much nearer the stairs
+            than the planar foot.
     """
 
     thigh: float
@@ -50,6 +55,9 @@ class SagittalGeometry:
     hip_offset: tuple[float, float]
     leg_y: tuple[float, float]
     knee_limit: float
+    ankle_dorsiflexion: float
+    ankle_plantarflexion: float
+    foot_reach: float
 
 
 @dataclass(frozen=True)
@@ -63,6 +71,8 @@ class RealRobot:
     model: pin.Model = field(repr=False)
     collision: pin.GeometryModel = field(repr=False)
     visual: pin.GeometryModel = field(repr=False)
+    foot_geometry: pin.GeometryModel = field(repr=False)
+    """The collision model, or the visual one where the feet have no collision geometry."""
     urdf_path: str
     geometry: SagittalGeometry
     leg_q: tuple[np.ndarray, np.ndarray] = field(repr=False)
@@ -71,6 +81,9 @@ class RealRobot:
     masses: dict[str, float] = field(repr=False)
     sole_offsets: tuple[pin.SE3, pin.SE3] = field(repr=False)
     """Per leg, the sole frame relative to the foot point (under the ankle, on the sole, level)."""
+    flexion: tuple[float, float, float] = field(repr=False)
+    """Sign (+1 or -1) of the hip, knee and ankle pitch angles that flex them: the hip moves the
+    knee forward, the knee moves the ankle back, the ankle lifts the toes. Models differ."""
 
     @classmethod
     def load(cls, name: str) -> RealRobot:
@@ -125,10 +138,20 @@ def _load(name: str) -> RealRobot:
         return int(model.getJointId(jname))
 
     legs = description.legs
-    per_leg = [_leg_geometry(model, data, wrapper.collision_model, leg, joint) for leg in legs]
-    thigh, shank, ankle_h, front, back, hip, _, knee_limit = (
+    # The foot's extent comes from its collision geometry, or its visual mesh where a model has
+    # no collision geometry on the foot (the human model).
+    feet = wrapper.collision_model
+    if not any(o.parentJoint == joint(legs[0].joints[-1]) for o in feet.geometryObjects):
+        feet = wrapper.visual_model
+    per_leg = [_leg_geometry(model, data, feet, leg, joint) for leg in legs]
+    thigh, shank, ankle_h, front, back, hip, _, knee_limit, reach = (
         float(np.mean(values)) for values in zip(*per_leg, strict=True)
     )
+    flexion = _flexion_signs(model, legs[0], joint)
+    ankle_q = model.joints[joint(legs[0].ankle)].idx_q
+    ankle_limits = (float(model.lowerPositionLimit[ankle_q]), float(model.upperPositionLimit[ankle_q]))
+    dorsi, plantar = (abs(ankle_limits[1]), abs(ankle_limits[0])) if flexion[2] > 0 else (
+        abs(ankle_limits[0]), abs(ankle_limits[1]))  # fmt: skip
     hip_x = float(np.mean([data.oMi[joint(leg.hip)].translation[0] for leg in legs]))
     hip_z = float(np.mean([data.oMi[joint(leg.hip)].translation[2] for leg in legs]))
     bend = min(0.5 * math.pi, knee_limit)
@@ -143,6 +166,9 @@ def _load(name: str) -> RealRobot:
         hip_offset=(hip_x, hip_z),
         leg_y=(per_leg[0].sole_y, per_leg[1].sole_y),
         knee_limit=knee_limit,
+        ankle_dorsiflexion=dorsi,
+        ankle_plantarflexion=plantar,
+        foot_reach=reach,
     )
     leg_q = tuple(np.array([model.joints[joint(j)].idx_q for j in leg.joints]) for leg in legs)
     leg_v = tuple(np.array([model.joints[joint(j)].idx_v for j in leg.joints]) for leg in legs)
@@ -154,8 +180,8 @@ def _load(name: str) -> RealRobot:
         foot_point = pin.SE3(np.eye(3), np.array([ankle[0], g.sole_y, ankle[2] - g.ankle_height]))
         offsets.append(foot_point.inverse() * data.oMf[model.getFrameId(leg.sole)])
     return RealRobot(
-        description, model, wrapper.collision_model, wrapper.visual_model, str(wrapper.urdf), geometry,
-        leg_q, leg_v, sole_ids, masses, tuple(offsets),  # type: ignore[arg-type]  # two legs each
+        description, model, wrapper.collision_model, wrapper.visual_model, feet, str(wrapper.urdf), geometry,
+        leg_q, leg_v, sole_ids, masses, tuple(offsets), flexion,  # type: ignore[arg-type]  # two legs each
     )  # fmt: skip
 
 
@@ -170,6 +196,7 @@ class _LegMeasures(NamedTuple):
     hip_height: float
     sole_y: float
     knee_limit: float
+    foot_reach: float
 
 
 def _leg_geometry(
@@ -197,16 +224,44 @@ def _leg_geometry(
     idx = model.joints[knee_id].idx_q
     # The knee bends one way; its limit on that side is how far it can bend.
     knee_limit = max(abs(float(model.upperPositionLimit[idx])), abs(float(model.lowerPositionLimit[idx])))
+    # Sagittal distance of each corner from the planar foot, the segment under the ankle.
+    front = float(pts[:, 0].max() - ankle[0])
+    along = np.clip(pts[:, 0] - ankle[0], 0.0, front)
+    reach = float(np.max(np.hypot(pts[:, 0] - ankle[0] - along, pts[:, 2] - sole_z)))
     return _LegMeasures(
         float(np.linalg.norm((knee - hip)[sagittal])),
         float(np.linalg.norm((ankle - knee)[sagittal])),
         float(ankle[2] - sole_z),
-        float(pts[:, 0].max() - ankle[0]),
+        front,
         float(ankle[0] - pts[:, 0].min()),
         float(hip[2] - sole_z),
         float(data.oMf[model.getFrameId(leg.sole)].translation[1]),
         knee_limit,
+        reach,
     )
+
+
+def _flexion_signs(model: pin.Model, leg: LegChain, joint: Callable[[str], int]) -> tuple[float, float, float]:
+    """Which way the hip, knee and ankle pitch joints flex, by FK at the neutral pose."""
+    data = model.createData()
+    q0 = pin.neutral(model)
+
+    def moved(jname: str) -> pin.Data:
+        q = q0.copy()
+        q[model.joints[joint(jname)].idx_q] += 1e-3
+        pin.framesForwardKinematics(model, data, q)
+        return data
+
+    pin.framesForwardKinematics(model, data, q0)
+    knee_x = float(data.oMi[joint(leg.knee)].translation[0])
+    ankle_x = float(data.oMi[joint(leg.ankle)].translation[0] - data.oMi[joint(leg.knee)].translation[0])
+    sole = model.getFrameId(leg.sole)
+    forward = np.array(data.oMf[sole].rotation).T @ np.array([1.0, 0.0, 0.0])  # world x in the sole frame
+    hip = 1.0 if float(moved(leg.hip).oMi[joint(leg.knee)].translation[0]) > knee_x else -1.0
+    d = moved(leg.knee)
+    knee = 1.0 if float(d.oMi[joint(leg.ankle)].translation[0] - d.oMi[joint(leg.knee)].translation[0]) < ankle_x else -1.0
+    ankle = 1.0 if float((moved(leg.ankle).oMf[sole].rotation @ forward)[2]) > 0.0 else -1.0
+    return hip, knee, ankle
 
 
 def _segment_masses(model: pin.Model, legs: tuple[LegChain, LegChain], joint: Callable[[str], int]) -> dict[str, float]:

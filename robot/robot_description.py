@@ -33,10 +33,15 @@ class RobotDescription:
         name: the loader name (``example_robot_data.load(name)``), also the request's ``robot.name``.
         summary: one line for ``stairs/info`` and the docs.
         legs: leg 1 (left) and leg 2 (right).
+        toe_off: the foot's pitch at lift-off (the default ``foot.theta_b``), in [rad]: the
+            whole rigid foot turns this far about its toe tip; too little and the rear ankle
+            reaches its dorsiflexion limit in double support, too much and the swing ankle its
+            plantar-flexion limit (docs/robots.md gives the window measured on the default stairs).
         toe_joint: whether the feet have a toe joint (none of the listed robots does).
     """
 
     name: str
     summary: str
     legs: tuple[LegChain, LegChain]
+    toe_off: float
     toe_joint: bool = False

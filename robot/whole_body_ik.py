@@ -12,8 +12,7 @@ from robot.real_robot import RealRobot
 
 __all__ = ["WholeBodyIK", "WholeBodySolution"]
 
-# Hip and ankle pitch of the initial crouch, in [rad]; the knee bends twice as much. The listed
-# robots flex hips and ankles negatively and knees positively about their pitch axes.
+# Hip flexion and ankle dorsiflexion of the initial crouch, in [rad]; the knee bends twice as much.
 _CROUCH = 0.3
 
 
@@ -58,7 +57,8 @@ class WholeBodyIK:
         self.max_iterations = max_iterations
 
     def solve(self, base: np.ndarray, soles: tuple[list[pin.SE3], list[pin.SE3]], t: np.ndarray) -> WholeBodySolution:
-        """Configurations for base positions (n, 3) in [m] (upright) and sole targets per leg."""
+        """Configurations for sole targets per leg and base displacements (n, 3) in [m]: the
+        robot's neutral pose moved by ``base[i]`` in the world, upright."""
         robot = self.robot
         model = robot.model
         data = model.createData()
@@ -70,9 +70,11 @@ class WholeBodyIK:
         rot_err = np.empty((2, n))
         iterations = np.zeros(n, dtype=np.int64)
         eye = self.damping * np.eye(6)
+        # The free flyer's coordinates are in its parent frame, which some models turn (the
+        # human model's is y-up): move the neutral root by ``base`` in the world instead.
+        root = model.jointPlacements[1]
         for i in range(n):
-            q[:3] = base[i]
-            q[3:7] = (0.0, 0.0, 0.0, 1.0)
+            q[:7] = pin.SE3ToXYZQUAT(root.inverse() * pin.SE3(np.eye(3), base[i]) * root)
             for k in range(self.max_iterations + 1):
                 pin.forwardKinematics(model, data, q)
                 deltas = [
@@ -110,11 +112,13 @@ class WholeBodyIK:
 
     def crouch(self) -> np.ndarray:
         """The first sample's initial guess: knees bent forward, so the solver starts on the
-        human branch (from straight legs it may bend a knee backwards, beyond its limits)."""
+        human branch (from straight legs it may bend a knee backwards, beyond its limits).
+        Each joint turns the way that flexes it on this model (``RealRobot.flexion``)."""
         model, robot = self.robot.model, self.robot
         q = robot.neutral()
+        hip, knee, ankle = robot.flexion
         for leg in robot.description.legs:
-            for jname, angle in ((leg.hip, -_CROUCH), (leg.knee, 2.0 * _CROUCH), (leg.ankle, -_CROUCH)):
+            for jname, angle in ((leg.hip, hip * _CROUCH), (leg.knee, knee * 2.0 * _CROUCH), (leg.ankle, ankle * _CROUCH)):
                 j = model.joints[model.getJointId(jname)].idx_q
                 q[j] = np.clip(angle, model.lowerPositionLimit[j], model.upperPositionLimit[j])
         return q
@@ -129,7 +133,17 @@ class WholeBodyIK:
             if q[j] <= model.lowerPositionLimit[j] + 1e-9 or q[j] >= model.upperPositionLimit[j] - 1e-9
         ]  # fmt: skip
         limits = f"; at or beyond their limits: {', '.join(at)}" if at else ""
+        j = model.joints[model.getJointId(self.robot.description.legs[leg].ankle)].idx_q
+        lifted = self.robot.flexion[2] * q[j]  # > 0: toes lifted towards the shank
+        hint = ""
+        if any(name == self.robot.description.legs[leg].ankle for name in (a.split(" ")[0] for a in at)):
+            hint = (
+                " (its dorsiflexion limit: the shank leans too far forward over the foot; in double support a "
+                "larger foot.theta_b lifts the heel further)"
+                if lifted > 0
+                else " (its plantar-flexion limit: the foot points down too far; a smaller foot.theta_b keeps it flatter)"
+            )
         return (
             f"the {self.robot.name} sole stays {position:.3g} m and {rotation:.3g} rad from its target "
-            f"after {self.max_iterations} iterations{limits}"
+            f"after {self.max_iterations} iterations{limits}{hint}"
         )

@@ -6,6 +6,8 @@ Entity tree (one subtree per strategy ``<s>``):
 - ``/metrics``: the comparison table as a markdown text document, static.
 - ``/<s>/paper_toe_foot/...``: the robot loaded from its URDF (rerun's URDF support), static
   geometry; ``/<s>/urdf_joints/<joint>``: its joint transforms on the ``t`` timeline.
+- ``/<s>/<robot>/<object>`` instead, for a real robot: each visual mesh of its package, moved
+  on ``t`` (:mod:`service.robot_meshes`).
 - ``/<s>/robot/{torso,leg1,leg2}``: the same links as line strips (a light stick figure), on ``t``.
 - ``/<s>/paths/{hip,ankle1,ankle2,toe1,toe2}``: point paths at the animation rate, static.
 - ``/<s>/zmp/point``, ``/<s>/support/edges``: the ZMP and the support polygon on the ground, on ``t``.
@@ -26,7 +28,10 @@ import rerun.urdf as rru
 
 from planning.metrics import joint_derivatives
 from planning.plan import Plan, StrategyPlan
+from robot.catalogue import PAPER_ROBOT
+from robot.real_robot import RealRobot
 from robot.urdf import to_urdf
+from service.robot_meshes import log_robot_meshes
 
 __all__ = ["ANIMATION_RATE_HZ", "JOINT_NAMES", "build_recording"]
 
@@ -48,14 +53,14 @@ def _xyz(xz: np.ndarray) -> np.ndarray:
     return np.stack([xz[..., 0], np.zeros_like(xz[..., 0]), xz[..., 1]], axis=-1)
 
 
-def _blueprint(strategies: list[str]) -> rrb.Blueprint:
+def _blueprint(strategies: list[str], robot_name: str) -> rrb.Blueprint:
     scenes = [
         rrb.Spatial3DView(
             name=f"{s}",
             origin="/",
             contents=[
                 "/stairs/**",
-                f"/{s}/paper_toe_foot/**",
+                f"/{s}/{robot_name}/**",
                 f"/{s}/urdf_joints/**",
                 f"/{s}/tf_static",
                 f"/{s}/urdf_root",
@@ -94,17 +99,11 @@ def _metrics_markdown(plan: Plan) -> str:
     return comparison_table({name: sp.metrics.as_dict() for name, sp in plan.plans.items()}, markdown=True)
 
 
-def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_path: Path) -> None:
+def _log_urdf(
+    rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_path: Path, frames: np.ndarray, anim: list
+) -> None:
+    """The paper's robot from its URDF, joints driven by the planned configuration."""
     name = sp.strategy
-    color = _COLORS.get(name, (200, 200, 200))
-    t = sp.t
-    dt = float(t[1] - t[0])
-    step = max(1, round(1.0 / (dt * ANIMATION_RATE_HZ)))
-    frames = np.arange(0, t.size, step)
-    anim = [rr.TimeColumn("t", duration=t[frames])]
-    full = [rr.TimeColumn("t", duration=t)]
-
-    # The robot from its URDF, joints driven by the planned configuration.
     # The prefix is one entity-path part: rerun escapes any slash in it.
     tree = rru.UrdfTree.from_file_path(
         urdf_path, entity_path_prefix=name, frame_prefix=f"{name}/", static_transform_entity_path=f"/{name}/tf_static"
@@ -132,6 +131,32 @@ def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_pa
             columns=joint.compute_transform_columns(q[:, i].tolist(), clamp=False),
             recording=rec,
         )
+
+
+def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_path: Path) -> None:
+    name = sp.strategy
+    color = _COLORS.get(name, (200, 200, 200))
+    t = sp.t
+    dt = float(t[1] - t[0])
+    step = max(1, round(1.0 / (dt * ANIMATION_RATE_HZ)))
+    frames = np.arange(0, t.size, step)
+    anim = [rr.TimeColumn("t", duration=t[frames])]
+    full = [rr.TimeColumn("t", duration=t)]
+
+    if plan.robot_name == PAPER_ROBOT:
+        _log_urdf(rec, plan, sp, urdf_path, frames, anim)
+    else:
+        if sp.configuration is None:
+            raise ValueError(f"{name}: a plan for {plan.robot_name} carries no configuration")
+        skipped = log_robot_meshes(
+            rec, f"/{name}/{plan.robot_name}", RealRobot.load(plan.robot_name), sp.configuration[frames], t[frames]
+        )
+        if skipped:
+            rec.log(
+                f"/{name}/events",
+                rr.TextLog(f"meshes Rerun cannot open, not shown: {', '.join(skipped)}", level="WARN"),
+                static=True,
+            )
 
     # One (frames, points, 3) array per chain: rerun takes it whole, no per-frame Python objects.
     for label, chain in zip(("torso", "leg1", "leg2"), _CHAINS, strict=True):
@@ -201,7 +226,7 @@ def build_recording(plan: Plan, recording_id: str | None = None) -> bytes:
     rec = rr.RecordingStream("stairs", recording_id=recording_id, send_properties=False)
     stream = rr.binary_stream(recording=rec)
     strategies = list(plan.plans)
-    rec.send_blueprint(_blueprint(strategies))
+    rec.send_blueprint(_blueprint(strategies, plan.robot_name))
     rec.log("/stairs", rr.LineStrips3D([_xyz(plan.stairs.profile())], colors=[(150, 150, 150)]), static=True)
     rec.log("/metrics", rr.TextDocument(_metrics_markdown(plan), media_type=rr.MediaType.MARKDOWN), static=True)
     with tempfile.TemporaryDirectory() as folder:

@@ -6,6 +6,7 @@ import os
 import re
 import subprocess
 import sys
+import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
@@ -96,7 +97,12 @@ def test_only_the_service_certificate_may_serve(router: int, certs: Path) -> Non
         assert wait_for_replicas(client, 1) == ["service"]
         replies = list(client.get("stairs/plan", consolidation=zenoh.ConsolidationMode.NONE, timeout=5))
         assert [r.ok.payload.to_bytes() for r in replies] == [b"service"]
-        alive = [str(r.ok.key_expr) for r in client.liveliness().get("stairs/alive/*", timeout=5)]
+        # The router may answer a liveliness query before it has the token the subscriber saw
+        # (seen once under load): ask again until the service's token is there, then compare.
+        deadline = time.monotonic() + 10.0
+        alive: list[str] = []
+        while not alive and time.monotonic() < deadline:
+            alive = [str(r.ok.key_expr) for r in client.liveliness().get("stairs/alive/*", timeout=5)]
         assert alive == ["stairs/alive/service"]
         # Without the real service, the impostor still reaches no client.
         real.undeclare()

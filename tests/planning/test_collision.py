@@ -37,7 +37,7 @@ def _pose(ankle: tuple[float, float], foot_angle: float = 0.0) -> np.ndarray:
 
 
 def _foot(q: np.ndarray) -> FootDistance:
-    collision = StairsCollision(MODEL, STAIRS)
+    collision = StairsCollision.planar(MODEL, STAIRS)
     check = np.array([[True], [False]])
     ignore = np.zeros((2, 1, collision.segments), dtype=bool)
     return collision.distances(q, check, ignore)[0]

@@ -28,7 +28,9 @@ def test_geometry_is_the_models_own_forward_kinematics(name: str) -> None:
     # Standing straight the hip is the leg plus the ankle height above the soles.
     assert g.hip_height_max == pytest.approx(g.thigh + g.shank + g.ankle_height, abs=2e-3)
     assert 0.0 < g.ankle_height < 0.15
-    assert 0.05 < g.foot_front < 0.2
+    assert 0.05 < g.foot_front < 0.25
+    # The heel's lowest corner lies foot_back behind the planar foot's end under the ankle.
+    assert g.foot_reach >= g.foot_back - 1e-12
     assert g.hip_height_min < g.hip_height_max
     assert g.leg_y[0] > 0.0 > g.leg_y[1]  # leg 1 is the left leg
 
@@ -53,5 +55,5 @@ def test_the_robots_differ_in_size() -> None:
 def test_unknown_robot_lists_the_choices() -> None:
     with pytest.raises(RequestError) as err:
         RealRobot.load("atlas")
-    assert str(err.value) == "robot.name: unknown robot 'atlas'; valid choices: talos_legs, romeo, g1"
-    assert ROBOT_NAMES == ("paper_toe_foot", "talos_legs", "romeo", "g1")
+    assert str(err.value) == "robot.name: unknown robot 'atlas'; valid choices: talos_legs, romeo, g1, human"
+    assert ROBOT_NAMES == ("paper_toe_foot", "talos_legs", "romeo", "g1", "human")

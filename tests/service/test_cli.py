@@ -171,7 +171,7 @@ def test_robots_lists_every_robot_with_its_derived_geometry(capsys: pytest.Captu
     assert main(["robots"]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert [line.split(" | ")[0].lstrip("| ") for line in lines[2:]] == [
-        "paper_toe_foot (Table I)", "talos_legs", "romeo", "g1",
+        "paper_toe_foot (Table I)", "talos_legs", "romeo", "g1", "human",
     ]  # fmt: skip
     talos = lines[3].split(" | ")
     assert talos[2:4] == ["0.380", "0.325"]  # thigh and shank of TALOS, from its URDF
