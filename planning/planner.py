@@ -111,7 +111,8 @@ class PlannerConfig:
             real = RealRobot.load(self.robot_name)
             if self.robot != real.parameters():
                 raise RequestError(
-                    "robot", f"{self.robot_name} plans with the geometry derived from its model (RealRobot.parameters())"
+                    "robot",
+                    f"{self.robot_name} plans with the geometry derived from its model (RealRobot.parameters())",
                 )
             if not real.description.toe_joint and not self.foot.rigid:
                 raise RequestError("foot.rigid", f"{self.robot_name} has no toe joint: its foot must be rigid")

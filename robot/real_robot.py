@@ -41,8 +41,8 @@ class SagittalGeometry:
         ankle_dorsiflexion: how far the ankle pitch joint lifts the toes towards the shank, and
         ankle_plantarflexion: how far it lowers them, from the neutral pose, in [rad].
         foot_reach: farthest point of the foot geometry, in the sagittal plane, from the
-            planar foot (the segment from the sole point under the ankle to the toe tip), in [m]; a real foot is at most this much nearer the stairs
-            than the planar foot.
+            planar foot (the segment from the sole point under the ankle to the toe tip), in
+            [m]: a real foot is at most this much nearer the stairs than the planar foot.
     """
 
     thigh: float
@@ -259,7 +259,8 @@ def _flexion_signs(model: pin.Model, leg: LegChain, joint: Callable[[str], int])
     forward = np.array(data.oMf[sole].rotation).T @ np.array([1.0, 0.0, 0.0])  # world x in the sole frame
     hip = 1.0 if float(moved(leg.hip).oMi[joint(leg.knee)].translation[0]) > knee_x else -1.0
     d = moved(leg.knee)
-    knee = 1.0 if float(d.oMi[joint(leg.ankle)].translation[0] - d.oMi[joint(leg.knee)].translation[0]) < ankle_x else -1.0
+    shank_x = float(d.oMi[joint(leg.ankle)].translation[0] - d.oMi[joint(leg.knee)].translation[0])
+    knee = 1.0 if shank_x < ankle_x else -1.0
     ankle = 1.0 if float((moved(leg.ankle).oMf[sole].rotation @ forward)[2]) > 0.0 else -1.0
     return hip, knee, ankle
 

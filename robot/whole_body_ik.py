@@ -118,7 +118,8 @@ class WholeBodyIK:
         q = robot.neutral()
         hip, knee, ankle = robot.flexion
         for leg in robot.description.legs:
-            for jname, angle in ((leg.hip, hip * _CROUCH), (leg.knee, knee * 2.0 * _CROUCH), (leg.ankle, ankle * _CROUCH)):
+            crouch = ((leg.hip, hip * _CROUCH), (leg.knee, knee * 2.0 * _CROUCH), (leg.ankle, ankle * _CROUCH))
+            for jname, angle in crouch:
                 j = model.joints[model.getJointId(jname)].idx_q
                 q[j] = np.clip(angle, model.lowerPositionLimit[j], model.upperPositionLimit[j])
         return q
@@ -141,7 +142,8 @@ class WholeBodyIK:
                 " (its dorsiflexion limit: the shank leans too far forward over the foot; in double support a "
                 "larger foot.theta_b lifts the heel further)"
                 if lifted > 0
-                else " (its plantar-flexion limit: the foot points down too far; a smaller foot.theta_b keeps it flatter)"
+                else " (its plantar-flexion limit: the foot points down too far; a smaller foot.theta_b keeps it "
+                "flatter)"
             )
         return (
             f"the {self.robot.name} sole stays {position:.3g} m and {rotation:.3g} rad from its target "

@@ -61,7 +61,5 @@ def log_robot_meshes(
             recording=rec,
         )
         rec.log(f"{entity}/mesh", rr.Transform3D(scale=np.asarray(obj.meshScale, dtype=float)), static=True)
-        rec.log(
-            f"{entity}/mesh", rr.Asset3D(path=obj.meshPath, media_type=kind, albedo_factor=_COLOR), static=True
-        )
+        rec.log(f"{entity}/mesh", rr.Asset3D(path=obj.meshPath, media_type=kind, albedo_factor=_COLOR), static=True)
     return skipped

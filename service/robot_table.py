@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pinocchio as pin
 
-from robot.catalogue import PAPER_ROBOT, REAL_ROBOTS
 from planning.timing import FootParameters
+from robot.catalogue import PAPER_ROBOT, REAL_ROBOTS
 from robot.parameters import BipedParameters
 
 __all__ = ["robot_table"]

@@ -49,3 +49,15 @@ def test_the_schema_names_every_known_robot() -> None:
     from robot.catalogue import ROBOT_NAMES
 
     assert typing.get_args(RobotSpec.model_fields["name"].annotation) == ROBOT_NAMES
+
+
+def test_a_real_robot_plans_with_a_rigid_foot_and_its_toe_off_angle() -> None:
+    from robot.catalogue import REAL_ROBOTS
+
+    config = parse_request({"robot": {"name": "talos_legs"}}).to_config()
+    assert config.foot.rigid
+    assert config.foot.theta_a == 0.0
+    assert config.foot.theta_b == REAL_ROBOTS["talos_legs"].toe_off
+    # An explicit angle is the caller's; the paper's robot keeps its toe-foot.
+    assert parse_request({"robot": {"name": "talos_legs"}, "foot": {"theta_b": 0.45}}).to_config().foot.theta_b == 0.45
+    assert not parse_request({}).to_config().foot.rigid

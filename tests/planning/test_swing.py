@@ -100,3 +100,30 @@ def test_theta_c0_that_leaves_no_bridge_is_refused() -> None:
     derived = FootParameters(theta_c0=None)
     path = SwingPath.between(np.array([0.0, 0.0]), np.array([0.25, -0.2]), LEG, derived, TIMING)
     assert path.theta_c0 > math.pi
+
+
+RIGID = FootParameters(theta_a=0.0, theta_b=0.5, rigid=True)
+
+
+def test_a_rigid_foot_rolls_as_one_body_about_its_toe_tip() -> None:
+    tau = np.linspace(0.0, TIMING.t2, 1501)
+    ankle, sole, toe = lift_off(tau, LEG, RIGID, TIMING)
+    np.testing.assert_array_equal(sole, toe)  # no toe joint: both links turn together
+    pts = foot_points(ankle, sole, toe, LEG)
+    np.testing.assert_allclose(pts[:, 2], np.tile([LEG.foot, 0.0], (tau.size, 1)), atol=1e-15)
+    # The ankle stays one foot length from T, on the line through the foot's pitch.
+    np.testing.assert_allclose(np.linalg.norm(ankle - [LEG.foot, 0.0], axis=1), LEG.foot, atol=1e-15)
+    assert (sole[0], sole[-1]) == pytest.approx((0.0, RIGID.theta_b))
+    assert np.all(np.diff(sole) >= 0.0)  # the heel only rises
+    h = 1e-4
+    for t in (h, TIMING.t2 - h):
+        a = lift_off(np.array([t - h, t + h]), LEG, RIGID, TIMING)[0]
+        assert np.linalg.norm(a[1] - a[0]) / (2 * h) < 1e-5, t
+
+
+def test_a_rigid_foot_cannot_turn_about_its_sole_point() -> None:
+    from planning.exceptions import RequestError
+
+    with pytest.raises(RequestError) as err:
+        FootParameters(theta_a=0.3, rigid=True)
+    assert str(err.value) == "foot.theta_a: a rigid foot (no toe joint) cannot turn about S: must be 0, got 0.3"

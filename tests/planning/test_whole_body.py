@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -73,17 +75,143 @@ def test_true_com_of_the_paper_robot_is_the_mass_weighted_link_midpoints(default
         assert sp.metrics.max_com_hip_distance > 0.01  # the one-mass model's assumption is off by cm
 
 
-def test_a_real_robot_that_cannot_follow_the_gait_is_refused_with_the_joint_and_time() -> None:
-    # Romeo's ankle dorsiflexes at most 0.524 rad; the paper's rest pose on these stairs needs
-    # about 1 rad with the stance foot flat (docs/robots.md), so the very first sample fails.
+PLANNABLE = ("talos_legs", "human")
+"""The listed robots that follow the gait on the default stairs (docs/robots.md says why the
+others cannot)."""
+
+
+@pytest.fixture(scope="module", params=PLANNABLE)
+def real_plan(request: pytest.FixtureRequest) -> Plan:
+    """The default request (every strategy, 1 kHz) for one real robot."""
+    from planning.planner import plan
+    from planning.request import parse_request
+
+    return plan(parse_request({"robot": {"name": request.param}}).to_config())
+
+
+def test_each_plannable_robot_plans_the_default_stairs(real_plan: Plan) -> None:
+    from planning.feet import TOE_PIVOT
+    from robot.real_robot import RealRobot
+
+    robot = RealRobot.load(real_plan.robot_name)
+    assert list(real_plan.plans) == ["brachistochrone", "circular", "virtual_slope"]
+    for sp in real_plan.plans.values():
+        assert sp.configuration is not None
+        assert sp.configuration.shape == (sp.t.size, robot.model.nq)
+    # A rigid foot: it pivots on its toe tip through double support, never about S.
+    feet = real_plan.feet
+    assert np.array_equal(feet.sole, feet.toe)
+    assert np.any(feet.contact == TOE_PIVOT)
+    assert f"{robot.name} has no toe joint: its rigid foot rolls about its toe tip" in real_plan.warnings[0]
+
+
+def test_forward_kinematics_of_the_real_joints_reaches_the_planned_feet(real_plan: Plan) -> None:
+    from robot.real_robot import RealRobot
+
+    robot = RealRobot.load(real_plan.robot_name)
+    model, data = robot.model, robot.model.createData()
+    feet = real_plan.feet
+    for sp in real_plan.plans.values():
+        assert sp.configuration is not None
+        for i in range(0, sp.t.size, 7):
+            pin.framesForwardKinematics(model, data, sp.configuration[i])
+            for leg in (0, 1):
+                # The point of the sole under the ankle, from the sole frame and its fixed offset.
+                foot = data.oMf[robot.sole_ids[leg]] * robot.sole_offsets[leg].inverse()
+                planned = feet.ankle[leg, i]
+                np.testing.assert_allclose(foot.translation[[0, 2]], planned, atol=1e-4)
+                # Pitch: a rigid foot's heel up by theta_sole is its forward axis turned down by it.
+                forward = foot.rotation[:, 0]
+                assert math.atan2(forward[2], forward[0]) == pytest.approx(-feet.sole[leg, i], abs=1e-4)
+            hip = data.oMi[model.getJointId(robot.description.legs[0].hip)].translation
+            np.testing.assert_allclose(hip[[0, 2]], sp.points["H"][i], atol=1e-4)
+
+
+def test_no_real_joint_leaves_its_limits(real_plan: Plan) -> None:
+    from robot.real_robot import RealRobot
+
+    model = RealRobot.load(real_plan.robot_name).model
+    for sp in real_plan.plans.values():
+        assert sp.configuration is not None
+        q = sp.configuration[:, 7:]
+        assert np.all(q >= model.lowerPositionLimit[7:] - 1e-12)
+        assert np.all(q <= model.upperPositionLimit[7:] + 1e-12)
+
+
+def test_real_feet_never_enter_the_stairs(real_plan: Plan) -> None:
+    from planning.collision import StairsCollision
+    from robot.real_robot import RealRobot
+
+    robot = RealRobot.load(real_plan.robot_name)
+    hulls = StairsCollision.real(robot, real_plan.stairs)
+    model, data = robot.model, robot.model.createData()
+    gdata = hulls.geometry.createData()
+    for sp in real_plan.plans.values():
+        assert sp.configuration is not None
+        for d in sp.foot_distance:
+            # A foot leaving its tread touches it: depth 0 up to rounding.
+            assert d.minimum > 0.0
+            assert float(d.depth.max()) < 1e-12
+        # Independently of coal: every hull vertex of a swinging foot is above the stair surface.
+        swinging = np.flatnonzero((real_plan.feet.contact == AIRBORNE).any(axis=0))
+        for i in swinging[::25]:
+            pin.updateGeometryPlacements(model, data, hulls.geometry, gdata, sp.configuration[i])
+            for _, gid in hulls.links:
+                shape = hulls.geometry.geometryObjects[gid].geometry
+                pts = np.array(shape.points())
+                world = pts @ gdata.oMg[gid].rotation.T + gdata.oMg[gid].translation
+                assert np.all(world[:, 2] >= real_plan.stairs.surface(world[:, 0]) - 1e-9)
+
+
+def test_static_real_pose_zmp_is_the_com_projection() -> None:
+    from robot.real_robot import RealRobot
+    from robot.whole_body_ik import WholeBodyIK
+
+    robot = RealRobot.load("talos_legs")
+    q = np.tile(WholeBodyIK(robot).crouch(), (5, 1))
+    points, contact = _ground(5)
+    com, zmp = centroidal_zmp(robot.model, q, np.arange(5) * 0.01, points, contact)
+    data = robot.model.createData()
+    expected = pin.centerOfMass(robot.model, data, q[0])
+    np.testing.assert_allclose(com, np.tile(expected, (5, 1)), atol=1e-12)
+    np.testing.assert_allclose(zmp, expected[0], atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("name", "ankle"), [("g1", "left_ankle_pitch_joint (-0.873 rad"), ("romeo", "LAnklePitch (-0.524 rad")]
+)
+def test_robots_whose_ankles_cannot_rest_on_these_stairs_are_refused_with_the_reason(name: str, ankle: str) -> None:
     from planning.exceptions import RobotCannotFollow
     from planning.planner import plan
     from planning.request import parse_request
 
-    config = parse_request({"robot": {"name": "romeo"}, "strategies": ["circular"], "rate_hz": 100}).to_config()
-    assert config.foot.theta_a == 0.0
     with pytest.raises(RobotCannotFollow) as err:
-        plan(config)
-    assert (err.value.leg, err.value.time) == (1, 0.0)
-    assert "circular: the romeo sole stays" in str(err.value)
-    assert "LAnklePitch (-0.524 rad, limits [-0.524, 0.785])" in str(err.value)
+        plan(parse_request({"robot": {"name": name}, "strategies": ["circular"], "rate_hz": 100}).to_config())
+    assert (err.value.field, err.value.leg, err.value.time) == ("robot.name", 1, 0.0)
+    assert ankle in str(err.value)
+    assert "(its dorsiflexion limit: the shank leans too far forward over the foot" in str(err.value)
+
+
+def test_a_stair_too_high_for_talos_is_refused_with_the_reason() -> None:
+    from planning.exceptions import InfeasiblePlan
+    from planning.planner import plan
+    from planning.request import parse_request
+
+    request = {"robot": {"name": "talos_legs"}, "stairs": {"rise": 0.45, "tread": 0.5}, "foot": {"theta_c0": None}}
+    with pytest.raises(InfeasiblePlan) as err:
+        plan(parse_request(request).to_config())
+    assert err.value.field == "stairs.rise"
+    assert str(err.value).startswith("stairs.rise: 0.4500 m is too high for this robot: the landing toe reaches")
+
+
+def test_a_real_robot_without_a_toe_joint_needs_a_rigid_foot() -> None:
+    from planning.exceptions import RequestError
+    from planning.planner import PlannerConfig
+    from planning.timing import FootParameters
+    from robot.real_robot import RealRobot
+
+    with pytest.raises(RequestError) as err:
+        PlannerConfig(
+            robot=RealRobot.load("talos_legs").parameters(), robot_name="talos_legs", foot=FootParameters(theta_a=0.0)
+        )
+    assert str(err.value) == "foot.rigid: talos_legs has no toe joint: its foot must be rigid"

@@ -148,3 +148,44 @@ def test_urdf_joints_follow_the_planned_angles(chunks: dict[str, list], small_pl
             np.testing.assert_allclose(np.remainder(angle - q[:, i] + np.pi, 2 * np.pi) - np.pi, 0.0, atol=1e-5)
         slide = np.array([row[0] for row in _column(chunks[f"/{name}/urdf_joints/H"], "Transform3D:translation")])
         np.testing.assert_allclose(slide[:, 2], q[:, 1], atol=1e-6)
+
+
+def test_a_real_robot_shows_with_its_package_meshes_where_its_links_are(tmp_path: Path) -> None:
+    import pinocchio as pin
+
+    from robot.real_robot import RealRobot
+
+    real = plan(
+        parse_request({"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100}).to_config()
+    )
+    path = tmp_path / "talos.rrd"
+    path.write_bytes(build_recording(real))
+    by_path: dict[str, list] = {}
+    for chunk in RrdReader(path).store().stream().to_chunks():
+        by_path.setdefault(str(chunk.entity_path), []).append(chunk)
+    robot = RealRobot.load("talos_legs")
+    visual = robot.visual.geometryObjects
+    meshes = [p for p in by_path if p.startswith("/circular/talos_legs/") and p.endswith("/mesh")]
+    assert sorted(meshes) == sorted(f"/circular/talos_legs/{o.name}/mesh" for o in visual)
+    for obj in visual:
+        blob = _column(by_path[f"/circular/talos_legs/{obj.name}/mesh"], "Asset3D:blob")
+        assert bytes(blob[0][0]) == Path(obj.meshPath).read_bytes()  # the package's own file
+    # The foot mesh moves where Pinocchio puts the foot link, frame by frame.
+    sp = real.plans["circular"]
+    assert sp.configuration is not None
+    step = max(1, round(100 / ANIMATION_RATE_HZ))
+    k = next(i for i, o in enumerate(visual) if o.parentJoint == robot.model.getJointId("leg_left_6_joint"))
+    entity = by_path[f"/circular/talos_legs/{visual[k].name}"]
+    logged = np.array([row[0] for row in _column(entity, "Transform3D:translation")])
+    data, vdata = robot.model.createData(), robot.visual.createData()
+    expected = []
+    for q in sp.configuration[::step]:
+        pin.updateGeometryPlacements(robot.model, data, robot.visual, vdata, q)
+        expected.append(vdata.oMg[k].translation.copy())
+    np.testing.assert_allclose(logged, np.array(expected), atol=1e-6)
+    assert np.ptp(logged[:, 0]) > 0.5  # it walks down the stairs
+    verify = subprocess.run(
+        [str(Path(sys.executable).with_name("rerun")), "rrd", "verify", str(path)],
+        capture_output=True, text=True, timeout=120, check=False, env={**os.environ, "CI": "1"},
+    )  # fmt: skip
+    assert verify.returncode == 0, verify.stderr
