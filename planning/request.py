@@ -5,7 +5,16 @@ from __future__ import annotations
 import json
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    SerializerFunctionWrapHandler,
+    ValidationError,
+    field_validator,
+    model_serializer,
+    model_validator,
+)
 
 from ik import SOLVERS
 from planning.exceptions import RequestError
@@ -77,6 +86,16 @@ class RobotSpec(_Strict):
                     )
         return self
 
+    @model_serializer(mode="wrap")
+    def _without_unused_links(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        # A real robot's normalised request has no links or masses: they are not its own, and
+        # parsing them back would read as overrides.
+        data: dict[str, Any] = handler(self)
+        if self.name != PAPER_ROBOT:
+            data.pop("links", None)
+            data.pop("masses", None)
+        return data
+
 
 class StairsSpec(_Strict):
     """Rise and tread in [m]; steps is the number of rises from landing to floor."""
@@ -141,12 +160,32 @@ class PlanRequest(_Strict):
             raise ValueError(f"unknown solver {value!r}; valid choices: {', '.join(sorted(SOLVERS))}")
         return value
 
+    @model_validator(mode="after")
+    def _a_real_foot_is_rigid(self) -> PlanRequest:
+        # Applied here, not in to_config, so that the normalised request (results, the
+        # service's hand-over to its workers) carries the angles actually planned.
+        if self.robot.name == PAPER_ROBOT or REAL_ROBOTS[self.robot.name].toe_joint:
+            return self
+        if "theta_a" in self.foot.model_fields_set and self.foot.theta_a != 0.0:
+            # Not a ValueError: pydantic lets it through with its field, where it would name none.
+            raise RequestError(
+                "foot.theta_a",
+                f"{self.robot.name} has no toe joint, so its foot cannot turn about S: must be 0, "
+                f"got {self.foot.theta_a!r}",
+            )
+        update: dict[str, float] = {"theta_a": 0.0}
+        if "theta_b" not in self.foot.model_fields_set:
+            update["theta_b"] = REAL_ROBOTS[self.robot.name].toe_off
+        object.__setattr__(self, "foot", self.foot.model_copy(update=update))  # frozen: set once, here
+        return self
+
     def to_config(self) -> PlannerConfig:
         """The planner's validated configuration (raises RequestError for bad values).
 
         A real robot plans with its derived planar geometry; without a toe joint its foot is
         rigid: it cannot turn about S, so ``foot.theta_a`` is 0 unless given (and must then be
-        0), and ``foot.theta_b`` defaults to the robot's toe-off angle (docs/robots.md).
+        0), and ``foot.theta_b`` defaults to the robot's toe-off angle (docs/robots.md); the
+        request's validation puts both in.
         """
         foot = self.foot.model_dump()
         if self.robot.name == PAPER_ROBOT:
@@ -155,17 +194,7 @@ class PlanRequest(_Strict):
             from robot.real_robot import RealRobot  # loads example-robot-data: real robots only
 
             robot = RealRobot.load(self.robot.name).parameters()
-            if not REAL_ROBOTS[self.robot.name].toe_joint:
-                if "theta_a" in self.foot.model_fields_set and self.foot.theta_a != 0.0:
-                    raise RequestError(
-                        "foot.theta_a",
-                        f"{self.robot.name} has no toe joint, so its foot cannot turn about S: must be 0, "
-                        f"got {self.foot.theta_a!r}",
-                    )
-                foot["theta_a"] = 0.0
-                foot["rigid"] = True
-                if "theta_b" not in self.foot.model_fields_set:
-                    foot["theta_b"] = REAL_ROBOTS[self.robot.name].toe_off
+            foot["rigid"] = not REAL_ROBOTS[self.robot.name].toe_joint
         return PlannerConfig(
             robot=robot,
             rise=self.stairs.rise,

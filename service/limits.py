@@ -6,6 +6,7 @@ from dataclasses import asdict, dataclass
 
 from planning.exceptions import StairsError
 from planning.request import PlanRequest
+from robot.catalogue import PAPER_ROBOT
 
 __all__ = ["LimitExceeded", "ServiceLimits"]
 
@@ -29,6 +30,9 @@ class ServiceLimits:
         max_paper_ik_samples: most samples over all strategies with ``ik: neural-paper``, which
             trains one network per leg and instant, one after another (~6 ms each on a 2-core
             CPU): 20 000 keep such a request within about 4 minutes.
+        max_real_robot_samples: most samples over all strategies for a real robot, whose
+            whole-body IK costs ~0.3 ms per sample on a 2-core CPU (docs/robots.md): 100 000
+            keep such a request within about 40 s.
         workers: planning processes.
         queue: requests waiting beyond those being planned; more get "overload".
     """
@@ -39,6 +43,7 @@ class ServiceLimits:
     max_duration_s: float = 120.0
     max_samples: int = 300_000
     max_paper_ik_samples: int = 20_000
+    max_real_robot_samples: int = 100_000
     workers: int = 2
     queue: int = 8
 
@@ -71,6 +76,14 @@ class ServiceLimits:
                 f"'neural-paper' trains one network per instant in sequence; {samples} samples over all strategies "
                 f"exceed this service's limit of {self.max_paper_ik_samples} for it; use 'neural' (the same networks, "
                 "batched) or lower rate_hz",
+            )
+
+        if request.robot.name != PAPER_ROBOT and samples > self.max_real_robot_samples:
+            raise LimitExceeded(
+                "rate_hz",
+                f"{request.robot.name} needs whole-body IK on every sample; {samples} samples over all strategies "
+                f"exceed this service's limit of {self.max_real_robot_samples} for a real robot; lower rate_hz or "
+                "plan fewer strategies or steps",
             )
 
     def as_dict(self) -> dict[str, float]:

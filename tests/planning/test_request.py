@@ -61,3 +61,14 @@ def test_a_real_robot_plans_with_a_rigid_foot_and_its_toe_off_angle() -> None:
     # An explicit angle is the caller's; the paper's robot keeps its toe-foot.
     assert parse_request({"robot": {"name": "talos_legs"}, "foot": {"theta_b": 0.45}}).to_config().foot.theta_b == 0.45
     assert not parse_request({}).to_config().foot.rigid
+
+
+def test_a_real_robots_normalised_request_round_trips_with_the_angles_planned() -> None:
+    # The service hands the normalised request to its workers, and results carry it.
+    request = parse_request({"robot": {"name": "human"}})
+    doc = request.model_dump(mode="json")
+    assert doc["robot"] == {"name": "human"}  # no links or masses: they are not the human's
+    assert (doc["foot"]["theta_a"], doc["foot"]["theta_b"]) == (0.0, 0.8)
+    again = parse_request(doc)
+    assert again == request
+    assert again.to_config() == request.to_config()

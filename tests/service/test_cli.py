@@ -186,5 +186,16 @@ def test_a_real_robot_the_gait_does_not_fit_is_an_error_not_a_traceback(
     assert err.startswith(
         "stairs: error: robot.name: solver 'whole-body' failed for leg 1 at t = 0.0000 s: circular: the g1 sole"
     )
-    assert "left_ankle_pitch_joint (-0.873 rad, limits [-0.873, 0.524])" in err
+    assert "left_ankle_pitch_joint (-0.873 rad, limits [-0.873, 0.524]) (its dorsiflexion limit" in err
     assert not out.exists()
+
+
+def test_a_real_robot_plans_from_the_cli_with_its_meshes(tmp_path: Path) -> None:
+    out, rrd = tmp_path / "plan.json", tmp_path / "plan.rrd"
+    args = ["plan", *FAST, "--robot", "human", "--strategy", "circular", "--json", str(out), "--rrd", str(rrd)]
+    assert main(args) == 0
+    doc = json.loads(out.read_text())
+    assert doc["robot"]["name"] == "human"
+    assert doc["request"]["foot"]["theta_b"] == 0.8  # the human's toe-off angle
+    assert doc["plans"]["circular"]["foot_distance"]["leg1"]["min_distance"] > 0.0
+    assert rrd.stat().st_size > 1_000_000  # the human's meshes are in it

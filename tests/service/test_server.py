@@ -105,6 +105,7 @@ def test_large_recording_and_default_consolidation(tmp_path: Path) -> None:
         ({"stairs": {"rise": 0.19, "tread": 0.28}, "foot": {"theta_c0": None}, "strategies": ["brachistochrone"], "rate_hz": 50}, "infeasible", "stairs", None),
         ({"stairs": {"steps": 20}, "rate_hz": 2000}, "limits", "rate_hz", None),
         ({"ik": "neural-paper"}, "limits", "ik", "'neural-paper' trains one network per instant in sequence; 46503 samples over all strategies exceed this service's limit of 20000 for it; use 'neural' (the same networks, batched) or lower rate_hz"),
+        ({"robot": {"name": "talos_legs"}, "stairs": {"steps": 5}, "rate_hz": 2000}, "limits", "rate_hz", "talos_legs needs whole-body IK on every sample; 135003 samples over all strategies exceed this service's limit of 100000 for a real robot; lower rate_hz or plan fewer strategies or steps"),
         (b"x" * 70_000, "limits", None, "request of 70000 bytes exceeds the limit of 65536"),
         (b"[" * 20_000 + b"]" * 20_000, "not_json", None, "request is nested too deeply to be read"),
         ({"stairs": {"tread": 0.15}}, "schema", "stairs.tread", None),
@@ -269,3 +270,24 @@ def test_a_crashed_worker_is_an_internal_error_and_the_replica_recovers() -> Non
         # The next request gets a fresh pool.
         with PlanClient(s) as client:
             assert client.plan(SMALL).result["final"] is True
+
+
+def test_a_real_robot_plans_in_the_service_as_in_process(tmp_path: Path) -> None:
+    from planning.request import parse_request
+
+    port = free_port()
+    request = {"robot": {"name": "talos_legs"}, "stairs": {"steps": 1}, "rate_hz": 100, "strategies": ["circular"]}
+    with (
+        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "talos", "--workers", "1"),
+        client_session(port) as s,
+        PlanClient(s) as client,
+    ):
+        result = client.plan({**request, "outputs": {"recording": True, "configuration": True}})
+    ref = plan(parse_request(request).to_config()).plans["circular"]
+    assert ref.configuration is not None
+    got = result.result["plans"]["circular"]
+    assert result.result["robot"]["name"] == "talos_legs"
+    np.testing.assert_array_equal(np.array(got["configuration"]), ref.configuration)
+    assert got["metrics"] == ref.metrics.as_dict()
+    assert result.recording is not None
+    _verify_rrd(result.recording, tmp_path)
