@@ -40,7 +40,9 @@ def _robot(ax: plt.Axes, sp: StrategyPlan, i: int, alpha: float = 1.0) -> None:
 def _step_window(plan: Plan, sp: StrategyPlan, index: int) -> np.ndarray:
     """Samples of step ``index`` (1-based)."""
     t = sp.t
-    starts = sorted({e.time for e in plan.feet.events if e.name.startswith("lift-off: sole")})
+    # A step starts with its lift-off's first turn: about S (toe-foot) or about T (rigid foot).
+    first = ("lift-off: sole", "lift-off: foot")
+    starts = sorted({e.time for e in plan.feet.events if e.name.startswith(first)})
     start = starts[index - 1]
     end = starts[index] if index < len(starts) else t[-1]
     return np.flatnonzero((t >= start) & (t <= end))

@@ -190,10 +190,12 @@ def test_a_real_robot_the_gait_does_not_fit_is_an_error_not_a_traceback(
     assert not out.exists()
 
 
-def test_a_real_robot_plans_from_the_cli_with_its_meshes(tmp_path: Path) -> None:
-    out, rrd = tmp_path / "plan.json", tmp_path / "plan.rrd"
+def test_a_real_robot_plans_from_the_cli_with_its_meshes_and_plots(tmp_path: Path) -> None:
+    assert main(["plan", *FAST, "--strategy", "circular", "--plots", str(tmp_path / "paper")]) == 0
+    out, rrd, figures = tmp_path / "plan.json", tmp_path / "plan.rrd", tmp_path / "figures"
     args = ["plan", *FAST, "--robot", "human", "--strategy", "circular", "--json", str(out), "--rrd", str(rrd)]
-    assert main(args) == 0
+    assert main([*args, "--plots", str(figures)]) == 0
+    assert sorted(p.name for p in figures.iterdir()) == sorted(p.name for p in (tmp_path / "paper").iterdir())
     doc = json.loads(out.read_text())
     assert doc["robot"]["name"] == "human"
     assert doc["request"]["foot"]["theta_b"] == 0.8  # the human's toe-off angle
