@@ -87,3 +87,34 @@ def test_coal_agrees_with_the_planar_clearance_wherever_a_swinging_foot_is_near(
             planar = sp.clearance[leg][airborne[leg]]
             assert sp.foot_distance[leg].minimum == pytest.approx(float(planar.min()), abs=2 * SLAB)
             assert airborne[leg, sp.foot_distance[leg].index]
+
+
+@pytest.mark.parametrize("lift", [0.04, -0.01])
+def test_a_real_foot_is_its_lowest_hull_point_above_the_landing(lift: float) -> None:
+    # TALOS standing straight, its soles lifted ``lift`` above the landing (or pushed into it):
+    # the distance (or depth) is the height of the lowest vertex of the foot's hull, computed
+    # here from the hull's points and Pinocchio's placement, without coal.
+    import pinocchio as pin
+
+    from robot.real_robot import RealRobot
+
+    robot = RealRobot.load("talos_legs")
+    stairs = Stairs(0.17, 0.29, 2, robot.geometry.foot_front)
+    collision = StairsCollision.real(robot, stairs)
+    q = robot.neutral()
+    q[2] = robot.geometry.hip_height_max - robot.geometry.hip_offset[1] + lift  # soles at z = lift
+    q[0] = 0.05  # the whole foot over the landing, clear of its nosing
+    data, gdata = robot.model.createData(), collision.geometry.createData()
+    pin.updateGeometryPlacements(robot.model, data, collision.geometry, gdata, q)
+    _, gid = next((leg, gid) for leg, gid in collision.links if leg == 1)
+    pts = np.array(collision.geometry.geometryObjects[gid].geometry.points())
+    lowest = float((pts @ gdata.oMg[gid].rotation.T + gdata.oMg[gid].translation)[:, 2].min())
+    assert lowest == pytest.approx(lift, abs=1e-9)  # the geometry's own sole height
+    check = np.array([[True], [True]])
+    foot = collision.distances(q[None], check, np.zeros((2, 1, collision.segments), dtype=bool))[0]
+    if lift > 0:
+        assert foot.minimum == pytest.approx(lowest, abs=2 * SLAB)
+        assert foot.depth[0] == 0.0
+    else:
+        assert foot.minimum == 0.0
+        assert foot.depth[0] == pytest.approx(-lowest, abs=2 * SLAB)
