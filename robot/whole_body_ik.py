@@ -73,36 +73,42 @@ class WholeBodyIK:
         # The free flyer's coordinates are in its parent frame, which some models turn (the
         # human model's is y-up): move the neutral root by ``base`` in the world instead.
         root = model.jointPlacements[1]
+        root_inv = root.inverse()
+        identity = np.eye(3)
+        legs = [(robot.sole_ids[leg], robot.leg_q[leg], robot.leg_v[leg]) for leg in (0, 1)]
+        bounds = [(lower[idx], upper[idx]) for _, idx, _ in legs]
         for i in range(n):
-            q[:7] = pin.SE3ToXYZQUAT(root.inverse() * pin.SE3(np.eye(3), base[i]) * root)
+            q[:7] = pin.SE3ToXYZQUAT(root_inv * pin.SE3(identity, base[i]) * root)
+            # Warm start at constant joint velocity: one Newton step from there usually
+            # suffices, and it is always taken, so that an extrapolated guess just inside the
+            # tolerance is not kept as the answer (the answers stay ~1e-14 m from their targets).
+            least = 1 if i >= 2 else 0
+            if least:
+                for idx, (lo, hi) in zip((legs[0][1], legs[1][1]), bounds, strict=True):
+                    q[idx] = np.clip(2.0 * out[i - 1, idx] - out[i - 2, idx], lo, hi)
+            targets = (soles[0][i], soles[1][i])
             for k in range(self.max_iterations + 1):
                 pin.forwardKinematics(model, data, q)
                 deltas = [
-                    pin.updateFramePlacement(model, data, robot.sole_ids[leg]).actInv(soles[leg][i]) for leg in (0, 1)
+                    pin.updateFramePlacement(model, data, fid).actInv(targets[leg])
+                    for leg, (fid, _, _) in enumerate(legs)
                 ]
                 errors = [pin.log6(delta).vector for delta in deltas]
-                worst = max(float(np.abs(e).max()) for e in errors)
-                if not all(np.all(np.isfinite(e)) for e in errors):
-                    worst = np.inf  # a NaN error must not pass for a small one
-                if worst < self.tolerance or k == self.max_iterations:
+                # NaN makes worst NaN, which is never below the tolerance.
+                worst = float(np.max(np.abs(np.concatenate(errors))))
+                if (worst < self.tolerance and k >= least) or k == self.max_iterations:
                     break
                 pin.computeJointJacobians(model, data, q)
-                for leg in (0, 1):
-                    jac = pin.getFrameJacobian(model, data, robot.sole_ids[leg], pin.LOCAL)[:, robot.leg_v[leg]]
-                    jac = pin.Jlog6(deltas[leg].inverse()) @ jac
+                for leg, (fid, idx, vdx) in enumerate(legs):
+                    jac = pin.Jlog6(deltas[leg].inverse()) @ pin.getFrameJacobian(model, data, fid, pin.LOCAL)[:, vdx]
                     step = jac.T @ np.linalg.solve(jac @ jac.T + eye, errors[leg])
-                    idx = robot.leg_q[leg]
-                    q[idx] = np.clip(q[idx] + step, lower[idx], upper[idx])
+                    q[idx] = np.clip(q[idx] + step, *bounds[leg])
             iterations[i] = k
             for leg in (0, 1):
                 pos_err[leg, i] = float(np.linalg.norm(errors[leg][:3]))
                 rot_err[leg, i] = float(np.linalg.norm(errors[leg][3:]))
-            outside = any(
-                np.any(q[robot.leg_q[leg]] < lower[robot.leg_q[leg]] - 1e-9)
-                or np.any(q[robot.leg_q[leg]] > upper[robot.leg_q[leg]] + 1e-9)
-                for leg in (0, 1)
-            )
-            if not worst < self.tolerance or outside or not np.all(np.isfinite(q)):
+            # Clipping keeps every joint within its limits; only NaN can leave them.
+            if not worst < self.tolerance or not np.all(np.isfinite(q)):
                 leg = 0 if np.abs(errors[0]).max() >= np.abs(errors[1]).max() else 1
                 raise RobotCannotFollow(
                     self.name, leg + 1, i, self._why(q, leg, pos_err[leg, i], rot_err[leg, i]), float(t[i])
