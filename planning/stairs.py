@@ -31,12 +31,15 @@ class Stairs:
         tread: depth of one step, in [m].
         steps: number of rises between the landing and the floor.
         foot: ankle to toe tip of the longer foot, in [m].
+        heel: how far the foot reaches behind its ankle, in [m] (0 for the paper's foot, whose
+            ankle is its rear end; a real foot's heel must clear the riser behind it).
     """
 
     rise: float
     tread: float
     steps: int
     foot: float
+    heel: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("rise", "tread"):
@@ -45,10 +48,11 @@ class Stairs:
                 raise RequestError(f"stairs.{name}", f"must be a positive finite length in m, got {value!r}")
         if self.steps < 1:
             raise RequestError("stairs.steps", f"must be at least 1, got {self.steps}")
-        if self.tread < self.foot + TOE_SETBACK:
+        if self.tread < self.foot + self.heel + TOE_SETBACK:
+            heel = f" and its heel ({self.heel:.4f} m)" if self.heel > 0.0 else ""
             raise RequestError(
                 "stairs.tread",
-                f"{self.tread:.4f} m is shorter than the foot ({self.foot:.4f} m) plus the toe "
+                f"{self.tread:.4f} m is shorter than the foot ({self.foot:.4f} m){heel} plus the toe "
                 f"setback ({TOE_SETBACK} m): the foot does not fit on a tread",
             )
 

@@ -81,9 +81,10 @@ class RealRobot:
     masses: dict[str, float] = field(repr=False)
     sole_offsets: tuple[pin.SE3, pin.SE3] = field(repr=False)
     """Per leg, the sole frame relative to the foot point (under the ankle, on the sole, level)."""
-    flexion: tuple[float, float, float] = field(repr=False)
-    """Sign (+1 or -1) of the hip, knee and ankle pitch angles that flex them: the hip moves the
-    knee forward, the knee moves the ankle back, the ankle lifts the toes. Models differ."""
+    flexion: tuple[tuple[float, float, float], tuple[float, float, float]] = field(repr=False)
+    """Per leg, the sign (+1 or -1) of the hip, knee and ankle pitch angles that flex them: the
+    hip moves the knee forward, the knee moves the ankle back, the ankle lifts the toes. Models
+    differ (and a model may mirror its legs' axes)."""
 
     @classmethod
     def load(cls, name: str) -> RealRobot:
@@ -144,13 +145,14 @@ def _load(name: str) -> RealRobot:
     if not any(o.parentJoint == joint(legs[0].joints[-1]) for o in feet.geometryObjects):
         feet = wrapper.visual_model
     per_leg = [_leg_geometry(model, data, feet, leg, joint) for leg in legs]
-    thigh, shank, ankle_h, front, back, hip, _, knee_limit, reach = (
+    thigh, shank, ankle_h, front, back, hip, _, knee_limit, _ = (
         float(np.mean(values)) for values in zip(*per_leg, strict=True)
     )
-    flexion = _flexion_signs(model, legs[0], joint)
+    reach = max(m.foot_reach for m in per_leg)  # a bound: the larger foot's
+    flexion = tuple(_flexion_signs(model, leg, joint) for leg in legs)
     ankle_q = model.joints[joint(legs[0].ankle)].idx_q
     ankle_limits = (float(model.lowerPositionLimit[ankle_q]), float(model.upperPositionLimit[ankle_q]))
-    dorsi, plantar = (abs(ankle_limits[1]), abs(ankle_limits[0])) if flexion[2] > 0 else (
+    dorsi, plantar = (abs(ankle_limits[1]), abs(ankle_limits[0])) if flexion[0][2] > 0 else (
         abs(ankle_limits[0]), abs(ankle_limits[1]))  # fmt: skip
     hip_x = float(np.mean([data.oMi[joint(leg.hip)].translation[0] for leg in legs]))
     hip_z = float(np.mean([data.oMi[joint(leg.hip)].translation[2] for leg in legs]))

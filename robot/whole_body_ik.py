@@ -122,8 +122,7 @@ class WholeBodyIK:
         Each joint turns the way that flexes it on this model (``RealRobot.flexion``)."""
         model, robot = self.robot.model, self.robot
         q = robot.neutral()
-        hip, knee, ankle = robot.flexion
-        for leg in robot.description.legs:
+        for leg, (hip, knee, ankle) in zip(robot.description.legs, robot.flexion, strict=True):
             crouch = ((leg.hip, hip * _CROUCH), (leg.knee, knee * 2.0 * _CROUCH), (leg.ankle, ankle * _CROUCH))
             for jname, angle in crouch:
                 j = model.joints[model.getJointId(jname)].idx_q
@@ -141,7 +140,7 @@ class WholeBodyIK:
         ]  # fmt: skip
         limits = f"; at or beyond their limits: {', '.join(at)}" if at else ""
         j = model.joints[model.getJointId(self.robot.description.legs[leg].ankle)].idx_q
-        lifted = self.robot.flexion[2] * q[j]  # > 0: toes lifted towards the shank
+        lifted = self.robot.flexion[leg][2] * q[j]  # > 0: toes lifted towards the shank
         hint = ""
         if any(name == self.robot.description.legs[leg].ankle for name in (a.split(" ")[0] for a in at)):
             hint = (

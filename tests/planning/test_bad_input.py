@@ -53,6 +53,11 @@ def _fail(data: Any) -> StairsError:
             {"robot": {"name": "talos_legs"}, "foot": {"theta_a": 0.3}},
             "foot.theta_a: talos_legs has no toe joint, so its foot cannot turn about S: must be 0, got 0.3",
         ),
+        (
+            {"robot": {"name": "human"}, "stairs": {"rise": 0.15, "tread": 0.26}},
+            "stairs.tread: 0.2600 m is shorter than the foot (0.2074 m) and its heel (0.0639 m) plus the toe "
+            "setback (0.01 m): the foot does not fit on a tread",
+        ),
         ({"robot": {"links": {"l2": -1}}}, "robot.links.l2: Input should be greater than 0 (got -1)"),
         ({"stairs": {"height": 0.2}}, "stairs.height: Extra inputs are not permitted (got 0.2)"),
         (

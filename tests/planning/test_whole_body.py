@@ -214,4 +214,37 @@ def test_a_real_robot_without_a_toe_joint_needs_a_rigid_foot() -> None:
         PlannerConfig(
             robot=RealRobot.load("talos_legs").parameters(), robot_name="talos_legs", foot=FootParameters(theta_a=0.0)
         )
-    assert str(err.value) == "foot.rigid: talos_legs has no toe joint: its foot must be rigid"
+    assert str(err.value) == "foot: talos_legs has no toe joint: its foot must be rigid (FootParameters.rigid)"
+
+
+def test_the_real_broad_phase_bound_holds_and_keeps_every_near_sample(real_plan: Plan) -> None:
+    # The broad phase skips a sample only where the planar clearance exceeds 0.05 m + foot_reach;
+    # that is safe because a real foot is never nearer the stairs than the planar foot minus
+    # foot_reach. Check the bound on every sample coal measured, and that none near was skipped.
+    from planning.planner import COAL_BROAD_PHASE
+    from robot.real_robot import RealRobot
+
+    reach = RealRobot.load(real_plan.robot_name).geometry.foot_reach
+    airborne = real_plan.feet.contact == AIRBORNE
+    for sp in real_plan.plans.values():
+        for leg, d in enumerate(sp.foot_distance):
+            checked = np.isfinite(d.distance)
+            assert np.all(d.distance[checked] >= sp.clearance[leg, checked] - reach - 1e-9)
+            near = airborne[leg] & (sp.clearance[leg] < COAL_BROAD_PHASE + reach)
+            np.testing.assert_array_equal(checked, near)
+
+
+def test_a_toe_off_too_large_for_talos_is_refused_at_its_plantar_flexion_limit() -> None:
+    from planning.exceptions import RobotCannotFollow
+    from planning.planner import plan
+    from planning.request import parse_request
+
+    request = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100, "foot": {"theta_b": 0.55}}
+    with pytest.raises(RobotCannotFollow) as err:
+        plan(parse_request(request).to_config())
+    assert err.value.leg == 1
+    assert 2.5 < err.value.time < 3.5  # in the swing of step 1 (t2 = 1.5 s to t3 = 3.5 s)
+    assert "leg_left_5_joint (0.768 rad, limits [-1.309, 0.768])" in str(err.value)
+    assert str(err.value).endswith(
+        "(its plantar-flexion limit: the foot points down too far; a smaller foot.theta_b keeps it flatter)"
+    )

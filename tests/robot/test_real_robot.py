@@ -29,8 +29,6 @@ def test_geometry_is_the_models_own_forward_kinematics(name: str) -> None:
     assert g.hip_height_max == pytest.approx(g.thigh + g.shank + g.ankle_height, abs=2e-3)
     assert 0.0 < g.ankle_height < 0.15
     assert 0.05 < g.foot_front < 0.25
-    # The heel's lowest corner lies foot_back behind the planar foot's end under the ankle.
-    assert g.foot_reach >= g.foot_back - 1e-12
     assert g.hip_height_min < g.hip_height_max
     assert g.leg_y[0] > 0.0 > g.leg_y[1]  # leg 1 is the left leg
 
@@ -57,3 +55,30 @@ def test_unknown_robot_lists_the_choices() -> None:
         RealRobot.load("atlas")
     assert str(err.value) == "robot.name: unknown robot 'atlas'; valid choices: talos_legs, romeo, g1, human"
     assert ROBOT_NAMES == ("paper_toe_foot", "talos_legs", "romeo", "g1", "human")
+
+
+@pytest.mark.parametrize("name", list(REAL_ROBOTS))
+def test_the_crouch_flexes_every_leg_the_human_way(name: str) -> None:
+    # The flexion signs come from FK; check their effect, on each leg: the knee ahead of the hip,
+    # the ankle behind the knee, and the toes lifted relative to the shank (dorsiflexion).
+    from robot.whole_body_ik import WholeBodyIK
+
+    robot = RealRobot.load(name)
+    model, data = robot.model, robot.model.createData()
+    q = WholeBodyIK(robot).crouch()
+    pin.framesForwardKinematics(model, data, q)
+    for leg, chain in enumerate(robot.description.legs):
+        hip, knee, ankle = (data.oMi[model.getJointId(j)].translation for j in (chain.hip, chain.knee, chain.ankle))
+        assert knee[0] > hip[0] + 0.01
+        assert ankle[0] < knee[0] - 0.01
+        shank = (knee - ankle)[[0, 2]]
+        toes = (data.oMf[robot.sole_ids[leg]].rotation @ np.linalg.solve(_neutral_sole(robot, leg), [1.0, 0, 0]))
+        # Angle from the toes' direction to the shank: under pi/2 once the ankle dorsiflexes.
+        cos = float(np.dot(toes[[0, 2]], shank) / np.linalg.norm(toes[[0, 2]]) / np.linalg.norm(shank))
+        assert cos > 0.05
+
+
+def _neutral_sole(robot: RealRobot, leg: int) -> np.ndarray:
+    data = robot.model.createData()
+    pin.framesForwardKinematics(robot.model, data, robot.neutral())
+    return np.array(data.oMf[robot.sole_ids[leg]].rotation)

@@ -189,3 +189,19 @@ def test_a_real_robot_shows_with_its_package_meshes_where_its_links_are(tmp_path
         capture_output=True, text=True, timeout=120, check=False, env={**os.environ, "CI": "1"},
     )  # fmt: skip
     assert verify.returncode == 0, verify.stderr
+
+
+def test_meshes_rerun_cannot_open_are_listed_not_dropped() -> None:
+    import rerun as rr
+
+    from robot.real_robot import RealRobot
+    from service.robot_meshes import log_robot_meshes
+
+    robot = RealRobot.load("romeo")  # Collada meshes: Rerun's Asset3D does not read them
+    rec = rr.RecordingStream("test-skipped", send_properties=False)
+    stream = rr.binary_stream(recording=rec)
+    q = np.tile(robot.neutral(), (2, 1))
+    skipped = log_robot_meshes(rec, "/romeo", robot, q, np.array([0.0, 0.1]))
+    assert skipped == [o.name for o in robot.visual.geometryObjects]
+    rec.flush()
+    assert stream.read() is not None
