@@ -159,6 +159,14 @@ class PlanningServer:
                     _error_payload(err.code, err.reason, err.field), encoding=zenoh.Encoding.APPLICATION_JSON
                 )
             return
+        except Exception as err:  # noqa: BLE001  a bug in validation must not cost a slot or the reply
+            self._release()
+            with query:
+                query.reply_err(
+                    _error_payload("internal", f"could not validate the request: {type(err).__name__}: {err}", None),
+                    encoding=zenoh.Encoding.APPLICATION_JSON,
+                )
+            return
         try:
             progress = {"stage": "accepted", "replica": self.replica, "queue_depth": depth}
             query.reply(query.key_expr, json.dumps(progress).encode(), encoding=zenoh.Encoding.APPLICATION_JSON)

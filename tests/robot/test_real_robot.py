@@ -72,7 +72,7 @@ def test_the_crouch_flexes_every_leg_the_human_way(name: str) -> None:
         assert knee[0] > hip[0] + 0.01
         assert ankle[0] < knee[0] - 0.01
         shank = (knee - ankle)[[0, 2]]
-        toes = (data.oMf[robot.sole_ids[leg]].rotation @ np.linalg.solve(_neutral_sole(robot, leg), [1.0, 0, 0]))
+        toes = data.oMf[robot.sole_ids[leg]].rotation @ np.linalg.solve(_neutral_sole(robot, leg), [1.0, 0, 0])
         # Angle from the toes' direction to the shank: under pi/2 once the ankle dorsiflexes.
         cos = float(np.dot(toes[[0, 2]], shank) / np.linalg.norm(toes[[0, 2]]) / np.linalg.norm(shank))
         assert cos > 0.05

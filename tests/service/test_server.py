@@ -19,7 +19,7 @@ import zenoh
 
 from planning.planner import PlannerConfig, plan
 from service.client import NoFinalReply, PlanClient, ServiceError
-from service.server import RRD_ENCODING
+from service.server import RRD_ENCODING, PlanningServer
 from tests.service.zenoh_helpers import ask, client_session, free_port, replica, router_session, wait_for_replicas
 
 SMALL = {"stairs": {"steps": 1}, "rate_hz": 100}
@@ -291,3 +291,37 @@ def test_a_real_robot_plans_in_the_service_as_in_process(tmp_path: Path) -> None
     assert got["metrics"] == ref.metrics.as_dict()
     assert result.recording is not None
     _verify_rrd(result.recording, tmp_path)
+
+
+class _FakeQuery:
+    """Just what PlanningServer._on_plan touches of a zenoh.Query."""
+
+    def __init__(self) -> None:
+        self.payload = None
+        self.errors: list[dict] = []
+
+    def __enter__(self) -> _FakeQuery:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+    def reply_err(self, payload: bytes, encoding: object = None) -> None:
+        self.errors.append(json.loads(payload))
+
+
+def test_a_bug_in_validation_is_an_internal_error_and_frees_its_slot(monkeypatch: pytest.MonkeyPatch) -> None:
+    # No session or pool needed: validation runs before a worker is taken.
+    server = PlanningServer(zenoh.Config(), replica="unit")
+
+    def broken(query: object) -> dict:
+        raise RuntimeError("the model has no joint 'x'")
+
+    monkeypatch.setattr(server, "_validate", broken)
+    query = _FakeQuery()
+    server._on_plan(query)  # type: ignore[arg-type]
+    assert query.errors == [
+        {"code": "internal", "message": "could not validate the request: RuntimeError: the model has no joint 'x'",
+         "field": None}
+    ]  # fmt: skip
+    assert server._in_flight == 0
