@@ -31,8 +31,8 @@ class ServiceLimits:
             trains one network per leg and instant, one after another (~6 ms each on a 2-core
             CPU): 20 000 keep such a request within about 4 minutes.
         max_real_robot_samples: most samples over all strategies for a real robot, whose
-            whole-body IK costs ~0.3 ms per sample on a 2-core CPU (docs/robots.md): 100 000
-            keep such a request within about 40 s.
+            whole-body IK costs 0.17-0.3 ms per sample on a 2-core CPU (docs/robots.md):
+            100 000 keep such a request within about 20-40 s.
         workers: planning processes.
         queue: requests waiting beyond those being planned; more get "overload".
     """
