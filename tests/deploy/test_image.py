@@ -56,8 +56,16 @@ def test_built_image_answers_a_plan_through_a_router() -> None:
                         assert server.poll() is None, f"the image's stairs serve exited with {server.returncode}"
                         assert time.monotonic() < deadline, "the image's replica did not come up in 180 s"
                     answer = client.plan({"stairs": {"steps": 1}, "rate_hz": 100})
+                    # A real robot too: example-robot-data and its meshes are in the image.
+                    talos = client.plan(
+                        {"robot": {"name": "talos_legs"}, "stairs": {"steps": 1}, "rate_hz": 100,
+                         "strategies": ["circular"], "outputs": {"recording": True}}
+                    )  # fmt: skip
                 assert answer.replica == "image"
                 assert set(answer.result["plans"]) == {"brachistochrone", "circular", "virtual_slope"}
+                assert talos.result["robot"]["name"] == "talos_legs"
+                assert talos.recording is not None
+                assert len(talos.recording) > 1_000_000  # TALOS's meshes, read from the package
                 health = subprocess.run(
                     [*BUILDAH, "run", "--isolation", "chroot", "--network", "host", container, "--",
                      "stairs", "health", "--connect", f"tcp/127.0.0.1:{port}", "--any"],
