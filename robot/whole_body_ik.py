@@ -131,18 +131,19 @@ class WholeBodyIK:
 
     def _why(self, q: np.ndarray, leg: int, position: float, rotation: float) -> str:
         model = self.robot.model
-        idx = self.robot.leg_q[leg]
-        names = self.robot.description.legs[leg].joints
-        at = [
-            f"{n} ({q[j]:.3f} rad, limits [{model.lowerPositionLimit[j]:.3f}, {model.upperPositionLimit[j]:.3f}])"
-            for n, j in zip(names, idx, strict=True)
-            if q[j] <= model.lowerPositionLimit[j] + 1e-9 or q[j] >= model.upperPositionLimit[j] - 1e-9
-        ]  # fmt: skip
+        lower, upper = model.lowerPositionLimit, model.upperPositionLimit
+        chain = self.robot.description.legs[leg]
+        stuck = [
+            (n, j)
+            for n, j in zip(chain.joints, self.robot.leg_q[leg], strict=True)
+            if q[j] <= lower[j] + 1e-9 or q[j] >= upper[j] - 1e-9
+        ]
+        at = [f"{n} ({q[j]:.3f} rad, limits [{lower[j]:.3f}, {upper[j]:.3f}])" for n, j in stuck]
         limits = f"; at or beyond their limits: {', '.join(at)}" if at else ""
-        j = model.joints[model.getJointId(self.robot.description.legs[leg].ankle)].idx_q
-        lifted = self.robot.flexion[leg][2] * q[j]  # > 0: toes lifted towards the shank
         hint = ""
-        if any(name == self.robot.description.legs[leg].ankle for name in (a.split(" ")[0] for a in at)):
+        ankle = [j for n, j in stuck if n == chain.ankle]
+        if ankle:
+            lifted = self.robot.flexion[leg][2] * q[ankle[0]]  # > 0: toes lifted towards the shank
             hint = (
                 " (its dorsiflexion limit: the shank leans too far forward over the foot; in double support a "
                 "larger foot.theta_b lifts the heel further)"

@@ -38,6 +38,12 @@ def _error_payload(code: str, message: str, field_name: str | None) -> bytes:
     return json.dumps({"code": code, "message": message, "field": field_name}).encode()
 
 
+def _reply_error(query: zenoh.Query, code: str, message: str, field_name: str | None) -> None:
+    """Answer ``query`` with one error reply and finish it."""
+    with query:
+        query.reply_err(_error_payload(code, message, field_name), encoding=zenoh.Encoding.APPLICATION_JSON)
+
+
 @dataclass
 class PlanningServer:
     """Serves ``<prefix>/plan``, ``<prefix>/replica/<id>/plan`` and ``<prefix>/info``.
@@ -147,25 +153,17 @@ class PlanningServer:
                 if refused == "closing"
                 else f"replica {self.replica} has {capacity} requests in flight; try again or another replica"
             )
-            with query:
-                query.reply_err(_error_payload("overload", message, None), encoding=zenoh.Encoding.APPLICATION_JSON)
+            _reply_error(query, "overload", message, None)
             return
         try:
             data = self._validate(query)
         except StairsError as err:
             self._release()
-            with query:
-                query.reply_err(
-                    _error_payload(err.code, err.reason, err.field), encoding=zenoh.Encoding.APPLICATION_JSON
-                )
+            _reply_error(query, err.code, err.reason, err.field)
             return
         except Exception as err:  # noqa: BLE001  a bug in validation must not cost a slot or the reply
             self._release()
-            with query:
-                query.reply_err(
-                    _error_payload("internal", f"could not validate the request: {type(err).__name__}: {err}", None),
-                    encoding=zenoh.Encoding.APPLICATION_JSON,
-                )
+            _reply_error(query, "internal", f"could not validate the request: {type(err).__name__}: {err}", None)
             return
         try:
             progress = {"stage": "accepted", "replica": self.replica, "queue_depth": depth}
@@ -173,11 +171,7 @@ class PlanningServer:
             future = self._submit(data)
         except Exception as err:  # noqa: BLE001  the slot must come back and the client hear why, whatever failed
             self._release()
-            with query:
-                query.reply_err(
-                    _error_payload("internal", f"could not start planning: {type(err).__name__}: {err}", None),
-                    encoding=zenoh.Encoding.APPLICATION_JSON,
-                )
+            _reply_error(query, "internal", f"could not start planning: {type(err).__name__}: {err}", None)
             return
         future.add_done_callback(lambda f: self._finish(query, f))
 
