@@ -4,19 +4,15 @@ from __future__ import annotations
 
 import hashlib
 import json
-import logging
 import math
-import os
-import pickle
-import tempfile
-from pathlib import Path
 
 import torch
 from torch import nn
 
+from ik.network_cache import NetworkCache
 from robot.parameters import LegGeometry
 
-__all__ = ["HIP_RANGE", "KNEE_RANGE", "WorkspaceNetwork", "cache_dir"]
+__all__ = ["HIP_RANGE", "KNEE_RANGE", "WorkspaceNetwork"]
 
 HIP_RANGE = (-0.5, 2.8)
 """Thigh angles of the trained workspace, in [rad] from the forward horizontal, downward positive."""
@@ -28,18 +24,6 @@ _WIDTH = 32
 _TRAIN_STEPS = 2000
 _BATCH = 1024
 _VERSION = 1  # bump when the architecture or the training changes: old cache files stop matching
-
-_log = logging.getLogger(__name__)
-_loaded: dict[str, WorkspaceNetwork] = {}
-
-
-def cache_dir() -> Path:
-    """Where trained networks are kept: ``$STAIRS_CACHE_DIR``, else ``$XDG_CACHE_HOME/stairs-descent``
-    (``~/.cache/stairs-descent`` when that is unset)."""
-    if os.environ.get("STAIRS_CACHE_DIR"):
-        return Path(os.environ["STAIRS_CACHE_DIR"])
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "stairs-descent"
 
 
 class WorkspaceNetwork(nn.Module):
@@ -120,56 +104,15 @@ class WorkspaceNetwork(nn.Module):
         """The trained network of this leg: from memory, from the disk cache, or trained now
         (a few seconds) and written to the cache for the next process."""
         key = cls.key(leg, seed)
-        cached = _loaded.get(key)
-        if cached is None:
+        cache = NetworkCache.current()
+        cached = cache.get(key, cls(leg))
+        if not isinstance(cached, WorkspaceNetwork):
             cached = cls(leg)
-            path = cache_dir() / "ik" / f"{key}.pt"
-            if not _load(cached, path):
-                cached.fit(seed)
-                _save(cached, path)
-            cached.eval()
-            _loaded[key] = cached  # kept on the CPU; other devices get their own copy
+            cached.fit(seed)
+            cache.put(key, cached)  # kept on the CPU; other devices get their own copy
+        cached.eval()
         if device.type == "cpu":
             return cached
         copy = cls(leg)
         copy.load_state_dict(cached.state_dict())
         return copy.eval().to(device)
-
-
-def _load(net: WorkspaceNetwork, path: Path) -> bool:
-    """Fill ``net`` from ``path``; False (and a warning) when absent or unreadable."""
-    if not path.is_file():
-        return False
-    try:
-        net.load_state_dict(torch.load(path, map_location="cpu", weights_only=True))
-    except (
-        OSError,
-        RuntimeError,
-        EOFError,
-        ValueError,
-        KeyError,
-        pickle.UnpicklingError,
-    ) as err:  # torch's load errors
-        _log.warning("ignoring the unreadable IK network cache %s (%s); retraining", path, err)
-        return False
-    return True
-
-
-def _save(net: WorkspaceNetwork, path: Path) -> None:
-    # Write, flush to disk, then rename: concurrent workers never read a half-written file.
-    temporary: str | None = None
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=path.parent, suffix=".tmp", delete=False) as f:
-            temporary = f.name
-            torch.save(net.state_dict(), f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(temporary, 0o644)  # readable by other users sharing the cache
-        os.replace(temporary, path)
-        temporary = None
-    except (OSError, RuntimeError) as err:
-        _log.warning("cannot cache the IK network in %s (%s); it will be retrained next time", path.parent, err)
-    finally:
-        if temporary is not None:
-            Path(temporary).unlink(missing_ok=True)

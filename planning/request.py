@@ -22,17 +22,28 @@ from planning.hip import STRATEGIES
 from planning.planner import LIMITS, PlannerConfig
 from planning.timing import FootParameters, Timing
 from robot.catalogue import PAPER_ROBOT, REAL_ROBOTS
-from robot.parameters import BipedParameters
+from robot.parameters import MAX_LENGTH_M, MAX_MASS_KG, BipedParameters
 
-__all__ = ["PlanRequest", "parse_request"]
+__all__ = ["MAX_RISE_M", "MAX_SECONDS", "MAX_TREAD_M", "PlanRequest", "load_json", "parse_request"]
+
+MAX_RISE_M = 1.0
+"""Highest stair rise accepted, in [m] (the planner refuses what a leg cannot reach with its reason)."""
+
+MAX_TREAD_M = 2.0
+"""Deepest stair tread accepted, in [m]."""
+
+MAX_SECONDS = 60.0
+"""Latest instant of the step timing accepted, in [s]."""
+
+_MAX_INT_DIGITS = 32
 
 _DEFAULT_ROBOT = BipedParameters()
 _DEFAULT_TIMING = Timing()
 _DEFAULT_FOOT = FootParameters()
 
-Length = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
-Mass = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
-Seconds = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+Length = Annotated[float, Field(gt=0.0, le=MAX_LENGTH_M, allow_inf_nan=False)]
+Mass = Annotated[float, Field(gt=0.0, le=MAX_MASS_KG, allow_inf_nan=False)]
+Seconds = Annotated[float, Field(gt=0.0, le=MAX_SECONDS, allow_inf_nan=False)]
 Angle = Annotated[float, Field(allow_inf_nan=False)]
 
 
@@ -100,8 +111,8 @@ class RobotSpec(_Strict):
 class StairsSpec(_Strict):
     """Rise and tread in [m]; steps is the number of rises from landing to floor."""
 
-    rise: Length = 0.17
-    tread: Length = 0.29
+    rise: Annotated[float, Field(gt=0.0, le=MAX_RISE_M, allow_inf_nan=False)] = 0.17
+    tread: Annotated[float, Field(gt=0.0, le=MAX_TREAD_M, allow_inf_nan=False)] = 0.29
     steps: Annotated[int, Field(ge=LIMITS["steps"][0], le=LIMITS["steps"][1])] = 3
 
 
@@ -143,7 +154,9 @@ class PlanRequest(_Strict):
     id: Annotated[str, Field(min_length=1, max_length=128, pattern=r"^[A-Za-z0-9_.:-]+$")] | None = None
     robot: RobotSpec = Field(default_factory=RobotSpec)
     stairs: StairsSpec = Field(default_factory=StairsSpec)
-    strategies: Annotated[list[Literal["brachistochrone", "circular", "virtual_slope"]], Field(min_length=1)] = Field(
+    strategies: Annotated[
+        list[Literal["brachistochrone", "circular", "virtual_slope"]], Field(min_length=1, max_length=len(STRATEGIES))
+    ] = Field(
         default_factory=lambda: list(STRATEGIES)  # type: ignore[arg-type]  # keys are the Literal's values
     )
     timing: TimingSpec = Field(default_factory=TimingSpec)
@@ -210,6 +223,28 @@ class PlanRequest(_Strict):
         )
 
 
+def _short(value: object, limit: int = 80) -> str:
+    """``repr(value)``, cut to ``limit`` characters: an error message never echoes a whole payload."""
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[: limit - 3]}..."
+
+
+def _parse_int(text: str) -> int | float:
+    # Python refuses integers of more than 4300 digits with a ValueError that names no field;
+    # as a float such a number is out of every range below, so the schema names its field.
+    return float(text) if len(text) > _MAX_INT_DIGITS else int(text)
+
+
+def load_json(text: str | bytes, error: type[RequestError] = RequestError) -> Any:
+    """Decode JSON text; anything that is not JSON (or nested too deeply to read) raises ``error``."""
+    try:
+        return json.loads(text, parse_int=_parse_int)
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise error(None, f"request is not valid JSON: {err}") from None
+    except RecursionError:
+        raise error(None, "request is nested too deeply to be read") from None
+
+
 def parse_request(data: str | bytes | dict[str, Any]) -> PlanRequest:
     """Validate a request from JSON text or a decoded object.
 
@@ -218,10 +253,7 @@ def parse_request(data: str | bytes | dict[str, Any]) -> PlanRequest:
             lists every problem found.
     """
     if isinstance(data, (str, bytes)):
-        try:
-            data = json.loads(data)
-        except (json.JSONDecodeError, UnicodeDecodeError) as err:
-            raise RequestError(None, f"request is not valid JSON: {err}") from None
+        data = load_json(data)
     if not isinstance(data, dict):
         raise RequestError(None, f"request must be a JSON object, got {type(data).__name__}")
     try:
@@ -231,7 +263,7 @@ def parse_request(data: str | bytes | dict[str, Any]) -> PlanRequest:
         for e in err.errors():
             where = ".".join(str(p) for p in e["loc"]) or None
             got = e.get("input")
-            shown = "" if isinstance(got, (dict, list)) or got is None else f" (got {got!r})"
+            shown = "" if isinstance(got, (dict, list)) or got is None else f" (got {_short(got)})"
             message = e["msg"].removeprefix("Value error, ")
             problems.append((where, f"{message}{shown}"))
         first, reason = problems[0]

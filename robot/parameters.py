@@ -7,7 +7,13 @@ from dataclasses import dataclass, fields
 
 from planning.exceptions import RequestError
 
-__all__ = ["BipedParameters", "LegGeometry"]
+__all__ = ["MAX_LENGTH_M", "MAX_MASS_KG", "BipedParameters", "LegGeometry"]
+
+MAX_LENGTH_M = 2.0
+"""Longest link accepted, in [m]: twice a tall human's leg; beyond it lengths are not a biped's."""
+
+MAX_MASS_KG = 500.0
+"""Heaviest link accepted, in [kg]."""
 
 
 @dataclass(frozen=True)
@@ -72,8 +78,9 @@ class BipedParameters:
         for f in fields(self):
             value = getattr(self, f.name)
             group = "links" if f.name.startswith("l") else "masses"
-            if not math.isfinite(value) or value <= 0.0:
-                raise RequestError(f"robot.{group}.{f.name}", f"must be a positive finite number, got {value!r}")
+            top, unit = (MAX_LENGTH_M, "m") if group == "links" else (MAX_MASS_KG, "kg")
+            if not math.isfinite(value) or not 0.0 < value <= top:
+                raise RequestError(f"robot.{group}.{f.name}", f"must be in (0, {top:g}] {unit}, got {value!r}")
 
     def leg(self, index: int) -> LegGeometry:
         """Geometry of leg 1 (links 1, 2, 6, 7) or leg 2 (links 3, 4, 8, 9)."""

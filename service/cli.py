@@ -59,7 +59,9 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--listen", action="append", default=[], help="zenoh endpoint to listen on (repeatable)")
     s.add_argument("--connect", action="append", default=[], help="zenoh endpoint to connect to (repeatable)")
     s.add_argument(
-        "--mode", choices=("router", "peer", "client"), help="zenoh mode (default router, peer with --connect)"
+        "--mode",
+        choices=("router", "peer", "client"),
+        help="zenoh mode (default: router with --listen or no endpoint, client with --connect, peer with both)",
     )
     s.add_argument("--prefix", default="stairs", help="key-expression prefix (default stairs)")
     s.add_argument("--replica", help="replica id (default <host>-<pid>)")
@@ -71,10 +73,10 @@ def _parser() -> argparse.ArgumentParser:
         "--connect",
         action="append",
         default=[],
-        help="zenoh endpoint (default: $ZENOH_CONFIG, else tcp/127.0.0.1:7447)",
+        help="zenoh endpoint (default: ask each replica of this host the way it was started)",
     )
     h.add_argument("--prefix", default="stairs", help="key-expression prefix (default stairs)")
-    h.add_argument("--any", action="store_true", help="accept a replica on any host")
+    h.add_argument("--any", action="store_true", help="with --connect: accept a replica on any host")
     h.add_argument("--timeout", type=float, default=5.0, help="seconds to wait for the answer")
 
     sub.add_parser("robots", help="list the robots and their derived sagittal geometry")
@@ -83,7 +85,12 @@ def _parser() -> argparse.ArgumentParser:
 
     r = sub.add_parser("request", help="send a request to the service and write its result and recording")
     _add_request_flags(r)
-    r.add_argument("--connect", action="append", default=[], help="zenoh endpoint (default tcp/127.0.0.1:7447)")
+    r.add_argument(
+        "--connect",
+        action="append",
+        default=[],
+        help="zenoh endpoint (default: the connect endpoints of $ZENOH_CONFIG, else tcp/127.0.0.1:7447)",
+    )
     r.add_argument("--prefix", default="stairs", help="key-expression prefix (default stairs)")
     r.add_argument("--timeout", type=float, default=120.0, help="seconds to wait for the final reply")
     r.add_argument("--wait", type=float, default=30.0, help="seconds to wait for a replica to come up (default 30)")
@@ -108,10 +115,12 @@ def _request_data(args: argparse.Namespace) -> dict[str, Any]:
             text = args.config.read_text()
         except OSError as err:
             raise StairsError("config", f"cannot read {args.config}: {err.strerror}") from None
+        from planning.request import load_json
+
         try:
-            data = json.loads(text)
-        except json.JSONDecodeError as err:
-            raise StairsError("config", f"{args.config} is not valid JSON: {err}") from None
+            data = load_json(text)
+        except StairsError as err:
+            raise StairsError("config", f"{args.config}: {err.reason}") from None
         if not isinstance(data, dict):
             raise StairsError("config", f"{args.config} must hold a JSON object")
     if args.robot is not None:
@@ -200,27 +209,25 @@ def _plan(args: argparse.Namespace) -> int:
 
 
 def _serve(args: argparse.Namespace) -> int:
-    import os
     import signal
     import threading
 
     import zenoh
 
     from service.limits import ServiceLimits
+    from service.replica_record import ReplicaRecord
     from service.server import PlanningServer, default_replica_id
-    from service.zenoh_config import DEFAULT_ENDPOINT, session_config
+    from service.zenoh_config import serve_topology
 
     if args.workers < 1 or args.queue < 0:
         raise StairsError(
             "workers" if args.workers < 1 else "queue", "must be at least 1 worker and a queue of 0 or more"
         )
-    # With a $ZENOH_CONFIG file, only explicit flags change it; without one, a lone replica is
-    # its own router on the default endpoint, and one given --connect joins as a peer.
-    from_file = bool(os.environ.get("ZENOH_CONFIG"))
-    mode = args.mode or (None if from_file else ("peer" if args.connect else "router"))
-    listen = args.listen or ([DEFAULT_ENDPOINT] if mode == "router" and not args.connect and not from_file else [])
     try:
-        config = session_config(mode=mode, listen=listen, connect=args.connect)
+        topology = serve_topology(args.mode, args.listen, args.connect)
+        config = topology.config()
+    except ValueError as err:
+        raise StairsError("mode", str(err)) from None
     except zenoh.ZError as err:
         raise StairsError("zenoh", f"bad zenoh configuration: {err}") from None
     server = PlanningServer(
@@ -229,21 +236,23 @@ def _serve(args: argparse.Namespace) -> int:
         replica=args.replica or default_replica_id(),
         limits=ServiceLimits(workers=args.workers, queue=args.queue),
     )
+    record = ReplicaRecord.of(server.replica, args.prefix, topology)
     stop = threading.Event()
     previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
 
     def ready() -> None:
-        where = ", ".join(listen or args.connect) or f"endpoints of {os.environ['ZENOH_CONFIG']}"
-        print(
-            f"stairs serve: replica {server.replica} ready ({mode or 'mode from file'}, {where}, prefix {args.prefix})",
-            flush=True,
-        )
+        try:
+            record.write()  # what `stairs health` on this host asks
+        except OSError as err:
+            print(f"stairs serve: warning: cannot write {record.path} for stairs health: {err}", flush=True)
+        print(f"stairs serve: replica {server.replica} ready ({topology.describe()}, prefix {args.prefix})", flush=True)
 
     try:
         server.run(stop, on_ready=ready)
     except zenoh.ZError as err:
         raise StairsError("zenoh", f"cannot serve on zenoh: {err}") from None
     finally:
+        record.remove()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     print(f"stairs serve: replica {server.replica} stopped", flush=True)
@@ -255,7 +264,7 @@ def _request(args: argparse.Namespace) -> int:
 
     from service.client import PlanClient
     from service.table import comparison_table
-    from service.zenoh_config import DEFAULT_ENDPOINT, session_config
+    from service.zenoh_config import client_topology
 
     json_path, rrd_path = args.json_path, args.rrd
     if args.out is not None:
@@ -265,8 +274,7 @@ def _request(args: argparse.Namespace) -> int:
     if rrd_path is not None:
         data["outputs"] = {**_section(data, "outputs"), "recording": True}
     try:
-        config = session_config(mode="client", connect=args.connect or [DEFAULT_ENDPOINT])
-        session = zenoh.open(config)
+        session = zenoh.open(client_topology(args.connect).config())
     except zenoh.ZError as err:
         raise StairsError("zenoh", f"cannot reach the service: {err}") from None
     try:
@@ -296,32 +304,42 @@ def _request(args: argparse.Namespace) -> int:
 
 
 def _health(args: argparse.Namespace) -> int:
-    import json as json_module
-    import os
-    import socket
-
     import zenoh
 
+    from service.replica_record import ReplicaRecord
     from service.server import default_replica_id
-    from service.zenoh_config import DEFAULT_ENDPOINT, session_config
+    from service.zenoh_config import client_topology
 
-    connect = args.connect or ([] if os.environ.get("ZENOH_CONFIG") else [DEFAULT_ENDPOINT])
-    host = default_replica_id().rsplit("-", 1)[0] or socket.gethostname()
-    try:
-        with zenoh.open(session_config(mode="client", connect=connect)) as session:
-            for reply in session.get(f"{args.prefix}/replica/*/info", timeout=args.timeout):
-                if reply.ok is None:
-                    continue
-                replica = str(json_module.loads(reply.ok.payload.to_bytes()).get("replica", ""))
-                if args.any or replica.startswith(f"{host}-"):
-                    print(f"healthy: replica {replica}")
-                    return 0
-    except zenoh.ZError as err:
-        raise StairsError("zenoh", f"cannot reach the router: {err}") from None
-    print(
-        f"stairs: error: no replica {'' if args.any else 'of host ' + host + ' '}answered {args.prefix}/info",
-        file=sys.stderr,
-    )
+    # Without --connect, every replica of this host is asked the way it was started (its
+    # record: the same config file and endpoints); with --connect, any replica of this host
+    # (or any at all with --any) reachable there.
+    if args.connect:
+        host = default_replica_id().rsplit("-", 1)[0]
+        targets = [(client_topology(args.connect), f"{args.prefix}/replica/*/info", None if args.any else f"{host}-")]
+    else:
+        records = [r for r in ReplicaRecord.live() if r.prefix == args.prefix]
+        if not records:
+            print(f"stairs: error: no replica with prefix {args.prefix} runs on this host", file=sys.stderr)
+            return 1
+        targets = [(r.client(), f"{r.prefix}/replica/{r.replica}/info", r.replica) for r in records]
+    healthy = 0
+    for topology, key, wanted in targets:
+        try:
+            with zenoh.open(topology.config()) as session:
+                for reply in session.get(key, timeout=args.timeout):
+                    if reply.ok is None:
+                        continue
+                    replica = str(json.loads(reply.ok.payload.to_bytes()).get("replica", ""))
+                    if wanted is None or replica == wanted or (wanted.endswith("-") and replica.startswith(wanted)):
+                        print(f"healthy: replica {replica}")
+                        healthy += 1
+                        break
+        except zenoh.ZError as err:
+            print(f"stairs: error: cannot reach {', '.join(topology.connect)}: {err}", file=sys.stderr)
+            continue
+    if healthy == len(targets):
+        return 0
+    print(f"stairs: error: {len(targets) - healthy} of {len(targets)} replicas did not answer {key}", file=sys.stderr)
     return 1
 
 

@@ -13,14 +13,17 @@ import zenoh
 from planning.exceptions import StairsError
 from service.server import RRD_ENCODING
 
-__all__ = ["NoFinalReply", "PlanClient", "ServiceError", "ServiceResult"]
+__all__ = ["RETRY_ELSEWHERE", "NoFinalReply", "PlanClient", "ServiceError", "ServiceResult"]
+
+RETRY_ELSEWHERE = ("overload", "shutting_down")
+"""Error codes after which the client asks the next replica at once."""
 
 
 class ServiceError(StairsError):
     """The service answered with an error reply.
 
     Attributes:
-        code: "not_json", "schema", "infeasible", "limits", "overload" or "internal".
+        code: "not_json", "schema", "infeasible", "ik", "limits", "overload", "shutting_down" or "internal".
         replica: which replica answered, when known.
     """
 
@@ -57,9 +60,8 @@ class PlanClient:
     """Sends plan requests to replicas found by their liveliness tokens, round robin.
 
     A liveliness subscriber (with history) keeps the set of live replicas current, so no
-    request pays for discovery. A request that ends without its final reply (the replica died,
-    or the query timed out) is retried on another replica; error replies raise
-    :class:`ServiceError` (``overload`` moves on to the next replica first).
+    request pays for discovery. Retries are described in :meth:`plan`; error replies that are
+    not retried raise :class:`ServiceError`.
 
     Args:
         timeout: seconds to wait for one replica's final reply.
@@ -118,32 +120,51 @@ class PlanClient:
         raise NoFinalReply(None, f"no answer from {key}")
 
     def plan(self, request: dict[str, Any], attempts: int = 3) -> ServiceResult:
-        """Plan ``request`` (the same JSON as ``stairs plan --config``) on some replica."""
+        """Plan ``request`` (the same JSON as ``stairs plan --config``) on some replica.
+
+        Up to ``attempts`` queries: after ``overload`` or ``shutting_down`` the next replica
+        (at once); after ``internal`` another replica, once; after this client's timeout the
+        same replica if it is still alive (the replica joins the identical request to the one
+        it is still planning, so nothing is planned twice); after a replica vanished
+        mid-request another one.
+        """
         payload = json.dumps(request).encode()
         tried: list[str] = []
         last_error: ServiceError | None = None
+        again: str | None = None  # a replica still planning this request after our timeout
+        internal_retried = False
         for attempt in range(1, attempts + 1):
             everyone = self.replicas()
-            alive = [r for r in everyone if r not in tried] or everyone
-            if not alive:
-                break
-            replica = alive[next(self._counter) % len(alive)]
+            if again is not None and again in everyone:
+                replica = again
+            else:
+                alive = [r for r in everyone if r not in tried] or everyone
+                if not alive:
+                    break
+                replica = alive[next(self._counter) % len(alive)]
+            again = None
             tried.append(replica)
             try:
                 outcome = self._ask(replica, payload)
             except ServiceError as err:
-                if err.code != "overload":
+                retry = err.code in RETRY_ELSEWHERE or (err.code == "internal" and not internal_retried)
+                if not retry:
                     raise
+                internal_retried = internal_retried or err.code == "internal"
                 last_error = err
                 continue
-            if outcome is not None:
+            if isinstance(outcome, tuple):
                 result, recording = outcome
                 return ServiceResult(result, recording, replica, attempt)
+            if outcome == "timeout":
+                again = replica
         if last_error is not None:
             raise last_error
         raise NoFinalReply(None, f"no final reply after trying replicas {tried or 'none (none alive)'}")
 
-    def _ask(self, replica: str, payload: bytes) -> tuple[dict[str, Any], bytes | None] | None:
+    def _ask(self, replica: str, payload: bytes) -> tuple[dict[str, Any], bytes | None] | str:
+        """The final result and recording, or why there is none: "timeout" (zenoh's own error
+        reply: this client gave up waiting) or "ended" (the stream closed without a final reply)."""
         key = f"{self.prefix}/replica/{replica}/plan"
         recording = None
         replies = self.session.get(
@@ -154,9 +175,9 @@ class PlanClient:
                 try:
                     body = json.loads(reply.err.payload.to_bytes())
                 except (json.JSONDecodeError, UnicodeDecodeError):
-                    return None  # zenoh's own error (a timeout): no final reply from this replica
+                    return "timeout"  # zenoh's own error: no final reply from this replica in time
                 if not isinstance(body, dict):
-                    return None
+                    return "timeout"
                 raise ServiceError(body.get("code", "internal"), body.get("message", ""), body.get("field"), replica)
             sample = reply.ok
             if sample is None:
@@ -167,4 +188,4 @@ class PlanClient:
             body = json.loads(sample.payload.to_bytes())
             if body.get("final") is True:
                 return body, recording
-        return None  # the stream ended without a final reply
+        return "ended"  # the replica died or withdrew mid-request

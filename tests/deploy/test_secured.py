@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import subprocess
@@ -66,6 +67,24 @@ def test_client_with_certificate_gets_plans_from_the_service(router: int, certs:
         )  # fmt: skip
         assert health.returncode == 0, health.stderr
         assert health.stdout == "healthy: replica secure\n"
+
+
+def test_stairs_request_dials_the_endpoint_of_its_config_file(router: int, certs: Path, tmp_path: Path) -> None:
+    # docs/deploy.md: ZENOH_CONFIG=client-tls.json5 stairs request. The request must go to the
+    # file's TLS endpoint, never in clear text to the built-in tcp/127.0.0.1:7447.
+    service_config = tmp_path / "service.json5"
+    service_config.write_text(_config("service-tls.json5", certs, router))
+    client_config = tmp_path / "client.json5"
+    client_config.write_text(_config("client-tls.json5", certs, router))
+    with replica("--replica", "tls-cli", "--workers", "1", env={"ZENOH_CONFIG": str(service_config)}):
+        done = subprocess.run(
+            [str(Path(sys.executable).with_name("stairs")), "request", "--steps", "1", "--rate", "100",
+             "--strategy", "virtual_slope", "--json", str(tmp_path / "plan.json"), "--quiet"],
+            capture_output=True, text=True, timeout=120, check=False,
+            env={**os.environ, "ZENOH_CONFIG": str(client_config)},
+        )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert list(json.loads((tmp_path / "plan.json").read_text())["plans"]) == ["virtual_slope"]
 
 
 def test_client_without_certificate_cannot_connect(router: int, certs: Path) -> None:

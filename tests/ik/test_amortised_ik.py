@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 import torch
 
-import ik.workspace_network as workspace
+import ik.network_cache as network_cache
 from ik.amortised_ik import AmortisedIK
 from ik.analytic_ik import AnalyticIK
-from ik.workspace_network import WorkspaceNetwork, cache_dir
+from ik.network_cache import cache_dir
+from ik.workspace_network import WorkspaceNetwork
 from planning.exceptions import TargetOutOfReach
 from planning.plan import Plan
 from robot.parameters import LegGeometry
@@ -36,7 +37,7 @@ def test_the_trained_network_is_cached_on_disk_and_reused(default_plan: Plan, mo
     path = cache_dir() / "ik" / f"{WorkspaceNetwork.key(leg, 0)}.pt"
     assert path.is_file()
     # A new process: nothing in memory, and training is not allowed, so it must load the file.
-    monkeypatch.setattr(workspace, "_loaded", {})
+    monkeypatch.setattr(network_cache, "_SHARED", {})
 
     def no_training(self: WorkspaceNetwork, seed: int) -> float:
         raise AssertionError("retrained although a cached network exists")
@@ -51,7 +52,7 @@ def test_an_unreadable_cache_file_is_retrained_and_replaced(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path, caplog: pytest.LogCaptureFixture
 ) -> None:
     monkeypatch.setenv("STAIRS_CACHE_DIR", str(tmp_path))
-    monkeypatch.setattr(workspace, "_loaded", {})
+    monkeypatch.setattr(network_cache, "_SHARED", {})
     leg = LegGeometry(0.4, 0.4, 0.12, 0.05)
     path = tmp_path / "ik" / f"{WorkspaceNetwork.key(leg, 0)}.pt"
     path.parent.mkdir(parents=True)
@@ -120,3 +121,37 @@ def test_answers_are_on_the_human_branch_across_the_workspace(default_plan: Plan
     sol = AmortisedIK().solve(targets[keep], leg, 1)
     assert float(sol.residual.max()) < 1e-9
     assert np.all(sol.knee > 0.0)
+
+
+def test_the_cache_keeps_its_bounds_and_evicts_the_least_recently_used(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    # Each new seed trains and stores a network: files, bytes and memory stay within the bounds.
+    monkeypatch.setenv("STAIRS_CACHE_DIR", str(tmp_path))
+    monkeypatch.setenv("STAIRS_CACHE_MAX_FILES", "2")
+    monkeypatch.setenv("STAIRS_CACHE_MAX_IN_MEMORY", "1")
+    monkeypatch.setattr(network_cache, "_SHARED", {})
+    monkeypatch.setattr(WorkspaceNetwork, "fit", lambda self, seed: 0.0)  # the bounds, not the training
+    leg = LegGeometry(0.4, 0.4, 0.12, 0.05)
+    keys = [WorkspaceNetwork.key(leg, seed) for seed in range(4)]
+    for seed in range(3):
+        WorkspaceNetwork.for_leg(leg, seed, torch.device("cpu"))
+    cache = network_cache.NetworkCache.current()
+    assert cache.in_memory() == [keys[2]]
+    assert sorted(p.stem for p in (tmp_path / "ik").glob("*.pt")) == sorted(keys[1:3])
+    # Seed 1 used again: seed 2 is now the least recently used and goes when seed 3 comes.
+    WorkspaceNetwork.for_leg(leg, 1, torch.device("cpu"))
+    WorkspaceNetwork.for_leg(leg, 3, torch.device("cpu"))
+    assert sorted(p.stem for p in (tmp_path / "ik").glob("*.pt")) == sorted([keys[1], keys[3]])
+    # The byte bound: one file's size allows one file.
+    size = cache.path(keys[3]).stat().st_size
+    monkeypatch.setenv("STAIRS_CACHE_MAX_BYTES", str(size))
+    WorkspaceNetwork.for_leg(leg, 0, torch.device("cpu"))
+    assert [p.stem for p in (tmp_path / "ik").glob("*.pt")] == [keys[0]]
+
+
+def test_cache_limits_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("STAIRS_CACHE_MAX_FILES", "5")
+    monkeypatch.setenv("STAIRS_CACHE_MAX_BYTES", "not a number")
+    limits = network_cache.CacheLimits.from_env()
+    assert (limits.max_files, limits.max_bytes) == (5, network_cache.CacheLimits().max_bytes)

@@ -6,6 +6,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from planning.exceptions import CollisionError, InfeasiblePlan, RequestError, StairsError
 from planning.planner import plan
@@ -141,7 +143,7 @@ def test_phases_too_short_for_the_rate_and_plans_too_big() -> None:
     assert str(err) == (
         "timing.t1: the phase ending at timing.t1 lasts 0.001 s, under 5 samples at 50 Hz; lengthen it or raise rate_hz"
     )
-    err = _fail({"timing": {"t3": 500.0}, "rate_hz": 2000})
+    err = _fail({"timing": {"t3": 60.0}, "stairs": {"steps": 20}, "rate_hz": 2000})
     assert err.field == "timing.t3"
     assert "over the limit of 2000000" in err.reason
 
@@ -172,3 +174,68 @@ def test_config_sections_that_are_not_objects(tmp_path: Path) -> None:
         config.write_text(json.dumps({"stairs": value}))
         assert main(["plan", "--config", str(config), "--quiet"]) == 2
         assert main(["plan", "--config", str(config), "--steps", "1", "--quiet"]) == 2
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ('{"stairs": {"steps": ' + "9" * 5000 + "}}", "stairs.steps: Input should be a finite number (got inf)"),
+        ('{"ik_seed": -' + "9" * 4400 + "}", "ik_seed: Input should be a finite number (got -inf)"),
+        ('{"robot": {"links": {"l1": 1e200}}}', "robot.links.l1: Input should be less than or equal to 2 (got 1e+200)"),
+        ('{"robot": {"masses": {"m5": 1e6}}}', "robot.masses.m5: Input should be less than or equal to 500 (got 1000000.0)"),
+        ('{"stairs": {"rise": 3.0}}', "stairs.rise: Input should be less than or equal to 1 (got 3.0)"),
+        ('{"stairs": {"tread": 1e300}}', "stairs.tread: Input should be less than or equal to 2 (got 1e+300)"),
+        ('{"timing": {"t3": 1e9}}', "timing.t3: Input should be less than or equal to 60 (got 1000000000.0)"),
+        ('{"id": "' + "a" * 200 + '"}', "id: String should have at most 128 characters (got '" + "a" * 76 + "...)"),
+        ('{"strategies": ["circular", "circular", "circular", "circular"]}', "strategies: List should have at most 3 items after validation, not 4"),
+        ("[" * 100_000 + "]" * 100_000, "request is nested too deeply to be read"),
+    ],
+)  # fmt: skip
+def test_numbers_out_of_any_physical_range_are_schema_errors(text: str, message: str) -> None:
+    # Python's own int and float limits (4300 digits, overflow) must never surface as a crash.
+    with pytest.raises(RequestError) as err:
+        parse_request(text)
+    assert str(err.value) == message
+
+
+def test_link_lengths_are_bounded_in_the_parameters_too() -> None:
+    from robot.parameters import BipedParameters
+
+    with pytest.raises(RequestError) as err:
+        BipedParameters(l1=1e200)
+    assert str(err.value) == "robot.links.l1: must be in (0, 2] m, got 1e+200"
+
+
+_JSON = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats() | st.text(max_size=20),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=8), inner, max_size=4),
+    max_leaves=20,
+)
+_KEYS = ["id", "robot", "stairs", "strategies", "timing", "foot", "rate_hz", "ik", "ik_seed", "outputs",
+         "name", "links", "masses", "rise", "tread", "steps", "l1", "m5", "t1", "t3", "theta_a", "theta_c0"]  # fmt: skip
+_REQUEST = st.recursive(
+    _JSON, lambda inner: st.dictionaries(st.sampled_from(_KEYS), inner, max_size=5), max_leaves=25
+)
+
+
+@given(_REQUEST)
+@settings(max_examples=300, deadline=None)
+def test_any_json_is_a_request_or_a_request_error(data: Any) -> None:
+    # The schema's keys with values of any shape: a valid request, or an error naming the field.
+    import json
+
+    try:
+        request = parse_request(json.dumps(data))
+    except RequestError as err:
+        assert err.reason
+        return
+    request.to_config()  # a valid request builds its configuration, or raises RequestError
+
+
+@given(st.binary(max_size=200))
+@settings(max_examples=300, deadline=None)
+def test_any_bytes_are_a_request_or_a_request_error(raw: bytes) -> None:
+    try:
+        parse_request(raw)
+    except RequestError as err:
+        assert err.reason

@@ -19,10 +19,17 @@ import zenoh
 
 from planning.planner import PlannerConfig, plan
 from service.client import NoFinalReply, PlanClient, ServiceError
+from robot.catalogue import REAL_ROBOTS
+from service.limits import ServiceLimits
 from service.server import RRD_ENCODING, PlanningServer
+from service.zenoh_config import Topology
 from tests.service.zenoh_helpers import ask, client_session, free_port, replica, router_session, wait_for_replicas
 
 SMALL = {"stairs": {"steps": 1}, "rate_hz": 100}
+
+
+def session_config_for(port: int) -> zenoh.Config:
+    return Topology("router", (f"tcp/127.0.0.1:{port}",), (), "flags").config()
 
 
 def _verify_rrd(data: bytes, tmp_path: Path) -> None:
@@ -104,8 +111,10 @@ def test_large_recording_and_default_consolidation(tmp_path: Path) -> None:
         ({"strategies": ["spline"]}, "schema", "strategies.0", "Input should be 'brachistochrone', 'circular' or 'virtual_slope' (got 'spline')"),
         ({"stairs": {"rise": 0.19, "tread": 0.28}, "foot": {"theta_c0": None}, "strategies": ["brachistochrone"], "rate_hz": 50}, "infeasible", "stairs", None),
         ({"stairs": {"steps": 20}, "rate_hz": 2000}, "limits", "rate_hz", None),
-        ({"ik": "neural-paper"}, "limits", "ik", "'neural-paper' trains one network per instant in sequence; 46503 samples over all strategies exceed this service's limit of 20000 for it; use 'neural' (the same networks, batched) or lower rate_hz"),
-        ({"robot": {"name": "talos_legs"}, "stairs": {"steps": 5}, "rate_hz": 2000}, "limits", "rate_hz", "talos_legs needs whole-body IK on every sample; 135003 samples over all strategies exceed this service's limit of 100000 for a real robot; lower rate_hz or plan fewer strategies or steps"),
+        ({"ik": "neural-paper"}, "limits", "ik", "46503 samples over all strategies with ik 'neural-paper' would take about 656 s to plan, over this service's limit of 60 s per request (4255 samples at most); use 'neural' (the same networks, batched) or lower rate_hz"),
+        ({"robot": {"name": "talos_legs"}, "stairs": {"steps": 12}, "rate_hz": 2000}, "limits", "rate_hz", "282003 samples over all strategies with talos_legs with ik 'analytic' would take about 62 s to plan, over this service's limit of 60 s per request (272727 samples at most); lower rate_hz or plan fewer strategies or steps"),
+        (b'{"stairs": {"steps": ' + b"7" * 5000 + b"}}", "schema", "stairs.steps", "Input should be a finite number (got inf)"),
+        ({"robot": {"links": {"l1": 1e200}}}, "schema", "robot.links.l1", "Input should be less than or equal to 2 (got 1e+200)"),
         (b"x" * 70_000, "limits", None, "request of 70000 bytes exceeds the limit of 65536"),
         (b"[" * 20_000 + b"]" * 20_000, "not_json", None, "request is nested too deeply to be read"),
         ({"stairs": {"tread": 0.15}}, "schema", "stairs.tread", None),
@@ -199,16 +208,19 @@ def test_no_replica_is_a_failure_not_silence() -> None:
         client.plan(SMALL)
 
 
-def _accepted_slow_request(session: zenoh.Session) -> tuple[threading.Thread, list[zenoh.Reply]]:
-    """Start the default 1 kHz plan in a thread; return once the replica has accepted it."""
+def _accepted_slow_request(
+    session: zenoh.Session, request_id: str = "slow", key: str = "stairs/plan"
+) -> tuple[threading.Thread, list[zenoh.Reply]]:
+    """Start the default 1 kHz plan in a thread; return once the replica has accepted it.
+
+    Requests with the same id are the same bytes, which a replica plans once for all askers.
+    """
     accepted = threading.Event()
     got: list[zenoh.Reply] = []
 
     def request() -> None:
-        payload = json.dumps({"rate_hz": 1000}).encode()
-        for reply in session.get(
-            "stairs/plan", payload=payload, consolidation=zenoh.ConsolidationMode.NONE, timeout=60
-        ):
+        payload = json.dumps({"id": request_id, "rate_hz": 1000}).encode()
+        for reply in session.get(key, payload=payload, consolidation=zenoh.ConsolidationMode.NONE, timeout=60):
             got.append(reply)
             accepted.set()
 
@@ -218,25 +230,86 @@ def _accepted_slow_request(session: zenoh.Session) -> tuple[threading.Thread, li
     return worker, got
 
 
+def _info(session: zenoh.Session, replica: str) -> dict:
+    return json.loads(next(iter(session.get(f"stairs/replica/{replica}/info", timeout=10))).ok.payload.to_bytes())
+
+
 def _worker_pids(pid: int) -> list[int]:
     """The spawned pool workers of replica process ``pid``."""
     children = [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
-    return [c for c in children if "multiprocessing" in Path(f"/proc/{c}/cmdline").read_text()]
+    return [c for c in children if "spawn_main" in Path(f"/proc/{c}/cmdline").read_text()]
 
 
-def test_sigterm_finishes_the_request_then_exits_zero() -> None:
+def test_sigterm_finishes_the_request_answers_new_ones_shutting_down_then_exits_zero() -> None:
     port = free_port()
     with (
         replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "term", "--workers", "1") as r,
         client_session(port) as s,
     ):
+        gone = threading.Event()
+
+        def on_token(sample: zenoh.Sample) -> None:
+            if sample.kind == zenoh.SampleKind.DELETE:
+                gone.set()
+
+        tokens = s.liveliness().declare_subscriber("stairs/alive/term", on_token, history=True)
         worker, got = _accepted_slow_request(s)
         r.process.send_signal(signal.SIGTERM)
+        assert gone.wait(30)  # the replica withdrew its token: it is draining
+        # A request now is answered at once with a coded error, not silence.
+        late = ask(s, "stairs/replica/term/plan", SMALL)
+        assert len(late) == 1
+        assert json.loads(late[0].err.payload.to_bytes()) == {
+            "code": "shutting_down", "message": "replica term is shutting down; try another replica", "field": None
+        }  # fmt: skip
         worker.join(60)
         assert r.process.wait(60) == 0
+        tokens.undeclare()
         assert got[-1].ok is not None
         assert json.loads(got[-1].ok.payload.to_bytes())["final"] is True
         assert any("stopped" in line for line in r.lines)
+
+
+def test_the_client_moves_on_from_a_replica_that_is_shutting_down() -> None:
+    port = free_port()
+
+    def closing(query: zenoh.Query) -> None:
+        with query:
+            query.reply_err(json.dumps({"code": "shutting_down", "message": "bye", "field": None}).encode())
+
+    with (
+        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "zzz", "--workers", "1"),
+        client_session(port) as s,
+    ):
+        # A replica "aaa" that is draining: the client's round robin asks it first.
+        fake = s.declare_queryable("stairs/replica/aaa/plan", closing, complete=True)
+        token = s.liveliness().declare_token("stairs/alive/aaa")
+        with PlanClient(s, timeout=60) as client:
+            assert client.wait_for_replicas(2, timeout=30) == ["aaa", "zzz"]
+            answer = client.plan(SMALL)
+        assert (answer.replica, answer.attempts) == ("zzz", 2)
+        token.undeclare()
+        fake.undeclare()
+
+
+def test_a_retry_after_the_clients_timeout_joins_the_running_plan() -> None:
+    # The first request of a neural solver takes seconds (torch loads in the worker); a
+    # client that gives up after 1 s asks the same replica again and again, which plans once.
+    port = free_port()
+    request = {"stairs": {"steps": 1}, "rate_hz": 200, "strategies": ["circular"], "ik": "neural", "id": "slow-nn"}
+    with (
+        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "once", "--workers", "1"),
+        client_session(port) as s,
+        PlanClient(s, timeout=1.0) as client,
+    ):
+        answer = client.plan(request, attempts=60)
+        info = _info(s, "once")
+    assert answer.replica == "once"
+    assert answer.attempts >= 2
+    assert answer.result["plans"]["circular"]["ik"]["solver"] == "neural"
+    assert info["planned"] == 1
+    assert info["served"] == answer.attempts  # every query got the answer, the timed-out ones too
+    assert info["in_flight"] == 0
 
 
 def test_workers_end_with_a_killed_replica() -> None:
@@ -252,24 +325,58 @@ def test_workers_end_with_a_killed_replica() -> None:
         assert not [w for w in workers if Path(f"/proc/{w}").exists()]
 
 
-def test_a_crashed_worker_is_an_internal_error_and_the_replica_recovers() -> None:
+def test_a_crashed_worker_fails_no_request() -> None:
+    # Two workers plan two requests, a third waits. One worker is killed: its request is
+    # planned again on a fresh worker; the one on the other worker and the queued one never notice.
     port = free_port()
     with (
-        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "crash", "--workers", "1") as r,
+        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "crash", "--workers", "2") as r,
         client_session(port) as s,
     ):
         workers = _worker_pids(r.process.pid)
-        worker, got = _accepted_slow_request(s)
-        for w in workers:
-            os.kill(w, signal.SIGKILL)
-        worker.join(60)
-        assert got[-1].err is not None
-        body = json.loads(got[-1].err.payload.to_bytes())
-        assert body["code"] == "internal"
-        assert body["message"].startswith("planning failed: BrokenProcessPool")
-        # The next request gets a fresh pool.
-        with PlanClient(s) as client:
-            assert client.plan(SMALL).result["final"] is True
+        assert len(workers) == 2
+        requests = [_accepted_slow_request(s, f"slow-{n}") for n in range(3)]
+        os.kill(workers[0], signal.SIGKILL)
+        for worker, _ in requests:
+            worker.join(120)
+        for _, got in requests:
+            assert got[-1].ok is not None, got[-1].err.payload.to_bytes()
+            assert json.loads(got[-1].ok.payload.to_bytes())["final"] is True
+        info = _info(s, "crash")
+        assert (info["planned"], info["served"], info["worker_restarts"], info["in_flight"]) == (3, 3, 1, 0)
+        assert workers[1] in _worker_pids(r.process.pid)
+        assert workers[0] not in _worker_pids(r.process.pid)
+
+
+def test_real_robots_are_loaded_before_the_replica_is_ready(monkeypatch: pytest.MonkeyPatch) -> None:
+    # A real robot's request is validated in the zenoh callback: its model must be loaded by
+    # then, or every other query of the replica waits for example-robot-data.
+    import example_robot_data
+
+    from robot.real_robot import _load
+
+    _load.cache_clear()
+    port = free_port()
+    server = PlanningServer(session_config_for(port), replica="warm", limits=ServiceLimits(workers=1, queue=0))
+    stop, ready = threading.Event(), threading.Event()
+    thread = threading.Thread(target=server.run, args=(stop, ready.set))
+    thread.start()
+    try:
+        assert ready.wait(120)
+        assert _load.cache_info().currsize == len(REAL_ROBOTS)
+
+        def no_loading(*args: object, **kwargs: object) -> None:
+            raise AssertionError("a model was loaded while serving")
+
+        monkeypatch.setattr(example_robot_data, "load", no_loading)
+        with client_session(port) as s:
+            replies = ask(s, "stairs/plan", {"robot": {"name": "human"}, "stairs": {"steps": 1}, "rate_hz": 50,
+                                             "strategies": ["circular"], "outputs": {"joints": False}})  # fmt: skip
+        assert json.loads(replies[0].ok.payload.to_bytes())["stage"] == "accepted"
+        assert json.loads(replies[-1].ok.payload.to_bytes())["final"] is True
+    finally:
+        stop.set()
+        thread.join(120)
 
 
 def test_a_real_robot_plans_in_the_service_as_in_process(tmp_path: Path) -> None:

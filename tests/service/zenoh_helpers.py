@@ -113,3 +113,24 @@ def ask(session: zenoh.Session, key: str, payload: object, timeout: float = 60.0
 
 def elapsed(start: float) -> float:
     return time.perf_counter() - start
+
+
+def listening_sockets(pid: int) -> set[tuple[str, str, int]]:
+    """(table, local address in /proc's hex, port) of every TCP socket process ``pid`` listens on
+    and every UDP socket it has bound, read from /proc (no tool needed)."""
+    inodes = set()
+    for fd in Path(f"/proc/{pid}/fd").iterdir():
+        try:
+            target = os.readlink(fd)
+        except OSError:
+            continue  # closed meanwhile
+        if target.startswith("socket:["):
+            inodes.add(target[len("socket:[") : -1])
+    found = set()
+    for table in ("tcp", "tcp6", "udp", "udp6"):
+        for line in Path(f"/proc/{pid}/net/{table}").read_text().splitlines()[1:]:
+            cols = line.split()
+            address, port = cols[1].rsplit(":", 1)
+            if cols[9] in inodes and (cols[3] == "0A" or table.startswith("udp")):  # 0A: LISTEN
+                found.add((table, address, int(port, 16)))
+    return found

@@ -1,0 +1,70 @@
+"""A replica's caps: every accepted request can finish within the client's timeout."""
+
+from __future__ import annotations
+
+import inspect
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ik import SOLVERS
+from planning.request import parse_request
+from service.client import PlanClient
+from service.limits import SECONDS_PER_SAMPLE, LimitExceeded, ServiceLimits
+
+CLIENT_TIMEOUT_S = inspect.signature(PlanClient).parameters["timeout"].default
+
+
+def test_every_solver_has_a_measured_cost() -> None:
+    assert sorted(SECONDS_PER_SAMPLE) == sorted(SOLVERS)
+
+
+def test_the_budget_leaves_room_for_one_request_ahead_in_the_queue() -> None:
+    assert 2 * ServiceLimits().max_request_s <= CLIENT_TIMEOUT_S
+
+
+@given(
+    steps=st.integers(1, 20),
+    rate=st.sampled_from([10.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0]),
+    ik=st.sampled_from(sorted(SECONDS_PER_SAMPLE)),
+    robot=st.sampled_from(["paper_toe_foot", "talos_legs"]),
+    strategies=st.integers(1, 3),
+)
+@settings(max_examples=200, deadline=None)
+def test_a_request_is_accepted_exactly_when_its_samples_fit_the_budget(
+    steps: int, rate: float, ik: str, robot: str, strategies: int
+) -> None:
+    limits = ServiceLimits()
+    names = ["brachistochrone", "circular", "virtual_slope"][:strategies]
+    request = parse_request(
+        {"robot": {"name": robot}, "stairs": {"steps": steps}, "rate_hz": rate, "ik": ik, "strategies": names}
+    )
+    fits = limits.samples(request) <= limits.max_samples_for(ik, robot != "paper_toe_foot")
+    try:
+        estimate = limits.check(request)
+    except LimitExceeded as err:
+        assert not fits
+        assert err.field in ("ik", "rate_hz")
+        return
+    assert fits
+    assert estimate <= limits.max_request_s
+
+
+def test_the_paper_solvers_old_cap_is_refused_with_the_time_it_would_take() -> None:
+    # 20 000 samples of neural-paper took about 245 s here: over the client's 120 s.
+    request = parse_request({"ik": "neural-paper", "stairs": {"steps": 1}, "rate_hz": 1000, "strategies": ["circular"]})
+    assert ServiceLimits.samples(request) == 8501
+    with pytest.raises(LimitExceeded) as err:
+        ServiceLimits().check(request)
+    assert err.value.field == "ik"
+    assert err.value.reason.startswith(
+        "8501 samples over all strategies with ik 'neural-paper' would take about 120 s to plan, over this "
+        "service's limit of 60 s per request (4255 samples at most)"
+    )
+
+
+def test_info_lists_the_cache_bounds_and_the_caps_per_solver() -> None:
+    data = ServiceLimits().as_dict()
+    assert data["cache"] == {"max_files": 64, "max_bytes": 16 * 1024 * 1024, "max_in_memory": 8}
+    assert data["max_samples_by_ik"] == {ik: ServiceLimits().max_samples_for(ik) for ik in SECONDS_PER_SAMPLE}
