@@ -213,9 +213,7 @@ _JSON = st.recursive(
 )
 _KEYS = ["id", "robot", "stairs", "strategies", "timing", "foot", "rate_hz", "ik", "ik_seed", "outputs",
          "name", "links", "masses", "rise", "tread", "steps", "l1", "m5", "t1", "t3", "theta_a", "theta_c0"]  # fmt: skip
-_REQUEST = st.recursive(
-    _JSON, lambda inner: st.dictionaries(st.sampled_from(_KEYS), inner, max_size=5), max_leaves=25
-)
+_REQUEST = st.recursive(_JSON, lambda inner: st.dictionaries(st.sampled_from(_KEYS), inner, max_size=5), max_leaves=25)
 
 
 @given(_REQUEST)
@@ -227,7 +225,8 @@ def test_any_json_is_a_request_or_a_request_error(data: Any) -> None:
     try:
         request = parse_request(json.dumps(data))
     except RequestError as err:
-        assert err.reason
+        reason = err.reason
+        assert reason
         return
     request.to_config()  # a valid request builds its configuration, or raises RequestError
 
@@ -238,4 +237,5 @@ def test_any_bytes_are_a_request_or_a_request_error(raw: bytes) -> None:
     try:
         parse_request(raw)
     except RequestError as err:
-        assert err.reason
+        reason = err.reason
+        assert reason

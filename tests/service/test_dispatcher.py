@@ -21,7 +21,7 @@ def echo(data: dict[str, Any]) -> Any:
         os._exit(1)
     marker = data.get("die_once")
     if marker is not None and not os.path.exists(marker):
-        open(marker, "w").close()  # noqa: SIM115, PTH123  created, nothing written
+        open(marker, "w").close()
         os._exit(1)
     return data["n"], os.getpid()
 

@@ -44,8 +44,9 @@ def test_a_request_is_accepted_exactly_when_its_samples_fit_the_budget(
     try:
         estimate = limits.check(request)
     except LimitExceeded as err:
+        field = err.field
         assert not fits
-        assert err.field in ("ik", "rate_hz")
+        assert field in ("ik", "rate_hz")
         return
     assert fits
     assert estimate <= limits.max_request_s

@@ -18,8 +18,8 @@ import pytest
 import zenoh
 
 from planning.planner import PlannerConfig, plan
-from service.client import NoFinalReply, PlanClient, ServiceError
 from robot.catalogue import REAL_ROBOTS
+from service.client import NoFinalReply, PlanClient, ServiceError
 from service.limits import ServiceLimits
 from service.server import RRD_ENCODING, PlanningServer
 from service.zenoh_config import Topology
