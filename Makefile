@@ -28,7 +28,10 @@ lint: install
 test: install lint
 	CI=$${CI:-1} $(BIN)/pytest
 
-# Opt-in (slow, needs root): build the image with buildah and get a plan from it.
+# Opt-in (slow, needs root): build the image with buildah, get a plan from it, then remove the
+# image again (KEEP_IMAGE=1 keeps it): each image is 8 GB in buildah's vfs store.
+IMAGE ?= localhost/stairs:latest
 test-image: install
-	deploy/build-image.sh
-	CI=$${CI:-1} $(BIN)/pytest -m image
+	IMAGE=$(IMAGE) deploy/build-image.sh
+	status=0; IMAGE=$(IMAGE) CI=$${CI:-1} $(BIN)/pytest -m image || status=$$?; \
+	if [ -z "$(KEEP_IMAGE)" ]; then buildah --storage-driver vfs rmi $(IMAGE) >/dev/null; fi; exit $$status

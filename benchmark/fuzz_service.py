@@ -33,8 +33,7 @@ import zenoh
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from benchmark.machine import cpu_name
-from planning.exceptions import StairsError
-from service.client import PlanClient
+from service.client import NoFinalReply, PlanClient, ServiceError
 from tests.service.zenoh_helpers import Replica, client_session, free_port, router_session, wait_for_replicas
 
 SMALL = {"stairs": {"steps": 1}, "rate_hz": 50, "strategies": ["virtual_slope"], "outputs": {"joints": False}}
@@ -156,7 +155,9 @@ def campaign(requests: int, clients: int, load: int, seed: int) -> dict[str, Any
                     try:
                         with PlanClient(session, timeout=60) as client:
                             answer = client.plan(data)
-                    except StairsError as err:
+                    except ServiceError as err:
+                        return f"error:{err.code}"  # answered, with a coded error
+                    except NoFinalReply as err:
                         lost.append(f"{data['id']}: {err}")
                         return "lost"
                     answered.set()

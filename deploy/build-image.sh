@@ -2,10 +2,15 @@
 # Build the service image without a Docker engine: buildah with chroot isolation and vfs
 # storage, on a local Debian base made by debootstrap (no image registry is needed; Debian's
 # package mirror and PyPI are).
-# Usage: deploy/build-image.sh            -> image localhost/stairs:latest
+# Usage: deploy/build-image.sh            -> image localhost/stairs:latest (as root: buildah's chroot
+#        isolation and vfs storage need it)
 # Env: IMAGE (tag), STAIRS_BASE_DIR (where the debootstrap root is kept, default /var/tmp/stairs-base),
 #      DEBIAN_MIRROR (default http://deb.debian.org/debian)
 set -euo pipefail
+if [ "$(id -u)" -ne 0 ]; then
+  echo "deploy/build-image.sh: run as root (buildah chroot isolation, debootstrap, apt-get)" >&2
+  exit 1
+fi
 repo=$(cd "$(dirname "$0")/.." && pwd)
 image=${IMAGE:-localhost/stairs:latest}
 base_dir=${STAIRS_BASE_DIR:-/var/tmp/stairs-base}
@@ -42,4 +47,6 @@ if [ -n "${TORCH_INDEX_URL:-}" ]; then
 fi
 "${bah[@]}" bud --isolation chroot --format docker --layers=false --build-arg "BASE_IMAGE=$base_image" "${extra[@]}" \
   -f "$repo/deploy/Dockerfile" -t "$image" "$repo"
+# Rebuilding a tag leaves the previous image untagged (8 GB each with vfs): remove those.
+"${bah[@]}" rmi --prune >/dev/null 2>&1 || true
 echo "built $image"

@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 import json
 import threading
+import time
 from dataclasses import dataclass
 from typing import Any
 
@@ -47,7 +48,7 @@ class ServiceResult:
         result: the result document (``"final": true``).
         recording: the .rrd bytes when the request asked for them.
         replica: the replica that answered.
-        attempts: how many replicas were tried.
+        attempts: how many queries were sent (each replica answering overload counts too).
     """
 
     result: dict[str, Any]
@@ -66,15 +67,23 @@ class PlanClient:
     Args:
         timeout: seconds to wait for one replica's final reply.
         discovery_timeout: seconds to wait for a first replica to appear.
+        busy_wait: most seconds to keep retrying while every replica answers ``overload`` or
+            ``shutting_down`` (waits of 0.05 s doubling to 1 s between rounds).
     """
 
     def __init__(
-        self, session: zenoh.Session, prefix: str = "stairs", timeout: float = 120.0, discovery_timeout: float = 3.0
+        self,
+        session: zenoh.Session,
+        prefix: str = "stairs",
+        timeout: float = 120.0,
+        discovery_timeout: float = 3.0,
+        busy_wait: float = 30.0,
     ) -> None:
         self.session = session
         self.prefix = prefix
         self.timeout = timeout
         self.discovery_timeout = discovery_timeout
+        self.busy_wait = busy_wait
         self._counter = itertools.count()
         self._alive: set[str] = set()
         self._changed = threading.Condition()
@@ -122,40 +131,51 @@ class PlanClient:
     def plan(self, request: dict[str, Any], attempts: int = 3) -> ServiceResult:
         """Plan ``request`` (the same JSON as ``stairs plan --config``) on some replica.
 
-        Up to ``attempts`` queries: after ``overload`` or ``shutting_down`` the next replica
-        (at once); after ``internal`` another replica, once; after this client's timeout the
-        same replica if it is still alive (the replica joins the identical request to the one
-        it is still planning, so nothing is planned twice); after a replica vanished
-        mid-request another one.
+        After ``overload`` or ``shutting_down`` the next replica at once, and when every live
+        replica answered so, again after a wait, for up to ``busy_wait`` seconds; these do not
+        count against ``attempts``. Otherwise up to ``attempts`` queries: after ``internal``
+        another replica, once; after this client's timeout the same replica if it is still
+        alive (the replica joins the identical request to the one it is still planning, so
+        nothing is planned twice); after a replica vanished mid-request another one.
         """
         payload = json.dumps(request).encode()
         tried: list[str] = []
+        busy: set[str] = set()  # answered overload or shutting_down since the last wait
         last_error: ServiceError | None = None
         again: str | None = None  # a replica still planning this request after our timeout
         internal_retried = False
-        for attempt in range(1, attempts + 1):
+        queries, delay, give_up = 0, 0.05, time.monotonic() + self.busy_wait
+        while queries < attempts:
             everyone = self.replicas()
             if again is not None and again in everyone:
                 replica = again
             else:
-                alive = [r for r in everyone if r not in tried] or everyone
-                if not alive:
-                    break
-                replica = alive[next(self._counter) % len(alive)]
+                free = [r for r in everyone if r not in busy]
+                fresh = [r for r in free if r not in tried] or free
+                if not fresh:
+                    if not busy or time.monotonic() + delay > give_up:
+                        break
+                    time.sleep(delay)  # every replica is busy: back off, then a new round
+                    delay, busy = min(2.0 * delay, 1.0), set()
+                    continue
+                replica = fresh[next(self._counter) % len(fresh)]
             again = None
             tried.append(replica)
             try:
                 outcome = self._ask(replica, payload)
             except ServiceError as err:
-                retry = err.code in RETRY_ELSEWHERE or (err.code == "internal" and not internal_retried)
-                if not retry:
-                    raise
-                internal_retried = internal_retried or err.code == "internal"
                 last_error = err
-                continue
+                if err.code in RETRY_ELSEWHERE:
+                    busy.add(replica)
+                    continue
+                if err.code == "internal" and not internal_retried:
+                    internal_retried, queries = True, queries + 1
+                    continue
+                raise
+            queries += 1
             if isinstance(outcome, tuple):
                 result, recording = outcome
-                return ServiceResult(result, recording, replica, attempt)
+                return ServiceResult(result, recording, replica, len(tried))
             if outcome == "timeout":
                 again = replica
         if last_error is not None:

@@ -143,16 +143,21 @@ def test_bad_input_gets_its_error_and_service_keeps_serving(
         assert info["strategies"] == ["brachistochrone", "circular", "virtual_slope"]
 
 
-def test_overload_is_immediate() -> None:
+def test_overload_is_immediate_and_the_client_backs_off_until_a_slot_frees() -> None:
     port = free_port()
     with (
         replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "tiny", "--workers", "1", "--queue", "0"),
         client_session(port) as s,
     ):
         worker, got = _accepted_slow_request(s)
-        with PlanClient(s) as client, pytest.raises(ServiceError) as err:
+        with PlanClient(s, busy_wait=0.0) as client, pytest.raises(ServiceError) as err:
             client.plan(SMALL, attempts=1)
         assert err.value.code == "overload"
+        # A patient client waits for the slot instead of failing.
+        with PlanClient(s) as client:
+            answer = client.plan(SMALL, attempts=1)
+        assert answer.result["final"] is True
+        assert answer.attempts >= 2  # at least one overload before the slot was free
         worker.join(60)
         assert json.loads(got[-1].ok.payload.to_bytes())["final"] is True
 
