@@ -1,6 +1,6 @@
 """The service under fuzzed input, load, a killed replica and a SIGTERM, on 127.0.0.1 only.
 
-Run: .venv/bin/python benchmark/fuzz_service.py [--requests 2000] [--clients 8] [--load 40] [--seed 0]
+Run: .venv/bin/python benchmark/fuzz_service.py [--requests 2000] [--clients 8] [--load 40] [--seed 0] [--rounds 1]
 
 Starts a zenoh router (in this process) and two `stairs serve` replicas joining it, then
 1. fuzz: ``--requests`` payloads (random bytes, deep nesting, megabyte payloads, wrong types,
@@ -20,6 +20,7 @@ import argparse
 import json
 import random
 import signal
+import statistics
 import sys
 import threading
 import time
@@ -119,8 +120,8 @@ def start(name: str, endpoint: str) -> Replica:
     return r
 
 
-def campaign(requests: int, clients: int, load: int, seed: int) -> dict[str, Any]:
-    """Run the three phases; the counts and memory figures as a dict."""
+def campaign(requests: int, clients: int, load: int, seed: int, rounds: int = 1) -> dict[str, Any]:
+    """Run the three phases (the fuzz ``rounds`` times); the counts, latencies and memory as a dict."""
     rng = random.Random(seed)
     port = free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
@@ -131,20 +132,27 @@ def campaign(requests: int, clients: int, load: int, seed: int) -> dict[str, Any
         try:
             wait_for_replicas(session, 2)
             report["rss_before_mib"] = {n: round(rss_mib(r.process.pid), 1) for n, r in replicas.items()}
-            bodies = [payload(rng) for _ in range(requests)]
+            latencies: dict[str, list[float]] = {}
 
-            def fuzz(i: int) -> str:
-                key = f"stairs/replica/{('alpha', 'beta')[i % 2]}/plan"
-                got = session.get(key, payload=bodies[i], consolidation=zenoh.ConsolidationMode.NONE, timeout=120)
-                return classify(list(got))
+            def fuzz(body_and_key: tuple[bytes, str]) -> str:
+                body, key = body_and_key
+                start = time.perf_counter()
+                got = session.get(key, payload=body, consolidation=zenoh.ConsolidationMode.NONE, timeout=120)
+                outcome = classify(list(got))
+                latencies.setdefault(outcome, []).append(time.perf_counter() - start)
+                return outcome
 
+            report["rss_after_fuzz_mib"] = []
             started = time.perf_counter()
-            with ThreadPoolExecutor(clients) as pool:
-                counts.update(pool.map(fuzz, range(requests)))
+            for _ in range(rounds):
+                bodies = [(payload(rng), f"stairs/replica/{('alpha', 'beta')[i % 2]}/plan") for i in range(requests)]
+                with ThreadPoolExecutor(clients) as pool:
+                    counts.update(pool.map(fuzz, bodies))
+                report["rss_after_fuzz_mib"].append({n: round(rss_mib(r.process.pid), 1) for n, r in replicas.items()})
             report["fuzz_s"] = round(time.perf_counter() - started, 2)
             report["fuzz"] = dict(sorted(counts.items()))
+            report["fuzz_p50_ms"] = {k: round(statistics.median(v) * 1e3, 2) for k, v in sorted(latencies.items())}
             report["crashes"] = sorted(n for n, r in replicas.items() if r.process.poll() is not None)
-            report["rss_after_fuzz_mib"] = {n: round(rss_mib(r.process.pid), 1) for n, r in replicas.items()}
 
             for phase, victim, how in (("kill", "alpha", signal.SIGKILL), ("term", "beta", signal.SIGTERM)):
                 answered = threading.Event()
@@ -185,9 +193,10 @@ def main() -> None:
     parser.add_argument("--clients", type=int, default=8, help="concurrent clients (default 8)")
     parser.add_argument("--load", type=int, default=40, help="valid requests in each kill phase (default 40)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--rounds", type=int, default=1, help="fuzz rounds, RSS after each (default 1)")
     args = parser.parse_args()
     print(f"machine: {cpu_name()}")
-    report = campaign(args.requests, args.clients, args.load, args.seed)
+    report = campaign(args.requests, args.clients, args.load, args.seed, args.rounds)
     print(json.dumps(report, indent=2))
 
 

@@ -188,7 +188,11 @@ class PlanClient:
         key = f"{self.prefix}/replica/{replica}/plan"
         recording = None
         replies = self.session.get(
-            key, payload=payload, consolidation=zenoh.ConsolidationMode.NONE, timeout=self.timeout
+            key,
+            payload=payload,
+            consolidation=zenoh.ConsolidationMode.NONE,
+            timeout=self.timeout,
+            congestion_control=zenoh.CongestionControl.BLOCK,  # a request is never dropped on a busy link
         )
         for reply in replies:
             if reply.err is not None:

@@ -275,18 +275,19 @@ def test_sigterm_finishes_the_request_answers_new_ones_shutting_down_then_exits_
         assert any("stopped" in line for line in r.lines)
 
 
-def test_the_client_moves_on_from_a_replica_that_is_shutting_down() -> None:
+@pytest.mark.parametrize("code", ["shutting_down", "overload", "internal"])
+def test_the_client_moves_on_from_a_replica_that_is_shutting_down_busy_or_broken(code: str) -> None:
     port = free_port()
 
     def closing(query: zenoh.Query) -> None:
         with query:
-            query.reply_err(json.dumps({"code": "shutting_down", "message": "bye", "field": None}).encode())
+            query.reply_err(json.dumps({"code": code, "message": "bye", "field": None}).encode())
 
     with (
         replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "zzz", "--workers", "1"),
         client_session(port) as s,
     ):
-        # A replica "aaa" that is draining: the client's round robin asks it first.
+        # A replica "aaa" that answers `code`: the client's round robin asks it first.
         fake = s.declare_queryable("stairs/replica/aaa/plan", closing, complete=True)
         token = s.liveliness().declare_token("stairs/alive/aaa")
         with PlanClient(s, timeout=60) as client:
