@@ -11,12 +11,13 @@ import threading
 from collections import OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import ClassVar
 
 import torch
 from torch import nn
 
-__all__ = ["CacheLimits", "NetworkCache", "cache_dir"]
+from ik.cache_limits import CacheLimits
+
+__all__ = ["NetworkCache", "cache_dir"]
 
 _log = logging.getLogger(__name__)
 
@@ -30,46 +31,11 @@ def cache_dir() -> Path:
     return Path(base) / "stairs-descent"
 
 
-def _env_int(name: str, default: int) -> int:
-    text = os.environ.get(name, "")
-    try:
-        value = int(text) if text else default
-    except ValueError:
-        _log.warning("ignoring %s=%r: not an integer; using %d", name, text, default)
-        return default
-    return max(0, value)
-
-
 def _touch(path: Path) -> None:
     """Mark ``path`` used now: the disk cache evicts the least recently used first."""
     # Evicted by another process meanwhile: it is retrained when next needed.
     with contextlib.suppress(OSError):
         os.utime(path)
-
-
-@dataclass(frozen=True)
-class CacheLimits:
-    """Bounds of the network cache; each new leg geometry or seed trains (seconds of CPU) and
-    stores one network, so without bounds requests could fill the disk.
-
-    Attributes:
-        max_files: most network files on disk; the least recently used go first.
-        max_bytes: most bytes of network files on disk.
-        max_in_memory: most networks kept loaded per process.
-    """
-
-    max_files: int = 64
-    max_bytes: int = 16 * 1024 * 1024
-    max_in_memory: int = 8
-
-    ENV: ClassVar[dict[str, str]] = {"max_files": "STAIRS_CACHE_MAX_FILES", "max_bytes": "STAIRS_CACHE_MAX_BYTES",
-           "max_in_memory": "STAIRS_CACHE_MAX_IN_MEMORY"}  # fmt: skip
-    """The environment variables that set each limit (the service sets them for its workers)."""
-
-    @classmethod
-    def from_env(cls) -> CacheLimits:
-        default = cls()
-        return cls(**{k: _env_int(v, getattr(default, k)) for k, v in cls.ENV.items()})
 
 
 @dataclass

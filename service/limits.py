@@ -6,7 +6,7 @@ import math
 import os
 from dataclasses import asdict, dataclass, field
 
-from ik.network_cache import CacheLimits
+from ik.cache_limits import CacheLimits
 from planning.exceptions import StairsError
 from planning.request import PlanRequest
 from robot.catalogue import PAPER_ROBOT

@@ -11,6 +11,7 @@ import torch
 import ik.network_cache as network_cache
 from ik.amortised_ik import AmortisedIK
 from ik.analytic_ik import AnalyticIK
+from ik.cache_limits import CacheLimits
 from ik.network_cache import cache_dir
 from ik.workspace_network import WorkspaceNetwork
 from planning.exceptions import TargetOutOfReach
@@ -153,5 +154,5 @@ def test_the_cache_keeps_its_bounds_and_evicts_the_least_recently_used(
 def test_cache_limits_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("STAIRS_CACHE_MAX_FILES", "5")
     monkeypatch.setenv("STAIRS_CACHE_MAX_BYTES", "not a number")
-    limits = network_cache.CacheLimits.from_env()
-    assert (limits.max_files, limits.max_bytes) == (5, network_cache.CacheLimits().max_bytes)
+    limits = CacheLimits.from_env()
+    assert (limits.max_files, limits.max_bytes) == (5, CacheLimits().max_bytes)

@@ -69,3 +69,13 @@ def test_info_lists_the_cache_bounds_and_the_caps_per_solver() -> None:
     data = ServiceLimits().as_dict()
     assert data["cache"] == {"max_files": 64, "max_bytes": 16 * 1024 * 1024, "max_in_memory": 8}
     assert data["max_samples_by_ik"] == {ik: ServiceLimits().max_samples_for(ik) for ik in SECONDS_PER_SAMPLE}
+
+
+def test_the_replica_process_does_not_import_torch() -> None:
+    # torch is the workers' business (about 500 MB resident); the replica only reads the limits.
+    import subprocess
+    import sys
+
+    code = "import sys, service.server, service.limits, service.cli; print('torch' in sys.modules)"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
+    assert done.stdout == "False\n"
