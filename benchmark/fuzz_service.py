@@ -37,6 +37,9 @@ from benchmark.machine import cpu_name
 from service.client import NoFinalReply, PlanClient, ServiceError
 from tests.service.zenoh_helpers import Replica, client_session, free_port, router_session, wait_for_replicas
 
+BLOCK = zenoh.CongestionControl.BLOCK
+"""As PlanClient asks: replies take the query's congestion control, and the default drops them
+from a full transmit queue (docs/service.md)."""
 SMALL = {"stairs": {"steps": 1}, "rate_hz": 50, "strategies": ["virtual_slope"], "outputs": {"joints": False}}
 KEYS = ["id", "robot", "stairs", "strategies", "timing", "foot", "rate_hz", "ik", "ik_seed", "outputs", "name",
         "links", "masses", "rise", "tread", "steps", "l1", "m5", "t1", "t3", "theta_a", "theta_c0"]  # fmt: skip
@@ -137,7 +140,8 @@ def campaign(requests: int, clients: int, load: int, seed: int, rounds: int = 1)
             def fuzz(body_and_key: tuple[bytes, str]) -> str:
                 body, key = body_and_key
                 start = time.perf_counter()
-                got = session.get(key, payload=body, consolidation=zenoh.ConsolidationMode.NONE, timeout=120)
+                got = session.get(key, payload=body, consolidation=zenoh.ConsolidationMode.NONE, timeout=120,
+                                  congestion_control=BLOCK)  # fmt: skip
                 outcome = classify(list(got))
                 latencies.setdefault(outcome, []).append(time.perf_counter() - start)
                 return outcome

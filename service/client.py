@@ -192,7 +192,9 @@ class PlanClient:
             payload=payload,
             consolidation=zenoh.ConsolidationMode.NONE,
             timeout=self.timeout,
-            congestion_control=zenoh.CongestionControl.BLOCK,  # a request is never dropped on a busy link
+            # Replies take the query's congestion control: with zenoh's default (drop after 1 ms
+            # in a full transmit queue) final replies queued behind a 31 MB result were lost.
+            congestion_control=zenoh.CongestionControl.BLOCK,
         )
         for reply in replies:
             if reply.err is not None:

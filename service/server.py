@@ -28,9 +28,6 @@ RRD_ENCODING = "application/vnd.rerun.rrd"
 """Encoding of the recording reply."""
 
 _JSON = zenoh.Encoding.APPLICATION_JSON
-_BLOCK = zenoh.CongestionControl.BLOCK
-"""Results wait for room in the transmit queue: zenoh-python's default (drop after 1 ms) lost
-final replies whenever a 31 MB result filled it (benchmark/fuzz_service.py, 16 clients)."""
 
 
 def default_replica_id() -> str:
@@ -246,10 +243,8 @@ class PlanningServer:
                         continue
                     result, recording = outcome
                     if recording is not None:
-                        query.reply(
-                            query.key_expr, recording, encoding=zenoh.Encoding(RRD_ENCODING), congestion_control=_BLOCK
-                        )
-                    query.reply(query.key_expr, result, encoding=_JSON, congestion_control=_BLOCK)
+                        query.reply(query.key_expr, recording, encoding=zenoh.Encoding(RRD_ENCODING))
+                    query.reply(query.key_expr, result, encoding=_JSON)
             except zenoh.ZError:
                 continue  # that client is gone (timed out); the others still get the answer
         self._release(len(queries), planned=error is None)

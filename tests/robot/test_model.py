@@ -92,6 +92,6 @@ def test_urdf_export_loads_into_pinocchio_with_identical_kinematics() -> None:
 def test_bad_link_length_names_the_field() -> None:
     with pytest.raises(RequestError) as err:
         BipedParameters(l3=0.0)
-    assert str(err.value) == "robot.links.l3: must be a positive finite number, got 0.0"
+    assert str(err.value) == "robot.links.l3: must be in (0, 2] m, got 0.0"
     with pytest.raises(RequestError, match=r"^robot\.masses\.m2: "):
         BipedParameters(m2=float("nan"))
