@@ -25,16 +25,16 @@ import pinocchio as pin
 import torch
 from machine import cpu_name
 
-from ik.amortised_ik import AmortisedIK
-from ik.analytic_ik import AnalyticIK
-from ik.batched_ik import BatchedIK
-from ik.ik_solver import IKSolution, IKSolver
-from ik.neural_ik import default_device
-from ik.paper_ik import PaperIK
-from ik.workspace_network import WorkspaceNetwork
-from planning.planner import PlannerConfig, plan
-from robot.model import BipedModel
-from robot.parameters import LegGeometry
+from stairs.ik.amortised_ik import AmortisedIK
+from stairs.ik.analytic_ik import AnalyticIK
+from stairs.ik.batched_ik import BatchedIK
+from stairs.ik.ik_solver import IKSolution, IKSolver
+from stairs.ik.neural_ik import default_device
+from stairs.ik.paper_ik import PaperIK
+from stairs.ik.workspace_network import WorkspaceNetwork
+from stairs.planning.planner import PlannerConfig, plan
+from stairs.robot.model import BipedModel
+from stairs.robot.parameters import LegGeometry
 
 
 class PinocchioDLS(IKSolver):

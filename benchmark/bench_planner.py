@@ -19,10 +19,10 @@ import time
 import numpy as np
 from machine import cpu_name
 
-from planning.planner import PlannerConfig, plan
-from planning.request import parse_request
-from planning.result import result_document
-from service.recording import build_recording
+from stairs.planning.planner import PlannerConfig, plan
+from stairs.planning.request import parse_request
+from stairs.planning.result import result_document
+from stairs.service.recording import build_recording
 
 
 def _closed_form_points(hip: np.ndarray, th: np.ndarray, lengths: tuple[float, ...]) -> np.ndarray:

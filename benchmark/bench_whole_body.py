@@ -15,11 +15,11 @@ import time
 
 from machine import cpu_name
 
-from ik.analytic_ik import AnalyticIK
-from planning.planner import plan
-from planning.request import parse_request
-from planning.whole_body import solve_real_robot
-from robot.real_robot import RealRobot
+from stairs.ik.analytic_ik import AnalyticIK
+from stairs.planning.planner import plan
+from stairs.planning.request import parse_request
+from stairs.planning.whole_body import solve_real_robot
+from stairs.robot.real_robot import RealRobot
 
 
 def main() -> None:

@@ -34,7 +34,7 @@ import zenoh
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from benchmark.machine import cpu_name
-from service.client import NoFinalReply, PlanClient, ServiceError
+from stairs.service.client import NoFinalReply, PlanClient, ServiceError
 from tests.service.zenoh_helpers import Replica, client_session, free_port, router_session, wait_for_replicas
 
 BLOCK = zenoh.CongestionControl.BLOCK

@@ -16,8 +16,8 @@ import time
 
 import numpy as np
 
-from ik.ik_solver import IKSolver
-from planning.planner import PlannerConfig, plan
+from stairs.ik.ik_solver import IKSolver
+from stairs.planning.planner import PlannerConfig, plan
 
 
 def main() -> None:

@@ -17,10 +17,7 @@ RUN apt-get update \
 
 WORKDIR /opt/stairs/src
 COPY pyproject.toml README.md ./
-COPY robot ./robot
-COPY planning ./planning
-COPY ik ./ik
-COPY service ./service
+COPY stairs ./stairs
 COPY deploy/zenoh/service.json5 /etc/stairs/zenoh.json5
 
 # A virtual environment works on both the official Python image and a plain Debian base.

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from planning.plan import Plan
-from planning.planner import PlannerConfig, plan
+from stairs.planning.plan import Plan
+from stairs.planning.planner import PlannerConfig, plan
 
 
 @pytest.fixture(scope="session")

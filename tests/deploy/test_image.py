@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 import zenoh
 
-from service.client import PlanClient
+from stairs.service.client import PlanClient
 from tests.service.zenoh_helpers import client_session, free_port, router_session
 
 IMAGE = os.environ.get("IMAGE", "localhost/stairs:latest")

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 import zenoh
 
-from service.client import PlanClient
+from stairs.service.client import PlanClient
 from tests.service.zenoh_helpers import free_port, replica, wait_for_replicas
 
 DEPLOY = Path(__file__).resolve().parents[2] / "deploy"

@@ -8,15 +8,15 @@ import numpy as np
 import pytest
 import torch
 
-import ik.network_cache as network_cache
-from ik.amortised_ik import AmortisedIK
-from ik.analytic_ik import AnalyticIK
-from ik.cache_limits import CacheLimits
-from ik.network_cache import cache_dir
-from ik.workspace_network import WorkspaceNetwork
-from planning.exceptions import TargetOutOfReach
-from planning.plan import Plan
-from robot.parameters import LegGeometry
+import stairs.ik.network_cache as network_cache
+from stairs.exceptions import TargetOutOfReach
+from stairs.ik.amortised_ik import AmortisedIK
+from stairs.ik.analytic_ik import AnalyticIK
+from stairs.ik.cache_limits import CacheLimits
+from stairs.ik.network_cache import cache_dir
+from stairs.ik.workspace_network import WorkspaceNetwork
+from stairs.planning.plan import Plan
+from stairs.robot.parameters import LegGeometry
 
 
 def test_every_sample_of_the_default_plan_matches_the_closed_form(default_plan: Plan) -> None:

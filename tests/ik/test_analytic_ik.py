@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ik import AnalyticIK, IKSolver, make_solver
-from planning.exceptions import RequestError, TargetOutOfReach
-from robot.parameters import LegGeometry
+from stairs.exceptions import RequestError, TargetOutOfReach
+from stairs.ik import AnalyticIK, IKSolver, make_solver
+from stairs.robot.parameters import LegGeometry
 
 LEG = LegGeometry(0.40, 0.40, 0.12, 0.05)
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from ik.analytic_ik import AnalyticIK
-from ik.gauss_newton import TOLERANCE, refine
-from robot.parameters import LegGeometry
+from stairs.ik.analytic_ik import AnalyticIK
+from stairs.ik.gauss_newton import TOLERANCE, refine
+from stairs.robot.parameters import LegGeometry
 
 LEG = LegGeometry(0.42, 0.38, 0.12, 0.05)
 

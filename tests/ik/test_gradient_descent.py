@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from ik.gradient_descent import MAX_ITERATIONS, THRESHOLD, train
-from ik.instant_networks import InstantNetworks
-from robot.parameters import BipedParameters
+from stairs.ik.gradient_descent import MAX_ITERATIONS, THRESHOLD, train
+from stairs.ik.instant_networks import InstantNetworks
+from stairs.robot.parameters import BipedParameters
 
 LEG = BipedParameters().leg(1)
 CPU = torch.device("cpu")

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 import torch
 
-from ik.ik_solver import IKSolver
-from ik.instant_networks import HUMAN_POSE, LOSS_UNIT, SIZE, InstantNetworks
-from robot.parameters import BipedParameters
+from stairs.ik.ik_solver import IKSolver
+from stairs.ik.instant_networks import HUMAN_POSE, LOSS_UNIT, SIZE, InstantNetworks
+from stairs.robot.parameters import BipedParameters
 
 LEG = BipedParameters().leg(1)
 CPU = torch.device("cpu")

@@ -6,15 +6,15 @@ import numpy as np
 import pytest
 import torch
 
-from ik.analytic_ik import AnalyticIK
-from ik.batched_ik import BatchedIK
-from ik.gradient_descent import THRESHOLD, Training
-from ik.instant_networks import InstantNetworks
-from ik.neural_ik import NeuralIK
-from ik.paper_ik import PaperIK
-from planning.exceptions import NoSolutionFound, TargetOutOfReach
-from planning.plan import Plan
-from robot.parameters import LegGeometry
+from stairs.exceptions import NoSolutionFound, TargetOutOfReach
+from stairs.ik.analytic_ik import AnalyticIK
+from stairs.ik.batched_ik import BatchedIK
+from stairs.ik.gradient_descent import THRESHOLD, Training
+from stairs.ik.instant_networks import InstantNetworks
+from stairs.ik.neural_ik import NeuralIK
+from stairs.ik.paper_ik import PaperIK
+from stairs.planning.plan import Plan
+from stairs.robot.parameters import LegGeometry
 
 # Ankle error allowed by the paper's stopping rule: E < 1e-6 cm^2.
 ACCURACY = np.sqrt(THRESHOLD) / 100.0
@@ -134,7 +134,7 @@ def test_an_unconverged_instant_is_trained_again_from_its_predecessor(
 ) -> None:
     # Make the batch report instant 5 unconverged: the retry must start from instant 4's
     # trained network and converge, and its iterations add to the batch's.
-    import ik.batched_ik as batched
+    import stairs.ik.batched_ik as batched
 
     calls: list[int] = []
 
@@ -147,7 +147,7 @@ def test_an_unconverged_instant_is_trained_again_from_its_predecessor(
             return Training(result.networks, result.iterations, loss)
         return result
 
-    from ik.gradient_descent import train as real_train
+    from stairs.ik.gradient_descent import train as real_train
 
     monkeypatch.setattr(batched, "train", first_call_leaves_instant_5_open)
     leg = default_plan.robot.parameters.leg(1)

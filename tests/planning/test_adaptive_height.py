@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from planning.adaptive_height import KNEE_LIMIT, adaptive_pose
-from planning.planner import PlannerConfig, plan
-from planning.stairs import Stairs
-from planning.swing import lift_off
-from planning.timing import FootParameters, Timing
-from robot.parameters import LegGeometry
+from stairs.planning.adaptive_height import KNEE_LIMIT, adaptive_pose
+from stairs.planning.planner import PlannerConfig, plan
+from stairs.planning.stairs import Stairs
+from stairs.planning.swing import lift_off
+from stairs.planning.timing import FootParameters, Timing
+from stairs.robot.parameters import LegGeometry
 
 TIMING, FOOT = Timing(), FootParameters()
 

@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planning.exceptions import CollisionError, InfeasiblePlan, RequestError, StairsError
-from planning.planner import plan
-from planning.request import parse_request
+from stairs.exceptions import CollisionError, InfeasiblePlan, RequestError, StairsError
+from stairs.planning.planner import plan
+from stairs.planning.request import parse_request
 
 
 def _fail(data: Any) -> StairsError:
@@ -151,9 +151,9 @@ def test_phases_too_short_for_the_rate_and_plans_too_big() -> None:
 def test_ankle_too_close_to_the_hip_is_named_as_such() -> None:
     import numpy as np
 
-    from ik import AnalyticIK
-    from planning.exceptions import TargetOutOfReach
-    from robot.parameters import LegGeometry
+    from stairs.exceptions import TargetOutOfReach
+    from stairs.ik import AnalyticIK
+    from stairs.robot.parameters import LegGeometry
 
     leg = LegGeometry(0.5, 0.3, 0.12, 0.05)
     with pytest.raises(TargetOutOfReach) as err:
@@ -167,7 +167,7 @@ def test_ankle_too_close_to_the_hip_is_named_as_such() -> None:
 def test_config_sections_that_are_not_objects(tmp_path: Path) -> None:
     import json
 
-    from service.cli import main
+    from stairs.service.cli import main
 
     config = tmp_path / "bad.json"
     for value in (5, "ab", [["rise", 0.16]]):
@@ -199,7 +199,7 @@ def test_numbers_out_of_any_physical_range_are_schema_errors(text: str, message:
 
 
 def test_link_lengths_are_bounded_in_the_parameters_too() -> None:
-    from robot.parameters import BipedParameters
+    from stairs.robot.parameters import BipedParameters
 
     with pytest.raises(RequestError) as err:
         BipedParameters(l1=1e200)

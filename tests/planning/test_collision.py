@@ -7,12 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from planning.collision import SLAB, FootDistance, StairsCollision
-from planning.feet import AIRBORNE
-from planning.plan import Plan
-from planning.planner import COAL_BROAD_PHASE
-from planning.stairs import Stairs
-from robot.model import BipedModel
+from stairs.planning.collision import SLAB, FootDistance, StairsCollision
+from stairs.planning.feet import AIRBORNE
+from stairs.planning.plan import Plan
+from stairs.planning.planner import COAL_BROAD_PHASE
+from stairs.planning.stairs import Stairs
+from stairs.robot.model import BipedModel
 
 MODEL = BipedModel.build()
 STAIRS = Stairs(0.17, 0.29, 2, MODEL.parameters.leg(1).foot)
@@ -96,7 +96,7 @@ def test_a_real_foot_is_its_lowest_hull_point_above_the_landing(lift: float) -> 
     # here from the hull's points and Pinocchio's placement, without coal.
     import pinocchio as pin
 
-    from robot.real_robot import RealRobot
+    from stairs.robot.real_robot import RealRobot
 
     robot = RealRobot.load("talos_legs")
     stairs = Stairs(0.17, 0.29, 2, robot.geometry.foot_front)

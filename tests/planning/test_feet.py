@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from planning.feet import FLAT, TOE_PIVOT, FeetTrajectory
-from planning.gait import step_sequence
-from planning.stairs import Stairs
-from planning.timing import FootParameters, Timing
-from robot.parameters import LegGeometry
+from stairs.planning.feet import FLAT, TOE_PIVOT, FeetTrajectory
+from stairs.planning.gait import step_sequence
+from stairs.planning.stairs import Stairs
+from stairs.planning.timing import FootParameters, Timing
+from stairs.robot.parameters import LegGeometry
 
 LEG = LegGeometry(0.40, 0.40, 0.08, 0.04)
 TIMING = Timing()

@@ -9,8 +9,8 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from planning.exceptions import InfeasiblePlan
-from planning.hip import STRATEGIES, Brachistochrone, CircularArc, VirtualSlope
+from stairs.exceptions import InfeasiblePlan
+from stairs.planning.hip import STRATEGIES, Brachistochrone, CircularArc, VirtualSlope
 
 travel = st.floats(0.05, 1.0)
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from planning.feet import AIRBORNE, FLAT, SOLE_PIVOT, TOE_PIVOT
-from planning.metrics import support_interval
+from stairs.planning.feet import AIRBORNE, FLAT, SOLE_PIVOT, TOE_PIVOT
+from stairs.planning.metrics import support_interval
 
 
 def _points() -> dict[str, np.ndarray]:

@@ -7,12 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from planning.feet import AIRBORNE
-from planning.gait import step_sequence
-from planning.plan import Plan
-from planning.planner import PlannerConfig, plan
-from planning.timing import Timing
-from robot import POINTS
+from stairs.planning.feet import AIRBORNE
+from stairs.planning.gait import step_sequence
+from stairs.planning.plan import Plan
+from stairs.planning.planner import PlannerConfig, plan
+from stairs.planning.timing import Timing
+from stairs.robot import POINTS
 
 TIMING = Timing()
 
@@ -179,7 +179,7 @@ def test_strategy_subset_and_rate() -> None:
 
 
 def test_steps_repeat_exactly_at_a_rate_that_does_not_divide_the_step() -> None:
-    from planning.zmp import PendulumSegment
+    from stairs.planning.zmp import PendulumSegment
 
     result = plan(PlannerConfig(strategies=("circular",), steps=3, rate_hz=37.0))
     sp = result.plans["circular"]

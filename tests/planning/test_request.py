@@ -5,10 +5,10 @@ from __future__ import annotations
 import math
 import typing
 
-from planning.hip import STRATEGIES
-from planning.request import PlanRequest, parse_request
-from planning.timing import FootParameters, Timing
-from robot.parameters import BipedParameters
+from stairs.planning.hip import STRATEGIES
+from stairs.planning.request import PlanRequest, parse_request
+from stairs.planning.timing import FootParameters, Timing
+from stairs.robot.parameters import BipedParameters
 
 
 def test_defaults_are_the_papers_tables() -> None:
@@ -45,14 +45,14 @@ def test_theta_c0_null_means_derive() -> None:
 def test_the_schema_names_every_known_robot() -> None:
     import typing
 
-    from planning.request import RobotSpec
-    from robot.catalogue import ROBOT_NAMES
+    from stairs.planning.request import RobotSpec
+    from stairs.robot.catalogue import ROBOT_NAMES
 
     assert typing.get_args(RobotSpec.model_fields["name"].annotation) == ROBOT_NAMES
 
 
 def test_a_real_robot_plans_with_a_rigid_foot_and_its_toe_off_angle() -> None:
-    from robot.catalogue import REAL_ROBOTS
+    from stairs.robot.catalogue import REAL_ROBOTS
 
     config = parse_request({"robot": {"name": "talos_legs"}}).to_config()
     assert config.foot.rigid

@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from planning.exceptions import InfeasiblePlan
-from planning.swing import SwingPath, derive_theta_c0, foot_points, lift_off
-from planning.time_law import smoothstep
-from planning.timing import FootParameters, Timing
-from robot.parameters import LegGeometry
+from stairs.exceptions import InfeasiblePlan
+from stairs.planning.swing import SwingPath, derive_theta_c0, foot_points, lift_off
+from stairs.planning.time_law import smoothstep
+from stairs.planning.timing import FootParameters, Timing
+from stairs.robot.parameters import LegGeometry
 
 LEG = LegGeometry(0.40, 0.40, 0.12, 0.05)
 TIMING = Timing()
@@ -122,7 +122,7 @@ def test_a_rigid_foot_rolls_as_one_body_about_its_toe_tip() -> None:
 
 
 def test_a_rigid_foot_cannot_turn_about_its_sole_point() -> None:
-    from planning.exceptions import RequestError
+    from stairs.exceptions import RequestError
 
     with pytest.raises(RequestError) as err:
         FootParameters(theta_a=0.3, rigid=True)

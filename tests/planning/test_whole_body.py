@@ -8,10 +8,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from planning.feet import AIRBORNE, FLAT
-from planning.plan import Plan
-from planning.whole_body import GRAVITY, centroidal_zmp
-from robot.model import BipedModel
+from stairs.planning.feet import AIRBORNE, FLAT
+from stairs.planning.plan import Plan
+from stairs.planning.whole_body import GRAVITY, centroidal_zmp
+from stairs.robot.model import BipedModel
 
 
 def _ground(n: int, z: float = 0.0) -> tuple[dict[str, np.ndarray], np.ndarray]:
@@ -83,15 +83,15 @@ others cannot)."""
 @pytest.fixture(scope="module", params=PLANNABLE)
 def real_plan(request: pytest.FixtureRequest) -> Plan:
     """The default request (every strategy, 1 kHz) for one real robot."""
-    from planning.planner import plan
-    from planning.request import parse_request
+    from stairs.planning.planner import plan
+    from stairs.planning.request import parse_request
 
     return plan(parse_request({"robot": {"name": request.param}}).to_config())
 
 
 def test_each_plannable_robot_plans_the_default_stairs(real_plan: Plan) -> None:
-    from planning.feet import TOE_PIVOT
-    from robot.real_robot import RealRobot
+    from stairs.planning.feet import TOE_PIVOT
+    from stairs.robot.real_robot import RealRobot
 
     robot = RealRobot.load(real_plan.robot_name)
     assert list(real_plan.plans) == ["brachistochrone", "circular", "virtual_slope"]
@@ -106,7 +106,7 @@ def test_each_plannable_robot_plans_the_default_stairs(real_plan: Plan) -> None:
 
 
 def test_forward_kinematics_of_the_real_joints_reaches_the_planned_feet(real_plan: Plan) -> None:
-    from robot.real_robot import RealRobot
+    from stairs.robot.real_robot import RealRobot
 
     robot = RealRobot.load(real_plan.robot_name)
     model, data = robot.model, robot.model.createData()
@@ -128,7 +128,7 @@ def test_forward_kinematics_of_the_real_joints_reaches_the_planned_feet(real_pla
 
 
 def test_no_real_joint_leaves_its_limits(real_plan: Plan) -> None:
-    from robot.real_robot import RealRobot
+    from stairs.robot.real_robot import RealRobot
 
     model = RealRobot.load(real_plan.robot_name).model
     for sp in real_plan.plans.values():
@@ -139,8 +139,8 @@ def test_no_real_joint_leaves_its_limits(real_plan: Plan) -> None:
 
 
 def test_real_feet_never_enter_the_stairs(real_plan: Plan) -> None:
-    from planning.collision import StairsCollision
-    from robot.real_robot import RealRobot
+    from stairs.planning.collision import StairsCollision
+    from stairs.robot.real_robot import RealRobot
 
     robot = RealRobot.load(real_plan.robot_name)
     hulls = StairsCollision.real(robot, real_plan.stairs)
@@ -164,8 +164,8 @@ def test_real_feet_never_enter_the_stairs(real_plan: Plan) -> None:
 
 
 def test_static_real_pose_zmp_is_the_com_projection() -> None:
-    from robot.real_robot import RealRobot
-    from robot.whole_body_ik import WholeBodyIK
+    from stairs.robot.real_robot import RealRobot
+    from stairs.robot.whole_body_ik import WholeBodyIK
 
     robot = RealRobot.load("talos_legs")
     q = np.tile(WholeBodyIK(robot).crouch(), (5, 1))
@@ -181,9 +181,9 @@ def test_static_real_pose_zmp_is_the_com_projection() -> None:
     ("name", "ankle"), [("g1", "left_ankle_pitch_joint (-0.873 rad"), ("romeo", "LAnklePitch (-0.524 rad")]
 )
 def test_robots_whose_ankles_cannot_rest_on_these_stairs_are_refused_with_the_reason(name: str, ankle: str) -> None:
-    from planning.exceptions import RobotCannotFollow
-    from planning.planner import plan
-    from planning.request import parse_request
+    from stairs.exceptions import RobotCannotFollow
+    from stairs.planning.planner import plan
+    from stairs.planning.request import parse_request
 
     with pytest.raises(RobotCannotFollow) as err:
         plan(parse_request({"robot": {"name": name}, "strategies": ["circular"], "rate_hz": 100}).to_config())
@@ -193,9 +193,9 @@ def test_robots_whose_ankles_cannot_rest_on_these_stairs_are_refused_with_the_re
 
 
 def test_a_stair_too_high_for_talos_is_refused_with_the_reason() -> None:
-    from planning.exceptions import InfeasiblePlan
-    from planning.planner import plan
-    from planning.request import parse_request
+    from stairs.exceptions import InfeasiblePlan
+    from stairs.planning.planner import plan
+    from stairs.planning.request import parse_request
 
     request = {"robot": {"name": "talos_legs"}, "stairs": {"rise": 0.45, "tread": 0.5}, "foot": {"theta_c0": None}}
     with pytest.raises(InfeasiblePlan) as err:
@@ -205,10 +205,10 @@ def test_a_stair_too_high_for_talos_is_refused_with_the_reason() -> None:
 
 
 def test_a_real_robot_without_a_toe_joint_needs_a_rigid_foot() -> None:
-    from planning.exceptions import RequestError
-    from planning.planner import PlannerConfig
-    from planning.timing import FootParameters
-    from robot.real_robot import RealRobot
+    from stairs.exceptions import RequestError
+    from stairs.planning.planner import PlannerConfig
+    from stairs.planning.timing import FootParameters
+    from stairs.robot.real_robot import RealRobot
 
     with pytest.raises(RequestError) as err:
         PlannerConfig(
@@ -221,8 +221,8 @@ def test_the_real_broad_phase_bound_holds_and_keeps_every_near_sample(real_plan:
     # The broad phase skips a sample only where the planar clearance exceeds 0.05 m + foot_reach;
     # that is safe because a real foot is never nearer the stairs than the planar foot minus
     # foot_reach. Check the bound on every sample coal measured, and that none near was skipped.
-    from planning.planner import COAL_BROAD_PHASE
-    from robot.real_robot import RealRobot
+    from stairs.planning.planner import COAL_BROAD_PHASE
+    from stairs.robot.real_robot import RealRobot
 
     reach = RealRobot.load(real_plan.robot_name).geometry.foot_reach
     airborne = real_plan.feet.contact == AIRBORNE
@@ -235,9 +235,9 @@ def test_the_real_broad_phase_bound_holds_and_keeps_every_near_sample(real_plan:
 
 
 def test_a_toe_off_too_large_for_talos_is_refused_at_its_plantar_flexion_limit() -> None:
-    from planning.exceptions import RobotCannotFollow
-    from planning.planner import plan
-    from planning.request import parse_request
+    from stairs.exceptions import RobotCannotFollow
+    from stairs.planning.planner import plan
+    from stairs.planning.request import parse_request
 
     request = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100, "foot": {"theta_b": 0.55}}
     with pytest.raises(RobotCannotFollow) as err:

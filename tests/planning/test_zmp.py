@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planning.zmp import GRAVITY, PendulumSegment
+from stairs.planning.zmp import GRAVITY, PendulumSegment
 
 T = np.linspace(0.0, 3.0, 3001)
 

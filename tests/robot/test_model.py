@@ -10,8 +10,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planning.exceptions import RequestError
-from robot import POINTS, BipedModel, BipedParameters, to_urdf
+from stairs.exceptions import RequestError
+from stairs.robot import POINTS, BipedModel, BipedParameters, to_urdf
 
 angles = st.floats(-math.pi, math.pi, allow_nan=False)
 lengths = st.floats(0.05, 1.0)

@@ -6,9 +6,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from planning.exceptions import RequestError
-from robot.catalogue import REAL_ROBOTS, ROBOT_NAMES
-from robot.real_robot import RealRobot
+from stairs.exceptions import RequestError
+from stairs.robot.catalogue import REAL_ROBOTS, ROBOT_NAMES
+from stairs.robot.real_robot import RealRobot
 
 
 @pytest.mark.parametrize("name", list(REAL_ROBOTS))
@@ -61,7 +61,7 @@ def test_unknown_robot_lists_the_choices() -> None:
 def test_the_crouch_flexes_every_leg_the_human_way(name: str) -> None:
     # The flexion signs come from FK; check their effect, on each leg: the knee ahead of the hip,
     # the ankle behind the knee, and the toes lifted relative to the shank (dorsiflexion).
-    from robot.whole_body_ik import WholeBodyIK
+    from stairs.robot.whole_body_ik import WholeBodyIK
 
     robot = RealRobot.load(name)
     model, data = robot.model, robot.model.createData()

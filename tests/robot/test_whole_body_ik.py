@@ -6,9 +6,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from planning.exceptions import RobotCannotFollow
-from robot.real_robot import RealRobot
-from robot.whole_body_ik import WholeBodyIK
+from stairs.exceptions import RobotCannotFollow
+from stairs.robot.real_robot import RealRobot
+from stairs.robot.whole_body_ik import WholeBodyIK
 
 
 def _trajectory(robot: RealRobot, n: int) -> tuple[np.ndarray, np.ndarray, tuple[list[pin.SE3], list[pin.SE3]]]:

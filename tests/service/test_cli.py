@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from planning.planner import PlannerConfig, plan
-from robot import POINTS
-from service.cli import main
+from stairs.planning.planner import PlannerConfig, plan
+from stairs.robot import POINTS
+from stairs.service.cli import main
 
 FAST = ["--steps", "1", "--rate", "100"]
 

@@ -11,7 +11,7 @@ from typing import Any
 
 import pytest
 
-from service.dispatcher import Dispatcher, Job, WorkerDied
+from stairs.service.dispatcher import Dispatcher, Job, WorkerDied
 
 
 def echo(data: dict[str, Any]) -> Any:

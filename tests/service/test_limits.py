@@ -8,10 +8,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ik import SOLVERS
-from planning.request import parse_request
-from service.client import PlanClient
-from service.limits import SECONDS_PER_SAMPLE, LimitExceeded, ServiceLimits
+from stairs.ik import SOLVERS
+from stairs.planning.request import parse_request
+from stairs.service.client import PlanClient
+from stairs.service.limits import SECONDS_PER_SAMPLE, LimitExceeded, ServiceLimits
 
 CLIENT_TIMEOUT_S = inspect.signature(PlanClient).parameters["timeout"].default
 
@@ -76,6 +76,6 @@ def test_the_replica_process_does_not_import_torch() -> None:
     import subprocess
     import sys
 
-    code = "import sys, service.server, service.limits, service.cli; print('torch' in sys.modules)"
+    code = "import sys, stairs.service.server, stairs.service.limits, stairs.service.cli; print('torch' in sys.modules)"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
     assert done.stdout == "False\n"

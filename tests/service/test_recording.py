@@ -12,12 +12,12 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
-from planning.plan import Plan
-from planning.planner import PlannerConfig, plan
-from planning.request import parse_request
-from planning.result import result_document
-from service.cli import main, viewer_command
-from service.recording import ANIMATION_RATE_HZ, JOINT_NAMES, build_recording
+from stairs.planning.plan import Plan
+from stairs.planning.planner import PlannerConfig, plan
+from stairs.planning.request import parse_request
+from stairs.planning.result import result_document
+from stairs.service.cli import main, viewer_command
+from stairs.service.recording import ANIMATION_RATE_HZ, JOINT_NAMES, build_recording
 
 REQUEST = {"id": "req-42", "stairs": {"steps": 1}, "rate_hz": 200}
 
@@ -153,7 +153,7 @@ def test_urdf_joints_follow_the_planned_angles(chunks: dict[str, list], small_pl
 def test_a_real_robot_shows_with_its_package_meshes_where_its_links_are(tmp_path: Path) -> None:
     import pinocchio as pin
 
-    from robot.real_robot import RealRobot
+    from stairs.robot.real_robot import RealRobot
 
     real = plan(
         parse_request({"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100}).to_config()
@@ -194,8 +194,8 @@ def test_a_real_robot_shows_with_its_package_meshes_where_its_links_are(tmp_path
 def test_meshes_rerun_cannot_open_are_listed_not_dropped() -> None:
     import rerun as rr
 
-    from robot.real_robot import RealRobot
-    from service.robot_meshes import log_robot_meshes
+    from stairs.robot.real_robot import RealRobot
+    from stairs.service.robot_meshes import log_robot_meshes
 
     robot = RealRobot.load("romeo")  # Collada meshes: Rerun's Asset3D does not read them
     rec = rr.RecordingStream("test-skipped", send_properties=False)

@@ -17,12 +17,12 @@ import numpy as np
 import pytest
 import zenoh
 
-from planning.planner import PlannerConfig, plan
-from robot.catalogue import REAL_ROBOTS
-from service.client import NoFinalReply, PlanClient, ServiceError
-from service.limits import ServiceLimits
-from service.server import RRD_ENCODING, PlanningServer
-from service.zenoh_config import Topology
+from stairs.planning.planner import PlannerConfig, plan
+from stairs.robot.catalogue import REAL_ROBOTS
+from stairs.service.client import NoFinalReply, PlanClient, ServiceError
+from stairs.service.limits import ServiceLimits
+from stairs.service.server import RRD_ENCODING, PlanningServer
+from stairs.service.zenoh_config import Topology
 from tests.service.zenoh_helpers import ask, client_session, free_port, replica, router_session, wait_for_replicas
 
 SMALL = {"stairs": {"steps": 1}, "rate_hz": 100}
@@ -359,7 +359,7 @@ def test_real_robots_are_loaded_before_the_replica_is_ready(monkeypatch: pytest.
     # then, or every other query of the replica waits for example-robot-data.
     import example_robot_data
 
-    from robot.real_robot import _load
+    from stairs.robot.real_robot import _load
 
     _load.cache_clear()
     port = free_port()
@@ -386,7 +386,7 @@ def test_real_robots_are_loaded_before_the_replica_is_ready(monkeypatch: pytest.
 
 
 def test_a_real_robot_plans_in_the_service_as_in_process(tmp_path: Path) -> None:
-    from planning.request import parse_request
+    from stairs.planning.request import parse_request
 
     port = free_port()
     request = {"robot": {"name": "talos_legs"}, "stairs": {"steps": 1}, "rate_hz": 100, "strategies": ["circular"]}

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from service.zenoh_config import DEFAULT_ENDPOINT, Topology, client_topology, serve_topology, session_config
+from stairs.service.zenoh_config import DEFAULT_ENDPOINT, Topology, client_topology, serve_topology, session_config
 
 DEPLOY = Path(__file__).resolve().parents[2] / "deploy" / "zenoh"
 

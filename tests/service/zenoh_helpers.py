@@ -15,7 +15,7 @@ from pathlib import Path
 
 import zenoh
 
-from service.zenoh_config import session_config
+from stairs.service.zenoh_config import session_config
 
 STAIRS = str(Path(sys.executable).with_name("stairs"))
 

@@ -1,7 +1,0 @@
-"""Robot models: the paper's 9-link planar toe-foot biped in Pinocchio, and its URDF."""
-
-from robot.model import POINTS, BipedModel
-from robot.parameters import BipedParameters, LegGeometry
-from robot.urdf import to_urdf
-
-__all__ = ["POINTS", "BipedModel", "BipedParameters", "LegGeometry", "to_urdf"]

@@ -1,0 +1,157 @@
+"""Exceptions of the stair-descent planner. Every one carries the data that explains it, and
+pickles with that data (a worker process raises it, the service replica reads it)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+__all__ = [
+    "ERROR_CODES",
+    "CollisionError",
+    "InfeasiblePlan",
+    "NoSolutionFound",
+    "RequestError",
+    "RobotCannotFollow",
+    "StairsError",
+    "TargetOutOfReach",
+]
+
+
+ERROR_CODES = {
+    "not_json": "the request is not JSON (or nested too deeply to read)",
+    "schema": "a field is malformed: wrong type, out of its range, unknown choice",
+    "infeasible": "well formed, but no plan exists for these stairs, robot and timing",
+    "ik": "the chosen IK solver found no acceptable answer for a sample",
+    "limits": "well formed, but over the caps of the service replica",
+    "overload": "the replica has as many requests in flight as it accepts",
+    "shutting_down": "the replica is draining after SIGTERM or SIGINT",
+    "unavailable": "no replica gave a final reply",
+    "internal": "a bug, or a request whose worker process died twice",
+}
+"""Every error code the planner, the CLI and the service report, and what it means."""
+
+
+def _rebuild(cls: type[StairsError], args: tuple[Any, ...], state: dict[str, Any]) -> StairsError:
+    error = cls.__new__(cls)
+    Exception.__init__(error, *args)
+    error.__dict__.update(state)
+    return error
+
+
+class StairsError(Exception):
+    """Base class of every error the planner raises on purpose.
+
+    Attributes:
+        code: machine-readable kind of error ("schema", "infeasible", ...).
+        field: dotted path of the request field at fault, or None.
+        reason: human-readable explanation.
+    """
+
+    code = "error"
+
+    def __init__(self, field: str | None, reason: str) -> None:
+        self.field = field
+        self.reason = reason
+        super().__init__(f"{field}: {reason}" if field else reason)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Exception pickles as cls(*args), which subclasses with their own signatures refuse:
+        # rebuild from the message and every attribute instead.
+        return (_rebuild, (type(self), self.args, dict(self.__dict__)))
+
+
+class RequestError(StairsError):
+    """A request field is malformed: wrong type, out of range, unknown choice."""
+
+    code = "schema"
+
+
+class InfeasiblePlan(StairsError):
+    """The request is well formed, but no plan exists for it (stairs, robot, timing)."""
+
+    code = "infeasible"
+
+
+class TargetOutOfReach(InfeasiblePlan):
+    """An ankle target lies outside the leg's reach.
+
+    Attributes:
+        leg: 1 or 2.
+        index: first sample index out of reach.
+        time: time of that sample, in [s] (None when unknown to the solver).
+        distance: hip to target distance there, in [m].
+        reach: the leg's reach, in [m].
+        shortest: the closest the ankle comes to the hip with the knee fully bent, in [m].
+    """
+
+    def __init__(
+        self, leg: int, index: int, distance: float, reach: float, time: float | None = None, shortest: float = 0.0
+    ) -> None:
+        self.leg = leg
+        self.index = index
+        self.distance = distance
+        self.reach = reach
+        self.time = time
+        self.shortest = shortest
+        when = f"t = {time:.4f} s" if time is not None else f"sample {index}"
+        if distance != distance or distance in (float("inf"), float("-inf")):  # NaN or inf
+            super().__init__("stairs", f"leg {leg} has a non-finite ankle target at {when}")
+            return
+        why = (
+            f"{distance:.4f} m < {shortest:.4f} m, the closest a fully bent knee brings it"
+            if distance < shortest
+            else f"{distance:.4f} m > reach {reach:.4f} m"
+        )
+        super().__init__("stairs", f"leg {leg} cannot reach its ankle target at {when}: hip to ankle {why}")
+
+
+class CollisionError(InfeasiblePlan):
+    """A swing foot would penetrate the stairs.
+
+    Attributes:
+        leg: 1 or 2.
+        time: the instant of deepest penetration, in [s].
+        clearance: signed distance there (negative), in [m].
+    """
+
+    def __init__(self, leg: int, time: float, clearance: float, field: str = "stairs") -> None:
+        self.leg = leg
+        self.time = time
+        self.clearance = clearance
+        super().__init__(
+            field,
+            f"the foot of leg {leg} penetrates the stairs by {-clearance:.4f} m at t = {time:.4f} s; "
+            "no collision-free swing exists for these stairs and foot parameters",
+        )
+
+
+class NoSolutionFound(InfeasiblePlan):
+    """An inverse-kinematics solver found no acceptable joint angles for a sample.
+
+    Attributes:
+        solver: name of the solver.
+        leg: 1 or 2.
+        index: the first failing sample.
+        time: time of that sample, in [s] (None when unknown to the solver).
+        problem: what was wrong with the solver's answer there.
+    """
+
+    code = "ik"
+    at = "ik"  # the request field to blame
+
+    def __init__(self, solver: str, leg: int, index: int, problem: str, time: float | None = None) -> None:
+        self.solver = solver
+        self.leg = leg
+        self.index = index
+        self.problem = problem
+        self.time = time
+        when = f"t = {time:.4f} s" if time is not None else f"sample {index}"
+        super().__init__(self.at, f"solver {solver!r} failed for leg {leg} at {when}: {problem}")
+
+
+class RobotCannotFollow(NoSolutionFound):
+    """A real robot's legs cannot follow the planned feet within their joint limits: the robot
+    is the problem, not the IK solver chosen by ``ik``."""
+
+    code = "infeasible"
+    at = "robot.name"

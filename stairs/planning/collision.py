@@ -1,0 +1,173 @@
+"""Foot-to-stairs distances with coal, through a Pinocchio GeometryModel of feet and stairs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from stairs.planning.stairs import Stairs
+from stairs.robot.model import BipedModel
+from stairs.robot.real_robot import RealRobot
+
+__all__ = ["FOOT_RADIUS", "SLAB", "FootDistance", "StairsCollision"]
+
+SLAB = 1e-6
+"""Thickness of each tread and riser slab, in [m]: the slab's outer face is the stair surface.
+Thin, so that a riser's slab does not reach back under its tread (the toe leaves a tread 1 cm
+behind its nosing)."""
+
+FOOT_RADIUS = 1e-6
+"""Radius of the capsule around each planar foot link, in [m] (added back to every distance)."""
+
+_WIDTH = 2.0  # [m] across the stairs: wider than any foot, so the y extent never matters
+
+
+@dataclass(frozen=True)
+class FootDistance:
+    """Least distance of one foot from the stairs over a plan.
+
+    Attributes:
+        distance: (n,) per-sample distance in [m] from the stair surfaces that count, >= 0
+            (inf where not checked).
+        minimum: the least of them, in [m]. index: its sample.
+        depth: (n,) penetration into the solid steps, in [m] (0: outside): coal's depth,
+            the least translation that separates the foot from one step box, which can be
+            less than the depth of the foot's lowest point (the planar check reports that).
+    """
+
+    distance: np.ndarray
+    minimum: float
+    index: int
+    depth: np.ndarray
+
+
+class StairsCollision:
+    """The stairs as one coal box per outline segment (tread or riser), and the feet.
+
+    The stair outline of :meth:`Stairs.profile` becomes slabs of thickness SLAB behind each
+    segment, fixed to the universe of a ``pinocchio.GeometryModel``; the feet are geometry
+    objects on the model's joints (:meth:`planar`: a capsule of radius FOOT_RADIUS per link
+    A-S and S-T of the paper's model; :meth:`real`: a real robot's own foot collision
+    geometry, or its foot meshes where it has none). Distances come from
+    ``pinocchio.computeDistances`` (coal's GJK/EPA), one pair per foot object and segment.
+    A segment can be left out per sample (the treads a swinging foot leaves and lands on),
+    as the planar check does. Thin slabs measure distance, not depth, so the solid stairs are
+    also there, one box under each tread, never left out: a foot overlapping one of them by
+    more than rounding is inside the stairs.
+
+    Args:
+        model: the kinematic model the configurations are for.
+        feet: (leg 1 or 2, geometry object on one of ``model``'s joints) for each foot part.
+        padding: added to every coal distance, in [m] (the capsules' radius).
+    """
+
+    def __init__(
+        self, model: pin.Model, feet: list[tuple[int, pin.GeometryObject]], stairs: Stairs, padding: float = 0.0
+    ) -> None:
+        self.model = model
+        self.padding = padding
+        self.geometry = pin.GeometryModel()
+        profile = stairs.profile()
+        self.segments = profile.shape[0] - 1
+        for k in range(self.segments):
+            (xa, za), (xb, zb) = profile[k], profile[k + 1]
+            horizontal = abs(za - zb) < 1e-12
+            size = (abs(xb - xa), _WIDTH, SLAB) if horizontal else (SLAB, _WIDTH, abs(za - zb))
+            # The slab lies below a tread and behind a riser (-x: the stairs descend along +x),
+            # its outer face on the outline.
+            centre = (
+                np.array([0.5 * (xa + xb), 0.0, za - 0.5 * SLAB])
+                if horizontal
+                else np.array([xa - 0.5 * SLAB, 0.0, 0.5 * (za + zb)])
+            )
+            obj = pin.GeometryObject(f"segment{k}", 0, pin.SE3(np.eye(3), centre), coal.Box(*size))
+            self.geometry.addGeometryObject(obj)
+        bottom = float(profile[-1, 1]) - 1.0
+        self.solids = []
+        for k in range(0, profile.shape[0] - 1, 2):  # segment 2k is a tread, from x0 to x1
+            (x0, z), (x1, _) = profile[k], profile[k + 1]
+            centre = np.array([0.5 * (x0 + x1), 0.0, 0.5 * (z + bottom)])
+            box = coal.Box(x1 - x0, _WIDTH, z - bottom)
+            self.solids.append(
+                self.geometry.addGeometryObject(
+                    pin.GeometryObject(f"solid{k // 2}", 0, pin.SE3(np.eye(3), centre), box)
+                )
+            )
+        self.links: list[tuple[int, int]] = []  # (leg, geometry id)
+        for leg, obj in feet:
+            self.links.append((leg, self.geometry.addGeometryObject(obj)))
+        self.pairs: dict[tuple[int, int], int] = {}
+        for _, gid in self.links:
+            for k in [*range(self.segments), *self.solids]:
+                self.geometry.addCollisionPair(pin.CollisionPair(gid, k))
+                self.pairs[(gid, k)] = len(self.pairs)
+
+    @classmethod
+    def planar(cls, model: BipedModel, stairs: Stairs) -> StairsCollision:
+        """The paper's feet: a thin capsule along each foot link."""
+        p = model.parameters
+        feet = []
+        for leg, (sole, toe) in ((1, (p.l6, p.l7)), (2, (p.l8, p.l9))):
+            for joint, length in ((f"A{leg}", sole), (f"S{leg}", toe)):
+                jid = model.model.getJointId(joint)
+                # The capsule's axis is its local z; the link runs along the joint's local x.
+                turn = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.5 * np.pi, 0.0), np.array([0.5 * length, 0.0, 0.0]))
+                feet.append(
+                    (leg, pin.GeometryObject(f"foot{leg}_{joint}", jid, turn, coal.Capsule(FOOT_RADIUS, length)))
+                )
+        return cls(model.model, feet, stairs, FOOT_RADIUS)
+
+    @classmethod
+    def real(cls, robot: RealRobot, stairs: Stairs) -> StairsCollision:
+        """A real robot's feet: the geometry its model puts on each foot joint.
+
+        A mesh counts as its convex hull: an outer bound of the foot (so no collision is
+        missed), and coal measures a hull against a box in ~13 us where the mesh takes ~5 ms.
+        """
+        feet = []
+        for leg, chain in enumerate(robot.description.legs, start=1):
+            jid = robot.model.getJointId(chain.joints[-1])
+            for obj in robot.foot_geometry.geometryObjects:
+                if obj.parentJoint != jid:
+                    continue
+                shape = obj.geometry
+                if isinstance(shape, coal.BVHModelBase):
+                    shape.buildConvexHull(False, "Qt")
+                    shape = shape.convex
+                feet.append((leg, pin.GeometryObject(obj.name, jid, obj.placement, shape)))
+        return cls(robot.model, feet, stairs)
+
+    def distances(self, q: np.ndarray, check: np.ndarray, ignore: np.ndarray) -> tuple[FootDistance, FootDistance]:
+        """Per-foot distances for configurations ``q`` (n, nq) of the model.
+
+        Args:
+            check: (2, n) True where a foot's distance is wanted (where it swings).
+            ignore: (2, n, segments) True where a segment does not count for that foot.
+        """
+        data = self.model.createData()
+        gdata = self.geometry.createData()
+        n = q.shape[0]
+        out = np.full((2, n), np.inf)
+        depth = np.zeros((2, n))
+        for i in np.flatnonzero(check.any(axis=0)):
+            pin.updateGeometryPlacements(self.model, data, self.geometry, gdata, q[i])
+            pin.computeDistances(self.geometry, gdata)
+            results = gdata.distanceResults
+            for leg, gid in self.links:
+                if not check[leg - 1, i]:
+                    continue
+                for k in range(self.segments):
+                    if not ignore[leg - 1, i, k]:
+                        d = max(results[self.pairs[(gid, k)]].min_distance + self.padding, 0.0)
+                        out[leg - 1, i] = min(out[leg - 1, i], d)
+                for k in self.solids:
+                    d = results[self.pairs[(gid, k)]].min_distance + self.padding
+                    depth[leg - 1, i] = max(depth[leg - 1, i], -d)
+        feet = []
+        for leg in (0, 1):
+            index = int(np.argmin(out[leg]))
+            feet.append(FootDistance(out[leg], float(out[leg, index]), index, depth[leg]))
+        return feet[0], feet[1]

@@ -1,0 +1,143 @@
+"""Both feet over the whole descent: ankle paths, foot link angles and contact states."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from stairs.planning.gait import Step
+from stairs.planning.stairs import Stairs
+from stairs.planning.swing import SwingPath, lift_off
+from stairs.planning.time_law import smoothstep
+from stairs.planning.timing import FootParameters, Timing
+from stairs.robot.parameters import LegGeometry
+
+__all__ = ["AIRBORNE", "FLAT", "SOLE_PIVOT", "TOE_PIVOT", "FeetTrajectory", "PhaseEvent"]
+
+# Contact states of a foot, used for the support polygon.
+FLAT, SOLE_PIVOT, TOE_PIVOT, AIRBORNE = 0, 1, 2, 3
+
+
+@dataclass(frozen=True)
+class PhaseEvent:
+    """A phase change of one leg: ``time`` in [s], ``leg`` 1 or 2, ``name`` of the new phase."""
+
+    time: float
+    leg: int
+    name: str
+
+
+@dataclass(frozen=True)
+class FeetTrajectory:
+    """Planned feet, independent of the hip strategy.
+
+    Attributes:
+        ankle: (2, n, 2) ankle targets [x, z] of leg 1 and leg 2, in [m].
+        sole: (2, n) absolute angle of link AS (theta6 / theta8), in [rad].
+        toe: (2, n) absolute angle of link ST (theta7 / theta9), in [rad].
+        contact: (2, n) contact state (FLAT, SOLE_PIVOT, TOE_PIVOT, AIRBORNE).
+        swings: the swing path of each step, in step order.
+        events: phase changes in time order.
+    """
+
+    ankle: np.ndarray
+    sole: np.ndarray
+    toe: np.ndarray
+    contact: np.ndarray
+    swings: tuple[SwingPath, ...]
+    events: tuple[PhaseEvent, ...]
+
+    @classmethod
+    def plan(
+        cls,
+        t: np.ndarray,
+        steps: list[Step],
+        stairs: Stairs,
+        legs: tuple[LegGeometry, LegGeometry],
+        foot: FootParameters,
+        timing: Timing,
+    ) -> FeetTrajectory:
+        """Sample both feet at times ``t`` [s] for the step sequence ``steps``."""
+        n = t.size
+        ankle = np.empty((2, n, 2))
+        sole = np.zeros((2, n))
+        toe = np.zeros((2, n))
+        contact = np.full((2, n), FLAT)
+        # Feet start flat on the landing; each one stays where it was last put down.
+        ankle[:] = stairs.ankle(0)
+        period = timing.t3
+        index = np.minimum((t // period).astype(int), len(steps))
+        tau = t - index * period
+        swing_s = smoothstep((tau - timing.t2) / (timing.t3 - timing.t2))
+        # The same lift-off (and, reversed in time, landing) for every step of a leg: sample it
+        # once per leg over the whole time grid and pick the rows each step needs.
+        lifts = [lift_off(tau, leg, foot, timing) for leg in legs]
+        lands = [lift_off(timing.t2 - tau, leg, foot, timing) for leg in legs]
+        if foot.rigid:
+            # A rigid foot pivots on its toe tip as soon as it leaves flat.
+            contact_lift = np.where(tau > 0.0, TOE_PIVOT, FLAT)
+            contact_land = np.where(timing.t2 - tau > 0.0, TOE_PIVOT, FLAT)
+        else:
+            contact_lift = np.where(tau < timing.t1, SOLE_PIVOT, TOE_PIVOT)
+            contact_land = np.where(timing.t2 - tau < timing.t1, SOLE_PIVOT, TOE_PIVOT)
+        # The foot keeps its lift-off link angles through the swing.
+        _, sole_swing, toe_swing = lift_off(np.array([timing.t2]), legs[0], foot, timing)
+        # Steps are contiguous in time: rows [begin, split) lift off, [split, end) swing.
+        begins = np.searchsorted(index, np.arange(len(steps) + 1), side="left")
+        ends = np.searchsorted(index, np.arange(len(steps) + 1), side="right")
+        splits = [
+            b + int(np.searchsorted(tau[b:e], timing.t2, side="right")) for b, e in zip(begins, ends, strict=True)
+        ]
+        swings = []
+        events: list[PhaseEvent] = []
+        s_grid = np.linspace(0.0, 1.0, 2001)
+        for k, step in enumerate(steps):
+            w = step.swing_leg - 1
+            origin, target = stairs.ankle(step.swing_from), stairs.ankle(step.swing_to)
+            path = SwingPath.between(origin, target, legs[w], foot, timing)
+            swings.append(path)
+            lift = slice(begins[k], splits[k])
+            ankle[w, lift] = origin + lifts[w][0][lift]
+            sole[w, lift] = lifts[w][1][lift]
+            toe[w, lift] = lifts[w][2][lift]
+            contact[w, lift] = contact_lift[lift]
+            fly = slice(splits[k], ends[k])
+            ankle[w, fly] = path.ankle(swing_s[fly])
+            sole[w, fly] = sole_swing[0]
+            toe[w, fly] = toe_swing[0]
+            contact[w, fly] = AIRBORNE
+            # From the next step on, until the foot moves again, it stands on its target; the
+            # landing double support takes the next step's first t2 seconds.
+            later = slice(ends[k], None)
+            ankle[w, later] = target
+            sole[w, later] = 0.0
+            toe[w, later] = 0.0
+            contact[w, later] = FLAT
+            land = slice(begins[k + 1], splits[k + 1])
+            ankle[w, land] = target + lands[w][0][land]
+            sole[w, land] = lands[w][1][land]
+            toe[w, land] = lands[w][2][land]
+            contact[w, land] = contact_land[land]
+            t0 = (step.index - 1) * period
+            t_blend = timing.t2 + (timing.t3 - timing.t2) * float(np.interp(path.blend, smoothstep(s_grid), s_grid))
+            if foot.rigid:
+                turns = [
+                    PhaseEvent(t0, step.swing_leg, "lift-off: foot rotation about T"),
+                    PhaseEvent(t0 + period, step.swing_leg, "landing: foot rotation about T"),
+                ]
+            else:
+                turns = [
+                    PhaseEvent(t0, step.swing_leg, "lift-off: sole rotation about S"),
+                    PhaseEvent(t0 + timing.t1, step.swing_leg, "lift-off: toe rotation about T"),
+                    PhaseEvent(t0 + period, step.swing_leg, "landing: toe rotation about T"),
+                    PhaseEvent(t0 + period + timing.t2 - timing.t1, step.swing_leg, "landing: sole rotation about S"),
+                ]
+            events += [
+                *turns,
+                PhaseEvent(t0 + timing.t2, step.swing_leg, "swing: Bezier bridge"),
+                PhaseEvent(t0 + t_blend, step.swing_leg, "swing: cycloid"),
+                PhaseEvent(t0 + period + timing.t2, step.swing_leg, "stance: foot flat"),
+            ]
+        events.sort(key=lambda e: (e.time, e.leg))
+        return cls(ankle, sole, toe, contact, tuple(swings), tuple(events))

@@ -1,0 +1,77 @@
+"""Comparison metrics of a plan (the paper's Table IV and our additions)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from stairs.planning.feet import AIRBORNE, FLAT, SOLE_PIVOT
+
+__all__ = ["Metrics", "joint_derivatives", "support_interval"]
+
+
+def joint_derivatives(theta: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Velocity, acceleration and jerk of sampled angles (n, k) at step ``dt`` [s].
+
+    Each derivative is numpy's second-order central difference of the previous one
+    (one-sided second order at the ends), so the three are consistent with each other and
+    with the samples; a jump in a derivative shows as a spike of height jump / (2 dt).
+    """
+    velocity = np.gradient(theta, dt, axis=0, edge_order=2)
+    acceleration = np.gradient(velocity, dt, axis=0, edge_order=2)
+    jerk = np.gradient(acceleration, dt, axis=0, edge_order=2)
+    return velocity, acceleration, jerk
+
+
+def support_interval(
+    points: dict[str, np.ndarray], contact: np.ndarray, heel: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """x-extent [m] of the support polygon at each sample: the hull of all ground contacts.
+
+    A flat foot touches from its heel (``heel`` [m] behind A: a real foot extends behind its
+    ankle, the paper's ends at A) to T, a foot turning about S from S to T, a foot on its toe
+    at T only, a swing foot nowhere.
+    """
+    lows, highs = [], []
+    for leg in (1, 2):
+        state = contact[leg - 1]
+        a, s, t = (points[f"{name}{leg}"][:, 0] for name in "AST")
+        lo = np.where(state == FLAT, a - heel, np.where(state == SOLE_PIVOT, s, t))
+        airborne = state == AIRBORNE
+        lows.append(np.where(airborne, np.inf, np.minimum(lo, t)))
+        highs.append(np.where(airborne, -np.inf, np.maximum(lo, t)))
+    return np.minimum(*lows), np.maximum(*highs)
+
+
+@dataclass(frozen=True)
+class Metrics:
+    """Per-strategy figures of merit.
+
+    Attributes:
+        max_hip_height: largest hip height above the stair surface below it, in [m].
+        max_abs_joint_acc: largest |d2 theta / dt2| over theta1..theta4, in [rad/s^2].
+        max_abs_joint_jerk: largest |d3 theta / dt3| over theta1..theta4, in [rad/s^3].
+        min_foot_clearance: least distance of a swinging foot (A-S-T) from the stair edges,
+            risers and intermediate treads, in [m] (treads left or landed on excluded).
+        max_ik_error: largest distance between an ankle from Pinocchio forward kinematics
+            of the solved joints and its planned target, in [m].
+        zmp_margin: least distance of the one-mass ZMP inside the support polygon, in [m]
+            (negative: outside).
+        zmp_margin_multibody: the same for the ZMP of the full multibody model (all link
+            masses and inertias, from the rate of centroidal momentum), in [m].
+        max_com_hip_distance: largest distance between the true centre of mass of the full
+            model and the hip, which the one-mass model assumes to coincide, in [m].
+    """
+
+    max_hip_height: float
+    max_abs_joint_acc: float
+    max_abs_joint_jerk: float
+    min_foot_clearance: float
+    max_ik_error: float
+    zmp_margin: float
+    zmp_margin_multibody: float
+    max_com_hip_distance: float
+
+    def as_dict(self) -> dict[str, float]:
+        return {k: float(v) for k, v in asdict(self).items()}

@@ -1,0 +1,88 @@
+"""Result of planning: one :class:`StrategyPlan` per hip strategy, and what they share."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from stairs.planning.collision import FootDistance
+from stairs.planning.feet import FeetTrajectory
+from stairs.planning.hip_motion import HipPose
+from stairs.planning.metrics import Metrics
+from stairs.planning.stairs import Stairs
+from stairs.robot.catalogue import PAPER_ROBOT
+from stairs.robot.model import BipedModel
+
+__all__ = ["Plan", "StrategyPlan"]
+
+
+@dataclass(frozen=True)
+class StrategyPlan:
+    """The descent planned with one hip strategy.
+
+    Attributes:
+        strategy: hip strategy name.
+        t: (n,) sample times in [s].
+        joints: (n, 9) theta1..theta9 in [rad] (paper numbering; theta1, theta2, theta6,
+            theta7 belong to leg 1 throughout).
+        points: point name -> (n, 2) [x, z] in [m], from Pinocchio forward kinematics.
+        targets: "A1", "A2" -> (n, 2) planned ankle positions in [m] given to IK.
+        zmp_x: (n,) one-mass ZMP x in [m].
+        support: (2, n) support polygon x-extent [lo, hi] in [m].
+        clearance: (2, n) signed clearance of each foot from the stairs in [m] (meaningful
+            while the foot swings; negative means penetration).
+        pose: hip rest pose used (adaptive height, possibly lowered for reach).
+        curves: per step, the solved hip curve parameters (empty for a step that holds the hip).
+        ik_iterations: (2, n) solver iterations per sample and leg.
+        ik_residual: (2, n) solver-reported ankle error per sample and leg, in [m].
+        metrics: figures of merit.
+        com: (n, 3) true centre of mass of the full model (the real robot, or the paper's
+            nine links), in [m].
+        zmp_x_multibody: (n,) ZMP x of the full model, in [m].
+        configuration: (n, nq) the real robot's Pinocchio configurations (None for the paper's).
+        foot_distance: per leg, coal's distance of the swinging foot from the stairs and its
+            closest instant (planning/collision.py).
+    """
+
+    strategy: str
+    t: np.ndarray
+    joints: np.ndarray
+    points: dict[str, np.ndarray]
+    targets: dict[str, np.ndarray]
+    zmp_x: np.ndarray
+    support: np.ndarray
+    clearance: np.ndarray
+    pose: HipPose
+    curves: tuple[dict[str, float], ...]
+    ik_iterations: np.ndarray
+    ik_residual: np.ndarray
+    metrics: Metrics
+    com: np.ndarray
+    zmp_x_multibody: np.ndarray
+    configuration: np.ndarray | None
+    foot_distance: tuple[FootDistance, FootDistance]
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Everything one request produced.
+
+    Attributes:
+        robot: the Pinocchio model used.
+        stairs: the stairs used.
+        feet: the planned feet, shared by every strategy.
+        plans: strategy name -> plan, in request order.
+        timing: stage name -> seconds spent, measured in-process.
+        warnings: what the caller should know (reduced hip height, ZMP outside support, ...).
+        robot_name: ``paper_toe_foot`` or the real biped planned for (``robot`` is then its
+            planar model, and each strategy's ``configuration`` its joints).
+    """
+
+    robot: BipedModel
+    stairs: Stairs
+    feet: FeetTrajectory
+    plans: dict[str, StrategyPlan]
+    timing: dict[str, float] = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
+    robot_name: str = PAPER_ROBOT

@@ -1,0 +1,115 @@
+"""The planner's validated configuration: what to plan, checked when it is built."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from stairs.exceptions import RequestError
+from stairs.ik import SOLVERS, make_solver
+from stairs.planning.hip import STRATEGIES
+from stairs.planning.stairs import Stairs
+from stairs.planning.timing import FootParameters, Timing
+from stairs.robot.catalogue import PAPER_ROBOT, ROBOT_NAMES
+from stairs.robot.parameters import BipedParameters
+from stairs.robot.real_robot import RealRobot
+
+__all__ = ["LIMITS", "MAX_SAMPLES", "MIN_PHASE_SAMPLES", "PlannerConfig"]
+
+LIMITS = {"rate_hz": (10.0, 2000.0), "steps": (1, 20)}
+"""Accepted ranges: sampling rate in [Hz] and number of stair steps (inclusive)."""
+
+MIN_PHASE_SAMPLES = 5
+"""Every phase of a step (t1, tp - t1, t2 - tp, t_stop - t2, t3 - t_stop) spans at least this
+many samples, so that the derivatives of the metrics are defined."""
+
+MAX_SAMPLES = 2_000_000
+"""Most samples over all strategies of one plan (about 1.5 GB of points and joints)."""
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """Everything the planner needs, validated when built.
+
+    Attributes:
+        robot: link lengths [m] and masses [kg].
+        rise: stair rise in [m]. tread: stair tread in [m]. steps: number of rises.
+        strategies: hip strategies to plan, in order.
+        timing: step timing (Table III).
+        foot: foot angles (Table III).
+        rate_hz: sampling rate in [Hz].
+        ik: name of the inverse-kinematics solver.
+        ik_seed: seed of the neural solvers (same seed, same answers).
+        robot_name: ``paper_toe_foot`` (the planar biped of ``robot``) or a real biped of
+            example-robot-data, whose derived planar geometry ``robot`` must then be.
+    """
+
+    robot: BipedParameters = field(default_factory=BipedParameters)
+    rise: float = 0.17
+    tread: float = 0.29
+    steps: int = 3
+    strategies: tuple[str, ...] = tuple(STRATEGIES)
+    timing: Timing = field(default_factory=Timing)
+    foot: FootParameters = field(default_factory=FootParameters)
+    rate_hz: float = 1000.0
+    ik: str = "analytic"
+    ik_seed: int = 0
+    robot_name: str = PAPER_ROBOT
+
+    def __post_init__(self) -> None:
+        if self.robot_name not in ROBOT_NAMES:
+            raise RequestError(
+                "robot.name", f"unknown robot {self.robot_name!r}; valid choices: {', '.join(ROBOT_NAMES)}"
+            )
+        lo, hi = LIMITS["rate_hz"]
+        if not math.isfinite(self.rate_hz) or not lo <= self.rate_hz <= hi:
+            raise RequestError("rate_hz", f"must be within [{lo:g}, {hi:g}] Hz, got {self.rate_hz!r}")
+        lo_s, hi_s = LIMITS["steps"]
+        if not lo_s <= self.steps <= hi_s:
+            raise RequestError("stairs.steps", f"must be within [{lo_s}, {hi_s}], got {self.steps}")
+        if not self.strategies:
+            raise RequestError("strategies", f"must name at least one of: {', '.join(STRATEGIES)}")
+        for i, name in enumerate(self.strategies):
+            if name not in STRATEGIES:
+                raise RequestError(
+                    f"strategies.{i}", f"unknown strategy {name!r}; valid choices: {', '.join(STRATEGIES)}"
+                )
+        if len(set(self.strategies)) != len(self.strategies):
+            raise RequestError("strategies", "lists a strategy twice")
+        if self.ik not in SOLVERS:
+            make_solver(self.ik)  # raises the error that lists the valid names
+        if self.robot_name != PAPER_ROBOT:
+            real = RealRobot.load(self.robot_name)
+            if self.robot != real.parameters():
+                raise RequestError(
+                    "robot",
+                    f"{self.robot_name} plans with the geometry derived from its model (RealRobot.parameters())",
+                )
+            if not real.description.toe_joint and not self.foot.rigid:
+                raise RequestError(
+                    "foot", f"{self.robot_name} has no toe joint: its foot must be rigid (FootParameters.rigid)"
+                )
+        if not 0 <= self.ik_seed < 2**63:
+            raise RequestError("ik_seed", f"must be within [0, 2^63), got {self.ik_seed}")
+        t = self.timing
+        phases = {"t1": t.t1, "tp": t.tp - t.t1, "t2": t.t2 - t.tp, "t_stop": t.t_stop - t.t2, "t3": t.t3 - t.t_stop}
+        for name, span in phases.items():
+            if span * self.rate_hz < MIN_PHASE_SAMPLES:
+                raise RequestError(
+                    f"timing.{name}",
+                    f"the phase ending at timing.{name} lasts {span:g} s, under {MIN_PHASE_SAMPLES} samples at "
+                    f"{self.rate_hz:g} Hz; lengthen it or raise rate_hz",
+                )
+        samples = ((self.steps + 1) * t.t3 + t.t2) * self.rate_hz * len(self.strategies)
+        if samples > MAX_SAMPLES:
+            raise RequestError(
+                "timing.t3",
+                f"the plan would hold {samples:.0f} samples over all strategies, over the limit of {MAX_SAMPLES}; "
+                "shorten the steps, lower rate_hz or plan fewer strategies",
+            )
+
+    def stairs(self) -> Stairs:
+        """The stairs, sized for the longer foot."""
+        foot = max(self.robot.leg(1).foot, self.robot.leg(2).foot)
+        heel = 0.0 if self.robot_name == PAPER_ROBOT else RealRobot.load(self.robot_name).geometry.foot_back
+        return Stairs(self.rise, self.tread, self.steps, foot, heel)

@@ -1,0 +1,273 @@
+"""The request schema shared by ``stairs plan --config`` and the service (pydantic)."""
+
+from __future__ import annotations
+
+import json
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    SerializerFunctionWrapHandler,
+    ValidationError,
+    field_validator,
+    model_serializer,
+    model_validator,
+)
+
+from stairs.exceptions import RequestError
+from stairs.ik import SOLVERS
+from stairs.planning.hip import STRATEGIES
+from stairs.planning.planner import LIMITS, PlannerConfig
+from stairs.planning.timing import FootParameters, Timing
+from stairs.robot.catalogue import PAPER_ROBOT, REAL_ROBOTS
+from stairs.robot.parameters import MAX_LENGTH_M, MAX_MASS_KG, BipedParameters
+
+__all__ = ["MAX_RISE_M", "MAX_SECONDS", "MAX_TREAD_M", "PlanRequest", "load_json", "parse_request"]
+
+MAX_RISE_M = 1.0
+"""Highest stair rise accepted, in [m] (the planner refuses what a leg cannot reach with its reason)."""
+
+MAX_TREAD_M = 2.0
+"""Deepest stair tread accepted, in [m]."""
+
+MAX_SECONDS = 60.0
+"""Latest instant of the step timing accepted, in [s]."""
+
+_MAX_INT_DIGITS = 32
+
+_DEFAULT_ROBOT = BipedParameters()
+_DEFAULT_TIMING = Timing()
+_DEFAULT_FOOT = FootParameters()
+
+Length = Annotated[float, Field(gt=0.0, le=MAX_LENGTH_M, allow_inf_nan=False)]
+Mass = Annotated[float, Field(gt=0.0, le=MAX_MASS_KG, allow_inf_nan=False)]
+Seconds = Annotated[float, Field(gt=0.0, le=MAX_SECONDS, allow_inf_nan=False)]
+Angle = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Links(_Strict):
+    """Link lengths l1..l9 in [m] (Table I): thighs l1, l3; shanks l2, l4; torso l5; soles l6, l8; toes l7, l9."""
+
+    l1: Length = _DEFAULT_ROBOT.l1
+    l2: Length = _DEFAULT_ROBOT.l2
+    l3: Length = _DEFAULT_ROBOT.l3
+    l4: Length = _DEFAULT_ROBOT.l4
+    l5: Length = _DEFAULT_ROBOT.l5
+    l6: Length = _DEFAULT_ROBOT.l6
+    l7: Length = _DEFAULT_ROBOT.l7
+    l8: Length = _DEFAULT_ROBOT.l8
+    l9: Length = _DEFAULT_ROBOT.l9
+
+
+class Masses(_Strict):
+    """Link masses m1..m9 in [kg] (Table I), numbered like the links."""
+
+    m1: Mass = _DEFAULT_ROBOT.m1
+    m2: Mass = _DEFAULT_ROBOT.m2
+    m3: Mass = _DEFAULT_ROBOT.m3
+    m4: Mass = _DEFAULT_ROBOT.m4
+    m5: Mass = _DEFAULT_ROBOT.m5
+    m6: Mass = _DEFAULT_ROBOT.m6
+    m7: Mass = _DEFAULT_ROBOT.m7
+    m8: Mass = _DEFAULT_ROBOT.m8
+    m9: Mass = _DEFAULT_ROBOT.m9
+
+
+class RobotSpec(_Strict):
+    """Which robot: the paper's (with optional overrides of any link length or mass) or a
+    biped of example-robot-data, whose geometry comes from its model (docs/robots.md)."""
+
+    name: Literal["paper_toe_foot", "talos_legs", "romeo", "g1", "human"] = "paper_toe_foot"
+    links: Links = Field(default_factory=Links)
+    masses: Masses = Field(default_factory=Masses)
+
+    @model_validator(mode="after")
+    def _overrides_only_for_the_paper_robot(self) -> RobotSpec:
+        if self.name != PAPER_ROBOT:
+            for section in ("links", "masses"):
+                if getattr(self, section).model_fields_set:
+                    raise ValueError(
+                        f"{section} overrides apply to {PAPER_ROBOT} only; {self.name} takes its own from its model"
+                    )
+        return self
+
+    @model_serializer(mode="wrap")
+    def _without_unused_links(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        # A real robot's normalised request has no links or masses: they are not its own, and
+        # parsing them back would read as overrides.
+        data: dict[str, Any] = handler(self)
+        if self.name != PAPER_ROBOT:
+            data.pop("links", None)
+            data.pop("masses", None)
+        return data
+
+
+class StairsSpec(_Strict):
+    """Rise and tread in [m]; steps is the number of rises from landing to floor."""
+
+    rise: Annotated[float, Field(gt=0.0, le=MAX_RISE_M, allow_inf_nan=False)] = 0.17
+    tread: Annotated[float, Field(gt=0.0, le=MAX_TREAD_M, allow_inf_nan=False)] = 0.29
+    steps: Annotated[int, Field(ge=LIMITS["steps"][0], le=LIMITS["steps"][1])] = 3
+
+
+class TimingSpec(_Strict):
+    """Step timing in [s] (Table III)."""
+
+    t1: Seconds = _DEFAULT_TIMING.t1
+    tp: Seconds = _DEFAULT_TIMING.tp
+    t2: Seconds = _DEFAULT_TIMING.t2
+    t_stop: Seconds = _DEFAULT_TIMING.t_stop
+    t3: Seconds = _DEFAULT_TIMING.t3
+
+
+class FootSpec(_Strict):
+    """Foot angles in [rad] (Table III); theta_c0 null derives it from the stairs."""
+
+    theta_a: Angle = _DEFAULT_FOOT.theta_a
+    theta_b: Angle = _DEFAULT_FOOT.theta_b
+    theta_c0: Angle | None = _DEFAULT_FOOT.theta_c0
+
+
+class OutputsSpec(_Strict):
+    """Which per-sample series the result JSON carries (metrics are always there)."""
+
+    joints: bool = True
+    points: bool = True
+    targets: bool = True
+    zmp: bool = True
+    recording: bool = False
+    ik: bool = False
+    """Per-sample solver iterations and residuals [m] of both legs."""
+    configuration: bool = False
+    """A real robot's Pinocchio configurations per sample (base pose, then its joints in [rad])."""
+
+
+class PlanRequest(_Strict):
+    """A stair-descent request; every field is optional and defaults to the paper's values."""
+
+    id: Annotated[str, Field(min_length=1, max_length=128, pattern=r"^[A-Za-z0-9_.:-]+$")] | None = None
+    robot: RobotSpec = Field(default_factory=RobotSpec)
+    stairs: StairsSpec = Field(default_factory=StairsSpec)
+    strategies: Annotated[
+        list[Literal["brachistochrone", "circular", "virtual_slope"]], Field(min_length=1, max_length=len(STRATEGIES))
+    ] = Field(
+        default_factory=lambda: list(STRATEGIES)  # type: ignore[arg-type]  # keys are the Literal's values
+    )
+    timing: TimingSpec = Field(default_factory=TimingSpec)
+    foot: FootSpec = Field(default_factory=FootSpec)
+    rate_hz: Annotated[float, Field(ge=LIMITS["rate_hz"][0], le=LIMITS["rate_hz"][1], allow_inf_nan=False)] = 1000.0
+    ik: str = "analytic"
+    ik_seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
+    outputs: OutputsSpec = Field(default_factory=OutputsSpec)
+
+    @field_validator("ik")
+    @classmethod
+    def _known_solver(cls, value: str) -> str:
+        if value not in SOLVERS:
+            raise ValueError(f"unknown solver {value!r}; valid choices: {', '.join(sorted(SOLVERS))}")
+        return value
+
+    @model_validator(mode="after")
+    def _a_real_foot_is_rigid(self) -> PlanRequest:
+        # Applied here, not in to_config, so that the normalised request (results, the
+        # service's hand-over to its workers) carries the angles actually planned.
+        if self.robot.name == PAPER_ROBOT or REAL_ROBOTS[self.robot.name].toe_joint:
+            return self
+        if "theta_a" in self.foot.model_fields_set and self.foot.theta_a != 0.0:
+            # Not a ValueError: pydantic lets it through with its field, where it would name none.
+            raise RequestError(
+                "foot.theta_a",
+                f"{self.robot.name} has no toe joint, so its foot cannot turn about S: must be 0, "
+                f"got {self.foot.theta_a!r}",
+            )
+        update: dict[str, float] = {"theta_a": 0.0}
+        if "theta_b" not in self.foot.model_fields_set:
+            update["theta_b"] = REAL_ROBOTS[self.robot.name].toe_off
+        object.__setattr__(self, "foot", self.foot.model_copy(update=update))  # frozen: set once, here
+        return self
+
+    def to_config(self) -> PlannerConfig:
+        """The planner's validated configuration (raises RequestError for bad values).
+
+        A real robot plans with its derived planar geometry; without a toe joint its foot is
+        rigid: it cannot turn about S, so ``foot.theta_a`` is 0 unless given (and must then be
+        0), and ``foot.theta_b`` defaults to the robot's toe-off angle (docs/robots.md); the
+        request's validation puts both in.
+        """
+        foot = self.foot.model_dump()
+        if self.robot.name == PAPER_ROBOT:
+            robot = BipedParameters(**self.robot.links.model_dump(), **self.robot.masses.model_dump())
+        else:
+            from stairs.robot.real_robot import RealRobot  # loads example-robot-data: real robots only
+
+            robot = RealRobot.load(self.robot.name).parameters()
+            foot["rigid"] = not REAL_ROBOTS[self.robot.name].toe_joint
+        return PlannerConfig(
+            robot=robot,
+            rise=self.stairs.rise,
+            tread=self.stairs.tread,
+            steps=self.stairs.steps,
+            strategies=tuple(self.strategies),
+            timing=Timing(**self.timing.model_dump()),
+            foot=FootParameters(**foot),
+            rate_hz=self.rate_hz,
+            ik=self.ik,
+            ik_seed=self.ik_seed,
+            robot_name=self.robot.name,
+        )
+
+
+def _short(value: object, limit: int = 80) -> str:
+    """``repr(value)``, cut to ``limit`` characters: an error message never echoes a whole payload."""
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[: limit - 3]}..."
+
+
+def _parse_int(text: str) -> int | float:
+    # Python refuses integers of more than 4300 digits with a ValueError that names no field;
+    # as a float such a number is out of every range below, so the schema names its field.
+    return float(text) if len(text) > _MAX_INT_DIGITS else int(text)
+
+
+def load_json(text: str | bytes, error: type[RequestError] = RequestError) -> Any:
+    """Decode JSON text; anything that is not JSON (or nested too deeply to read) raises ``error``."""
+    try:
+        return json.loads(text, parse_int=_parse_int)
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise error(None, f"request is not valid JSON: {err}") from None
+    except RecursionError:
+        raise error(None, "request is nested too deeply to be read") from None
+
+
+def parse_request(data: str | bytes | dict[str, Any]) -> PlanRequest:
+    """Validate a request from JSON text or a decoded object.
+
+    Raises:
+        RequestError: naming the first offending field (dotted path) and why; the message
+            lists every problem found.
+    """
+    if isinstance(data, (str, bytes)):
+        data = load_json(data)
+    if not isinstance(data, dict):
+        raise RequestError(None, f"request must be a JSON object, got {type(data).__name__}")
+    try:
+        request = PlanRequest.model_validate(data)
+    except ValidationError as err:
+        problems = []
+        for e in err.errors():
+            where = ".".join(str(p) for p in e["loc"]) or None
+            got = e.get("input")
+            shown = "" if isinstance(got, (dict, list)) or got is None else f" (got {_short(got)})"
+            message = e["msg"].removeprefix("Value error, ")
+            problems.append((where, f"{message}{shown}"))
+        first, reason = problems[0]
+        if len(problems) > 1:
+            reason += "; also " + "; ".join(f"{w}: {m}" for w, m in problems[1:])
+        raise RequestError(first, reason) from None
+    return request

@@ -1,0 +1,103 @@
+"""The result document (``stairs plan --json``, and the service's final reply)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+from typing import Any
+
+import numpy as np
+
+from stairs.planning.plan import Plan, StrategyPlan
+from stairs.planning.request import PlanRequest
+from stairs.planning.stairs import TOE_SETBACK
+from stairs.robot.catalogue import PAPER_ROBOT
+from stairs.robot.model import POINTS
+
+__all__ = ["PAPER_TABLE_IV", "result_document"]
+
+PAPER_TABLE_IV = {
+    "brachistochrone": {"max_hip_height": 0.73, "max_abs_joint_acc": 32.0, "max_abs_joint_jerk": 2000.0},
+    "circular": {"max_hip_height": 0.73, "max_abs_joint_acc": 38.0, "max_abs_joint_jerk": 2700.0},
+    "virtual_slope": {"max_hip_height": 0.68, "max_abs_joint_acc": 48.0, "max_abs_joint_jerk": 4700.0},
+}
+"""The paper's Table IV (approximate values, its stairs unknown): metres, rad/s^2, rad/s^3."""
+
+
+def _xz(a: np.ndarray) -> list[list[float]]:
+    return np.asarray(a, dtype=float).tolist()
+
+
+def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
+    wanted = request.outputs
+    out: dict[str, Any] = {}
+    if wanted.joints or wanted.points or wanted.targets or wanted.zmp:
+        out["t"] = sp.t.tolist()
+    if wanted.joints:
+        out["joints"] = {f"theta{i + 1}": sp.joints[:, i].tolist() for i in range(9)}
+    if wanted.points:
+        out["points"] = {name: _xz(sp.points[name]) for name in POINTS}
+    if wanted.targets:
+        out["targets"] = {name: _xz(value) for name, value in sp.targets.items()}
+    if wanted.zmp:
+        out["zmp_x"] = sp.zmp_x.tolist()
+        out["support_x"] = {"min": sp.support[0].tolist(), "max": sp.support[1].tolist()}
+    out["metrics"] = sp.metrics.as_dict()
+    out["foot_distance"] = {
+        f"leg{k + 1}": {"min_distance": d.minimum, "time": float(sp.t[d.index])} for k, d in enumerate(sp.foot_distance)
+    }
+    out["ik"] = {
+        "solver": request.ik,
+        "seed": request.ik_seed,
+        "max_iterations": int(sp.ik_iterations.max(initial=0)),
+        "mean_iterations": float(sp.ik_iterations.mean()) if sp.ik_iterations.size else 0.0,
+        "max_residual": float(sp.ik_residual.max(initial=0.0)),
+    }
+    if wanted.configuration and sp.configuration is not None:
+        out["configuration"] = sp.configuration.tolist()
+    if wanted.ik:
+        out["ik"]["iterations"] = {f"leg{k + 1}": sp.ik_iterations[k].tolist() for k in range(2)}
+        out["ik"]["residual"] = {f"leg{k + 1}": sp.ik_residual[k].tolist() for k in range(2)}
+    out["hip"] = {
+        "rest_height": sp.pose.height,
+        "rest_forward": sp.pose.forward,
+        "curves": list(sp.curves),
+    }
+    return out
+
+
+def result_document(request: PlanRequest, plan: Plan, timing: dict[str, float] | None = None) -> dict[str, Any]:
+    """The result as a JSON-ready dict: the normalised request, what was used, the plans.
+
+    Args:
+        timing: stage timings [s] to report; defaults to the plan's own.
+    """
+    stairs = plan.stairs
+    used = plan.robot.parameters
+    robot: dict[str, Any] = {
+        "name": request.robot.name,
+        "links": {f"l{i}": getattr(used, f"l{i}") for i in range(1, 10)},
+        "masses": {f"m{i}": getattr(used, f"m{i}") for i in range(1, 10)},
+    }
+    if request.robot.name != PAPER_ROBOT:
+        from stairs.robot.real_robot import RealRobot
+
+        real = RealRobot.load(request.robot.name)
+        robot["summary"] = real.description.summary
+        robot["geometry"] = asdict(real.geometry)
+        robot["leg_joints"] = [list(leg.joints) for leg in real.description.legs]
+    return {
+        "request": request.model_dump(mode="json"),
+        "robot": robot,
+        "stairs": {
+            "rise": stairs.rise,
+            "tread": stairs.tread,
+            "steps": stairs.steps,
+            "toe_setback": TOE_SETBACK,
+            "profile": _xz(stairs.profile()),
+        },
+        "plans": {name: _strategy(sp, request) for name, sp in plan.plans.items()},
+        "paper_table_iv": {k: PAPER_TABLE_IV[k] for k in plan.plans},
+        "events": [{"t": e.time, "leg": e.leg, "phase": e.name} for e in plan.feet.events],
+        "timing": dict(timing if timing is not None else plan.timing),
+        "warnings": list(plan.warnings),
+    }

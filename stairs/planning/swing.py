@@ -1,0 +1,185 @@
+"""Swing-foot trajectory: toe-foot lift-off, Bezier bridge, cycloid, and the reverse landing."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from stairs.exceptions import InfeasiblePlan
+from stairs.planning.time_law import smoothstep, smoothstep_between
+from stairs.planning.timing import FootParameters, Timing
+from stairs.robot.parameters import LegGeometry
+
+__all__ = ["MIN_BRIDGE", "SwingPath", "derive_theta_c0", "foot_points", "lift_off", "sole_return"]
+
+MIN_BRIDGE = 1e-3
+"""[m] shortest horizontal extent of the Bezier bridge that we accept."""
+
+TWO_PI = 2.0 * math.pi
+
+
+def lift_off(
+    tau: np.ndarray, leg: LegGeometry, foot: FootParameters, timing: Timing
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Double-support lift-off of a foot that starts flat with its ankle at the origin.
+
+    The toe tip T stays at ``(leg.foot, 0)``. The sole link turns about S up to theta_a by t1;
+    during [t1, t2] the toe link turns about T up to theta_b while the sole link returns to
+    level, halfway back at tp. Each angle follows a quintic with zero end velocity and
+    acceleration (the sole's return through the time warp of :func:`sole_return`). The ankle
+    follows from eq. 1-2 with absolute link angles. A rigid foot (``foot.rigid``) turns as one
+    body about T, from flat at 0 to theta_b at t2, on one quintic.
+
+    Args:
+        tau: times in [s] from the step's start, within [0, t2].
+
+    Returns:
+        (ankle (n, 2) in [m], theta_sole (n,), theta_toe (n,) in [rad]).
+    """
+    tau = np.asarray(tau, dtype=float)
+    if foot.rigid:
+        theta_toe = foot.theta_b * smoothstep_between(tau, 0.0, timing.t2)
+        theta_sole = theta_toe
+    else:
+        rise = smoothstep_between(tau, 0.0, timing.t1)
+        fall = smoothstep(sole_return(tau, timing))
+        theta_sole = foot.theta_a * (rise - fall)
+        theta_toe = foot.theta_b * smoothstep_between(tau, timing.t1, timing.t2)
+    ankle = np.empty((tau.size, 2))
+    ankle[:, 0] = leg.foot - leg.toe * np.cos(theta_toe) - leg.sole * np.cos(theta_sole)
+    ankle[:, 1] = leg.toe * np.sin(theta_toe) + leg.sole * np.sin(theta_sole)
+    return ankle, theta_sole, theta_toe
+
+
+def sole_return(tau: np.ndarray, timing: Timing) -> np.ndarray:
+    """Progress in [0, 1] of the sole's return to level over [t1, t2], 1/2 at tp.
+
+    ``u = a s + b s^2`` with ``s = (tau - t1) / (t2 - t1)``, ``u(1) = 1`` and ``u(s_p) = 1/2``
+    (``s_p`` for tp). It is a smooth monotone warp (Timing checks ``s_p`` keeps ``u' > 0``),
+    so the quintic of ``u`` keeps zero velocity and acceleration at t1 and t2.
+    """
+    s = np.clip((np.asarray(tau, dtype=float) - timing.t1) / (timing.t2 - timing.t1), 0.0, 1.0)
+    sp = (timing.tp - timing.t1) / (timing.t2 - timing.t1)
+    a = (0.5 - sp * sp) / (sp - sp * sp)
+    return a * s + (1.0 - a) * s * s
+
+
+def foot_points(ankle: np.ndarray, theta_sole: np.ndarray, theta_toe: np.ndarray, leg: LegGeometry) -> np.ndarray:
+    """Polyline A, S, T of a foot, (n, 3, 2) in [m], from the ankle and absolute link angles."""
+    sole = ankle + leg.sole * np.stack([np.cos(theta_sole), -np.sin(theta_sole)], axis=-1)
+    toe = sole + leg.toe * np.stack([np.cos(theta_toe), -np.sin(theta_toe)], axis=-1)
+    return np.stack([ankle, sole, toe], axis=1)
+
+
+@lru_cache(maxsize=1)
+def _theta_c0_solver() -> ca.Function:
+    # Covered horizontal distance of the cycloid from theta_c0 to 2 pi equals the target.
+    tc0 = ca.SX.sym("tc0")
+    params = ca.SX.sym("p", 2)  # radius [m], distance [m]
+    residual = params[0] * (TWO_PI - tc0 + ca.sin(tc0)) - params[1]
+    return ca.rootfinder("theta_c0", "newton", ca.Function("f", [tc0, params], [residual]), {"abstol": 1e-14})
+
+
+def derive_theta_c0(radius: float, distance: float) -> float:
+    """Cycloid start parameter when the request leaves theta_c0 open (corrected eq. 5).
+
+    The cycloid from theta_c0 to 2 pi covers ``distance`` [m] horizontally,
+    ``r (2 pi - theta_c0 + sin theta_c0) = distance``, solved by CasADi; if ``distance``
+    exceeds the half arch ``pi r`` the cycloid starts at its top, theta_c0 = pi.
+    """
+    if distance >= math.pi * radius:
+        return math.pi
+    # The covered distance decreases from pi r at pi to 0 at 2 pi, so a guess in the
+    # middle of that interval lies in Newton's basin.
+    guess = 1.5 * math.pi
+    try:
+        tc0 = float(_theta_c0_solver()(guess, ca.DM([radius, distance])))
+    except RuntimeError as err:  # CasADi reports a failed Newton solve this way
+        raise InfeasiblePlan("foot.theta_c0", f"deriving theta_c0 did not converge ({err})") from None
+    if not (math.pi <= tc0 < 2 * math.pi and abs(radius * (TWO_PI - tc0 + math.sin(tc0)) - distance) <= 1e-9):
+        raise InfeasiblePlan("foot.theta_c0", f"no cycloid start covers {distance:.4f} m with r = {radius:.4f} m")
+    return tc0
+
+
+@dataclass(frozen=True)
+class SwingPath:
+    """Single-support swing of the ankle from the end of lift-off to the landing touch-down.
+
+    The path is a cubic Bezier bridge (P0..P3) followed by the cycloid of radius
+    ``r = drop / 2`` from ``theta_c0`` to ``2 pi``, ending where the reverse landing starts.
+    One quintic time law drives a path parameter over both pieces, so the ankle leaves and
+    reaches rest with zero velocity and acceleration and its velocity is continuous at the
+    blend.
+
+    Attributes:
+        control: (4, 2) Bezier control points in [m].
+        radius: cycloid radius r in [m].
+        theta_c0: cycloid parameter at the blend, in [rad].
+        landing: (2,) ankle position where the cycloid ends (landing touch-down), in [m].
+        blend: path parameter in (0, 1) where the bridge meets the cycloid.
+    """
+
+    control: np.ndarray
+    radius: float
+    theta_c0: float
+    landing: np.ndarray
+    blend: float
+
+    @classmethod
+    def between(
+        cls, start: np.ndarray, end: np.ndarray, leg: LegGeometry, foot: FootParameters, timing: Timing
+    ) -> SwingPath:
+        """Swing from a flat foot with its ankle at ``start`` to one with its ankle at ``end``."""
+        offset, _, _ = lift_off(np.array([timing.t2]), leg, foot, timing)
+        p0 = start + offset[0]
+        landing = end + offset[0]
+        drop = float(start[1] - end[1])
+        distance = float(end[0] - start[0])
+        radius = 0.5 * drop
+        c0 = foot.theta_c0
+        if c0 is None:
+            c0 = derive_theta_c0(radius, distance - float(offset[0, 0]))
+        covered = radius * (TWO_PI - c0 + math.sin(c0))
+        if distance - covered < MIN_BRIDGE:
+            raise InfeasiblePlan(
+                "foot.theta_c0",
+                f"the cycloid from theta_c0 = {c0:.4f} rad covers {covered:.4f} m but the swing is only "
+                f"{distance:.4f} m long, leaving no room for the Bezier bridge; use a larger theta_c0 "
+                "or null to derive it from the stairs",
+            )
+        p3 = landing + radius * np.array([c0 - math.sin(c0) - TWO_PI, 1.0 - math.cos(c0)])
+        # Path parameter split in proportion to length, so the speed is even along the path.
+        bridge_length = float(np.hypot(*(p3 - p0)))
+        cycloid_length = 4.0 * radius * (1.0 + math.cos(0.5 * c0))
+        blend = bridge_length / (bridge_length + cycloid_length)
+        tangent = radius * np.array([1.0 - math.cos(c0), math.sin(c0)]) * (TWO_PI - c0) / (1.0 - blend)
+        # P1 straight above P0 lifts the toe off vertically; P2 matches the cycloid's velocity.
+        # The blend is C1 only: with P2 level with P3, the end acceleration 6 (P1 - 2 P2 + P3)
+        # points down (as the cycloid's does) only if P1 is below P3 ~ P0, and then the bridge
+        # dips below its start and the toe, on the tread at P0, would enter it.
+        p1 = p0 + np.array([0.0, bridge_length])
+        p2 = p3 - tangent * blend / 3.0
+        return cls(np.array([p0, p1, p2, p3]), radius, c0, landing, blend)
+
+    def ankle(self, s: np.ndarray) -> np.ndarray:
+        """Ankle positions (n, 2) in [m] at path parameters ``s`` in [0, 1]."""
+        s = np.asarray(s, dtype=float)
+        out = np.empty((s.size, 2))
+        bridge = s < self.blend
+        u = (s[bridge] / self.blend)[:, None]
+        p = self.control
+        out[bridge] = (1 - u) ** 3 * p[0] + 3 * (1 - u) ** 2 * u * p[1] + 3 * (1 - u) * u**2 * p[2] + u**3 * p[3]
+        tc = self.theta_c0 + (TWO_PI - self.theta_c0) * (s[~bridge] - self.blend) / (1.0 - self.blend)
+        out[~bridge, 0] = self.landing[0] + self.radius * (tc - np.sin(tc) - TWO_PI)
+        out[~bridge, 1] = self.landing[1] + self.radius * (1.0 - np.cos(tc))
+        return out
+
+    def cycloid_parameter(self, s: np.ndarray) -> np.ndarray:
+        """theta_c at path parameters ``s`` (NaN on the bridge), in [rad]."""
+        s = np.asarray(s, dtype=float)
+        tc = self.theta_c0 + (TWO_PI - self.theta_c0) * (s - self.blend) / (1.0 - self.blend)
+        return np.where(s < self.blend, np.nan, tc)

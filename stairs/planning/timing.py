@@ -1,0 +1,97 @@
+"""The timing and foot parameters of one step (the paper's Table III)."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+from stairs.exceptions import RequestError
+
+__all__ = ["FootParameters", "Timing"]
+
+# tp as a fraction of [t1, t2]: the warp u = a s + b s^2 through u(s_p) = 1/2 is monotone
+# exactly for s_p in (1 - 1/sqrt 2, 1/sqrt 2).
+_TP_LOW = 1.0 - math.sqrt(0.5)
+_TP_HIGH = math.sqrt(0.5)
+
+
+@dataclass(frozen=True)
+class Timing:
+    """Instants of one step, in [s] from the step's start (Table III).
+
+    Attributes:
+        t1: end of the sole rotation about S (heel lift).
+        tp: instant the sole link is halfway back to level while the toe link turns (our
+            reading of the paper's undefined ``tp``, see docs/model.md); it must lie in the
+            middle of [t1, t2], within (1 - 1/sqrt 2, 1/sqrt 2) of it, for a monotone return.
+        t2: end of the toe rotation about T: lift-off, end of double support.
+        t_stop: end of the hip motion (ZMP cubic and pendulum).
+        t3: touch-down of the swing toe on its new tread: end of the step.
+    """
+
+    t1: float = 1.00
+    tp: float = 1.25
+    t2: float = 1.50
+    t_stop: float = 3.00
+    t3: float = 3.50
+
+    def __post_init__(self) -> None:
+        names = ("t1", "tp", "t2", "t_stop", "t3")
+        values = [getattr(self, n) for n in names]
+        for name, value in zip(names, values, strict=True):
+            if not math.isfinite(value) or value <= 0.0:
+                raise RequestError(f"timing.{name}", f"must be a positive finite time in s, got {value!r}")
+        for (a, va), (b, vb) in itertools.pairwise(zip(names, values, strict=True)):
+            if vb <= va:
+                raise RequestError(
+                    f"timing.{b}",
+                    f"must be later than timing.{a} ({va} s), got {vb} s: the instants must be "
+                    "strictly increasing, t1 < tp < t2 < t_stop < t3",
+                )
+        span = self.t2 - self.t1
+        lo, hi = self.t1 + _TP_LOW * span, self.t1 + _TP_HIGH * span
+        if not lo < self.tp < hi:
+            raise RequestError(
+                "timing.tp",
+                f"must lie within ({lo:.4f}, {hi:.4f}) s, the middle of [t1, t2] where the sole's "
+                f"return to level stays monotone, got {self.tp} s",
+            )
+
+
+@dataclass(frozen=True)
+class FootParameters:
+    """Foot rotation angles in [rad] (Table III).
+
+    Attributes:
+        theta_a: sole rotation about S during [0, t1].
+        theta_b: toe rotation about T during [t1, t2]; 0 means flat-foot double support.
+        theta_c0: cycloid parameter where the swing leaves the Bezier bridge, in [pi, 2 pi);
+            None derives it from the stairs (docs/model.md).
+        rigid: the foot has no toe joint (a real robot's): sole and toe links turn together
+            about T, from flat at the start of double support to theta_b at lift-off (and
+            back on landing), so the heel rises while the hip moves ahead; theta_a must be 0.
+    """
+
+    theta_a: float = math.pi / 3.0
+    theta_b: float = math.pi / 3.0
+    theta_c0: float | None = math.pi + 0.01
+    rigid: bool = False
+
+    def __post_init__(self) -> None:
+        if self.rigid and self.theta_a != 0.0:
+            raise RequestError(
+                "foot.theta_a",
+                f"a rigid foot (no toe joint) cannot turn about S: must be 0, got {self.theta_a!r}",
+            )
+        for name in ("theta_a", "theta_b"):
+            value = getattr(self, name)
+            if not math.isfinite(value) or not 0.0 <= value < 0.5 * math.pi:
+                raise RequestError(f"foot.{name}", f"must be in [0, pi/2) rad, got {value!r}")
+        c0 = self.theta_c0
+        if c0 is not None and (not math.isfinite(c0) or not math.pi <= c0 < 2.0 * math.pi):
+            raise RequestError(
+                "foot.theta_c0",
+                f"must be in [pi, 2 pi) rad so that the cycloid starts at or after its top, got {c0!r}; "
+                "use null to derive it from the stairs",
+            )

@@ -1,0 +1,144 @@
+"""What one service replica accepts: request size, plan size, planning time, cache, queue."""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import asdict, dataclass, field
+
+from stairs.exceptions import StairsError
+from stairs.ik.cache_limits import CacheLimits
+from stairs.planning.request import PlanRequest
+from stairs.robot.catalogue import PAPER_ROBOT
+
+__all__ = ["FIXED_SECONDS", "REAL_ROBOT_SECONDS_PER_SAMPLE", "SECONDS_PER_SAMPLE", "LimitExceeded", "ServiceLimits"]
+
+SECONDS_PER_SAMPLE = {
+    "analytic": 7e-5,
+    "neural": 8.7e-4,
+    "neural-amortised": 7e-5,
+    "neural-paper": 1.41e-2,
+}
+"""Planning time per sample [s] of the paper robot by IK solver, measured on this project's
+2-core machine (2026-12-15): the whole request (curves, IK, full-model checks, result JSON,
+recording). ``neural-paper`` trains one network per leg and instant, one after another."""
+
+REAL_ROBOT_SECONDS_PER_SAMPLE = 1.5e-4
+"""What a real robot adds per sample [s]: its whole-body leg IK (0.13-0.18 ms per sample of the
+whole request measured, against 0.06 ms for the paper robot)."""
+
+FIXED_SECONDS = {"neural-amortised": 5.0}
+"""Time [s] a request may pay once whatever its size: ``neural-amortised`` trains a network
+for a leg geometry and seed it has not cached (4-5 s measured)."""
+
+
+class LimitExceeded(StairsError):
+    """A request is well formed but larger than this replica serves."""
+
+    code = "limits"
+
+
+@dataclass(frozen=True)
+class ServiceLimits:
+    """Caps of one replica.
+
+    Attributes:
+        max_payload_bytes: largest request accepted, in bytes.
+        max_steps: most stair steps per request.
+        max_rate_hz: highest sampling rate, in [Hz].
+        max_duration_s: longest descent, in [s].
+        max_samples: most samples over all strategies of one request (bounds its memory).
+        max_request_s: longest estimated planning time of one request, in [s]
+            (:data:`SECONDS_PER_SAMPLE`); half the client's default timeout of 120 s, so a
+            request accepted behind one other still finishes within it.
+        cache: bounds of the trained-network cache of ``neural-amortised`` (each new leg or
+            seed trains one and stores it), applied in every worker.
+        workers: planning processes.
+        queue: requests waiting beyond those being planned; more get "overload".
+    """
+
+    max_payload_bytes: int = 64 * 1024
+    max_steps: int = 20
+    max_rate_hz: float = 2000.0
+    max_duration_s: float = 120.0
+    max_samples: int = 300_000
+    max_request_s: float = 60.0
+    cache: CacheLimits = field(default_factory=CacheLimits.from_env)
+    workers: int = 2
+    queue: int = 8
+
+    def estimate(self, request: PlanRequest) -> float:
+        """Estimated planning time of ``request`` on this project's 2-core machine, in [s]."""
+        per_sample = SECONDS_PER_SAMPLE[request.ik]
+        if request.robot.name != PAPER_ROBOT:
+            per_sample += REAL_ROBOT_SECONDS_PER_SAMPLE
+        return self.samples(request) * per_sample + FIXED_SECONDS.get(request.ik, 0.0)
+
+    @staticmethod
+    def samples(request: PlanRequest) -> int:
+        t = request.timing
+        duration = (request.stairs.steps + 1) * t.t3 + t.t2
+        return int(duration * request.rate_hz + 1) * len(request.strategies)
+
+    def max_samples_for(self, ik: str, real_robot: bool = False) -> int:
+        """Most samples over all strategies that fit :attr:`max_request_s` with solver ``ik``."""
+        per_sample = SECONDS_PER_SAMPLE[ik] + (REAL_ROBOT_SECONDS_PER_SAMPLE if real_robot else 0.0)
+        budget = self.max_request_s - FIXED_SECONDS.get(ik, 0.0)
+        return min(self.max_samples, max(0, math.floor(budget / per_sample)))
+
+    def check(self, request: PlanRequest) -> float:
+        """Raise LimitExceeded naming the field that is over this replica's caps; else the
+        request's estimated planning time in [s]."""
+        if request.stairs.steps > self.max_steps:
+            raise LimitExceeded(
+                "stairs.steps", f"{request.stairs.steps} steps exceed this service's limit of {self.max_steps}"
+            )
+        if request.rate_hz > self.max_rate_hz:
+            raise LimitExceeded(
+                "rate_hz", f"{request.rate_hz:g} Hz exceeds this service's limit of {self.max_rate_hz:g} Hz"
+            )
+        t = request.timing
+        duration = (request.stairs.steps + 1) * t.t3 + t.t2
+        if duration > self.max_duration_s:
+            raise LimitExceeded(
+                "timing.t3", f"the descent lasts {duration:g} s, over this service's limit of {self.max_duration_s:g} s"
+            )
+        samples = self.samples(request)
+        if samples > self.max_samples:
+            raise LimitExceeded(
+                "rate_hz",
+                f"{samples} samples over all strategies exceed this service's limit of {self.max_samples}; "
+                "lower rate_hz or plan fewer strategies or steps",
+            )
+        estimate = self.estimate(request)
+        if estimate > self.max_request_s:
+            real = request.robot.name != PAPER_ROBOT
+            most = self.max_samples_for(request.ik, real)
+            if request.ik in ("neural-paper", "neural"):
+                where, hint = "ik", "use 'neural-amortised' or 'analytic', or lower rate_hz"
+                if request.ik == "neural-paper":
+                    hint = "use 'neural' (the same networks, batched) or lower rate_hz"
+            else:
+                where, hint = "rate_hz", "lower rate_hz or plan fewer strategies or steps"
+            who = f"{request.robot.name} with ik '{request.ik}'" if real else f"ik '{request.ik}'"
+            raise LimitExceeded(
+                where,
+                f"{samples} samples over all strategies with {who} would take about {estimate:.0f} s to plan, over "
+                f"this service's limit of {self.max_request_s:g} s per request ({most} samples at most); {hint}",
+            )
+        return estimate
+
+    def export_to_workers(self) -> None:
+        """Set the cache bounds in the environment that spawned workers inherit."""
+        for name, variable in CacheLimits.ENV.items():
+            os.environ[variable] = str(getattr(self.cache, name))
+
+    def as_dict(self) -> dict[str, object]:
+        """The caps as ``stairs/info`` lists them, with the per-solver sample caps they imply."""
+        data: dict[str, object] = {k: v for k, v in asdict(self).items() if k != "cache"}
+        data["cache"] = asdict(self.cache)
+        data["seconds_per_sample"] = dict(SECONDS_PER_SAMPLE)
+        data["real_robot_seconds_per_sample"] = REAL_ROBOT_SECONDS_PER_SAMPLE
+        data["max_samples_by_ik"] = {ik: self.max_samples_for(ik) for ik in SECONDS_PER_SAMPLE}
+        data["max_real_robot_samples_by_ik"] = {ik: self.max_samples_for(ik, True) for ik in SECONDS_PER_SAMPLE}
+        return data

@@ -1,0 +1,40 @@
+"""The table of known robots and their derived sagittal geometry (``stairs robots``)."""
+
+from __future__ import annotations
+
+import pinocchio as pin
+
+from stairs.planning.timing import FootParameters
+from stairs.robot.catalogue import PAPER_ROBOT, REAL_ROBOTS
+from stairs.robot.parameters import BipedParameters
+
+__all__ = ["robot_table"]
+
+_HEADER = (
+    "| robot | mass [kg] | thigh [m] | shank [m] | ankle height [m] | foot ahead / behind ankle [m] "
+    "| hip height max / min [m] | knee limit [rad] | ankle dorsi- / plantar-flexion [rad] | toe joint "
+    "| toe-off theta_b [rad] |"
+)
+
+
+def robot_table() -> str:
+    """Markdown table: the paper's biped (Table I) and each real robot, geometry by Pinocchio FK."""
+    from stairs.robot.real_robot import RealRobot  # loads example-robot-data
+
+    p = BipedParameters()
+    rows = [
+        _HEADER,
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+        f"| {PAPER_ROBOT} (Table I) | {p.total_mass:.1f} | {p.l1:.3f} | {p.l2:.3f} | 0 | {p.l6 + p.l7:.3f} / 0 "
+        f"| {p.l1 + p.l2:.3f} / - | - | - | yes | {FootParameters().theta_b:.3f} |",
+    ]
+    for name in REAL_ROBOTS:
+        r = RealRobot.load(name)
+        g = r.geometry
+        rows.append(
+            f"| {name} | {pin.computeTotalMass(r.model):.1f} | {g.thigh:.3f} | {g.shank:.3f} | {g.ankle_height:.3f} "
+            f"| {g.foot_front:.3f} / {g.foot_back:.3f} | {g.hip_height_max:.3f} / {g.hip_height_min:.3f} "
+            f"| {g.knee_limit:.3f} | {g.ankle_dorsiflexion:.3f} / {g.ankle_plantarflexion:.3f} "
+            f"| {'yes' if r.description.toe_joint else 'no'} | {r.description.toe_off:.3f} |"
+        )
+    return "\n".join(rows)

@@ -1,0 +1,261 @@
+"""The zenoh planning service: one replica, its queryables, its worker processes."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+import socket
+import threading
+from concurrent.futures import Future
+from dataclasses import dataclass, field
+from importlib import metadata
+from typing import Any
+
+import zenoh
+
+from stairs.exceptions import RequestError, StairsError
+from stairs.planning.hip import STRATEGIES
+from stairs.planning.request import load_json, parse_request
+from stairs.robot.catalogue import REAL_ROBOTS, ROBOT_NAMES
+from stairs.service.dispatcher import Dispatcher, Job, WorkerDied
+from stairs.service.limits import LimitExceeded, ServiceLimits
+
+__all__ = ["RRD_ENCODING", "PlanningServer", "default_replica_id"]
+
+RRD_ENCODING = "application/vnd.rerun.rrd"
+"""Encoding of the recording reply."""
+
+_JSON = zenoh.Encoding.APPLICATION_JSON
+
+
+def default_replica_id() -> str:
+    """``<host>-<pid>``, restricted to characters valid in a key expression chunk."""
+    return re.sub(r"[^A-Za-z0-9_-]", "-", f"{socket.gethostname()}-{os.getpid()}")
+
+
+def _error_payload(code: str, message: str, field_name: str | None) -> bytes:
+    return json.dumps({"code": code, "message": message, "field": field_name}).encode()
+
+
+def _reply_error(query: zenoh.Query, code: str, message: str, field_name: str | None) -> None:
+    """Answer ``query`` with one error reply and finish it."""
+    with query:
+        query.reply_err(_error_payload(code, message, field_name), encoding=_JSON)
+
+
+@dataclass
+class PlanningServer:
+    """Serves ``<prefix>/plan``, ``<prefix>/replica/<id>/plan`` and ``<prefix>/info``.
+
+    A request takes one of ``limits.workers + limits.queue`` slots (more get ``overload`` at
+    once), is validated in the zenoh callback and planned by the :class:`Dispatcher`'s worker
+    processes. A query whose payload is byte for byte that of a request still in flight (a
+    client's retry after its timeout) joins it instead of planning it again. After ``stop`` is
+    set, :meth:`run` withdraws the liveliness token, answers new requests with
+    ``shutting_down`` until every accepted one has had its final reply, then returns.
+
+    Attributes:
+        config: zenoh session configuration.
+        prefix: key-expression prefix.
+        replica: this replica's id (key-expression chunk).
+        limits: caps and pool sizes.
+    """
+
+    config: zenoh.Config
+    prefix: str = "stairs"
+    replica: str = field(default_factory=default_replica_id)
+    limits: ServiceLimits = field(default_factory=ServiceLimits)
+    _in_flight: int = 0
+    _served: int = 0
+    _planned: int = 0
+    _jobs: dict[str, Job] = field(default_factory=dict)
+    _lock: threading.Condition = field(default_factory=threading.Condition)
+    _dispatcher: Dispatcher | None = None
+    _closing: bool = False
+
+    def preload(self) -> None:
+        """Load every real robot's model now, so that no request waits for it in a callback."""
+        from stairs.robot.real_robot import RealRobot
+
+        for name in REAL_ROBOTS:
+            RealRobot.load(name)
+
+    def run(self, stop: threading.Event, on_ready: Any = None) -> None:
+        """Serve until ``stop`` is set; ``on_ready()`` is called once the replica is reachable."""
+        self.limits.export_to_workers()
+        # The models load while the workers start (both take seconds), both before any request.
+        loader = threading.Thread(target=self.preload, name="stairs-preload")
+        loader.start()
+        self._dispatcher = Dispatcher(self.limits.workers, self._finish)
+        try:
+            self._dispatcher.start()  # before the session exists: workers are spawned, never forked
+        finally:
+            loader.join()
+        self._closing = False
+        try:
+            with zenoh.open(self.config) as session:
+                token = session.liveliness().declare_token(f"{self.prefix}/alive/{self.replica}")
+                queryables = [
+                    session.declare_queryable(f"{self.prefix}/plan", self._on_plan, complete=True),
+                    session.declare_queryable(
+                        f"{self.prefix}/replica/{self.replica}/plan", self._on_plan, complete=True
+                    ),
+                    session.declare_queryable(f"{self.prefix}/info", self._on_info),
+                    session.declare_queryable(f"{self.prefix}/replica/{self.replica}/info", self._on_info),
+                ]
+                if on_ready is not None:
+                    on_ready()
+                stop.wait()
+                # Clients stop choosing this replica; one that still asks hears why at once.
+                with self._lock:
+                    self._closing = True
+                token.undeclare()
+                with self._lock:
+                    self._lock.wait_for(lambda: self._in_flight == 0)
+                for q in queryables:
+                    q.undeclare()
+        finally:
+            dispatcher, self._dispatcher = self._dispatcher, None
+            if dispatcher is not None:
+                dispatcher.close()
+
+    def info(self) -> dict[str, Any]:
+        """What ``<prefix>/info`` answers."""
+        from stairs.ik import SOLVERS
+
+        with self._lock:
+            in_flight, served, planned = self._in_flight, self._served, self._planned
+        dispatcher = self._dispatcher
+        stats = dispatcher.stats() if dispatcher is not None else {"queued": 0, "running": 0, "worker_restarts": 0}
+        return {
+            "service": "stairs",
+            "version": metadata.version("stairs-descent"),
+            "replica": self.replica,
+            "prefix": self.prefix,
+            "robots": list(ROBOT_NAMES),
+            "strategies": list(STRATEGIES),
+            "ik": sorted(SOLVERS),
+            "limits": self.limits.as_dict(),
+            "in_flight": in_flight,
+            "queue_depth": stats["queued"],
+            "served": served,
+            "planned": planned,
+            "worker_restarts": stats["worker_restarts"],
+            "closing": self._closing,
+        }
+
+    def _on_info(self, query: zenoh.Query) -> None:
+        with query:
+            query.reply(query.key_expr, json.dumps(self.info()).encode(), encoding=_JSON)
+
+    def _on_plan(self, query: zenoh.Query) -> None:
+        payload = query.payload
+        raw = payload.to_bytes() if payload is not None else b""
+        key = hashlib.sha256(raw).hexdigest()
+        with self._lock:
+            capacity = self.limits.workers + self.limits.queue
+            job = None if self._closing else self._jobs.get(key)
+            if job is not None:
+                job.queries.append(query)  # an identical request in flight: answer both with one plan
+                refused = None
+            elif self._closing:
+                refused = "shutting_down"
+            elif self._in_flight >= capacity:
+                refused = "overload"
+            else:
+                refused = None
+                self._in_flight += 1
+                job = Job(key, [query])
+                self._jobs[key] = job
+            depth = max(0, self._in_flight - self.limits.workers)
+        if job is None:
+            if refused == "shutting_down":
+                message = f"replica {self.replica} is shutting down; try another replica"
+            else:
+                message = f"replica {self.replica} has {capacity} requests in flight; try again or another replica"
+            _reply_error(query, str(refused), message, None)
+            return
+        progress = {"stage": "accepted", "replica": self.replica, "queue_depth": depth}
+        if len(job.queries) > 1:
+            query.reply(query.key_expr, json.dumps({**progress, "joined": True}).encode(), encoding=_JSON)
+            return
+        try:
+            data, estimate = self._validate(raw)
+        except StairsError as err:
+            self._fail(job, err.code, err.reason, err.field)
+            return
+        except Exception as err:  # noqa: BLE001  a bug in validation must not cost a slot or the reply
+            self._fail(job, "internal", f"could not validate the request: {type(err).__name__}: {err}", None)
+            return
+        job.data = data
+        try:
+            query.reply(query.key_expr, json.dumps({**progress, "estimate_s": estimate}).encode(), encoding=_JSON)
+            if self._dispatcher is None:
+                raise RuntimeError("the replica is not running")
+            self._dispatcher.submit(job)
+        except Exception as err:  # noqa: BLE001  the slot must come back and the client hear why, whatever failed
+            self._fail(job, "internal", f"could not start planning: {type(err).__name__}: {err}", None)
+
+    def _validate(self, raw: bytes) -> tuple[dict[str, Any], float]:
+        """The normalised request and its estimated planning time [s], or the error that refuses it."""
+        if len(raw) > self.limits.max_payload_bytes:
+            raise LimitExceeded(
+                None, f"request of {len(raw)} bytes exceeds the limit of {self.limits.max_payload_bytes}"
+            )
+        data = load_json(raw or b"{}", _NotJson)
+        request = parse_request(data)
+        estimate = self.limits.check(request)
+        request.to_config().stairs()  # the planner's own checks, before a worker is taken
+        return request.model_dump(mode="json"), round(estimate, 3)
+
+    def _fail(self, job: Job, code: str, message: str, field_name: str | None) -> None:
+        """Answer every query of ``job`` with one error and free its slot."""
+        with self._lock:
+            self._jobs.pop(job.key, None)
+            queries = list(job.queries)
+        for query in queries:
+            try:
+                _reply_error(query, code, message, field_name)
+            except zenoh.ZError:
+                continue  # that client is gone (timed out); the others still get the answer
+        self._release(len(queries), planned=False)
+
+    def _finish(self, job: Job, future: Future) -> None:
+        """Answer every query of ``job`` with the worker's outcome (runs on the dispatcher's thread)."""
+        with self._lock:
+            self._jobs.pop(job.key, None)  # later identical requests are planned afresh
+            queries = list(job.queries)
+        error = future.exception()
+        if isinstance(error, WorkerDied):
+            outcome: Any = ("internal", f"planning failed: {error}", None)
+        elif error is not None:
+            outcome = ("internal", f"planning failed: {type(error).__name__}: {error}", None)
+        else:
+            outcome = future.result()
+        for query in queries:
+            try:
+                with query:
+                    if len(outcome) == 3:
+                        code, message, field_name = outcome
+                        query.reply_err(_error_payload(code, message, field_name), encoding=_JSON)
+                        continue
+                    result, recording = outcome
+                    if recording is not None:
+                        query.reply(query.key_expr, recording, encoding=zenoh.Encoding(RRD_ENCODING))
+                    query.reply(query.key_expr, result, encoding=_JSON)
+            except zenoh.ZError:
+                continue  # that client is gone (timed out); the others still get the answer
+        self._release(len(queries), planned=error is None)
+
+    def _release(self, answered: int, planned: bool) -> None:
+        with self._lock:
+            self._in_flight -= 1
+            self._served += answered
+            self._planned += int(planned)
+            self._lock.notify_all()
+
+
+class _NotJson(RequestError):
+    code = "not_json"

@@ -1,0 +1,71 @@
+"""The work a planning worker process does for one request (runs under spawn)."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import threading
+import time
+from typing import Any
+
+from stairs.exceptions import StairsError
+
+__all__ = ["WorkError", "plan_request", "start_worker", "warm_up"]
+
+
+WorkError = tuple[str, str, str | None]
+"""(code, message, field) of a request that cannot be planned; exceptions do not cross
+processes with their data intact, so the worker returns this instead."""
+
+
+def start_worker(parent: int) -> None:
+    """Pool initializer: end this worker when the replica that spawned it is gone.
+
+    A replica killed with SIGKILL cannot shut its pool down; without this its workers would
+    wait on their task pipe forever. Ctrl-C reaches the whole process group: workers ignore it
+    and let the replica finish what it accepted.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(0)
+
+    threading.Thread(target=watch, name="parent-watch", daemon=True).start()
+
+
+def warm_up() -> None:
+    """Import the planner and plan once, so that the first request pays no start-up cost."""
+    from stairs.planning.planner import PlannerConfig, plan
+
+    plan(PlannerConfig(strategies=("virtual_slope",), steps=1, rate_hz=50.0))
+
+
+def plan_request(data: dict[str, Any]) -> tuple[bytes, bytes | None] | WorkError:
+    """Plan one validated request.
+
+    Returns:
+        (result JSON bytes with ``"final": true``, recording bytes or None), or a WorkError.
+    """
+    from stairs.planning.planner import plan
+    from stairs.planning.request import parse_request
+    from stairs.planning.result import result_document
+
+    try:
+        request = parse_request(data)
+        result = plan(request.to_config())
+    except StairsError as err:
+        return (err.code, err.reason, err.field)
+    timing = dict(result.timing)
+    recording = None
+    if request.outputs.recording:
+        from stairs.service.recording import build_recording
+
+        start = time.perf_counter()
+        recording = build_recording(result, request.id)
+        timing["recording"] = time.perf_counter() - start
+    document = result_document(request, result, timing)
+    document["final"] = True
+    return json.dumps(document).encode(), recording
