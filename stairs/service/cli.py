@@ -12,7 +12,27 @@ from typing import Any
 
 from stairs.exceptions import StairsError
 
-__all__ = ["main"]
+__all__ = ["EXIT_CODES", "exit_code", "main"]
+
+EXIT_CODES = {
+    0: "done",
+    1: "stairs health: a replica did not answer",
+    2: "usage or bad input: a malformed flag, request field or file (schema, not_json)",
+    3: "a well-formed request that cannot be planned (infeasible, ik)",
+    4: "the service failed the request: limits, overload, shutting_down, unavailable, internal, zenoh",
+}
+"""Exit status of the ``stairs`` command and what it means."""
+
+
+def exit_code(error: StairsError) -> int:
+    """The exit status for ``error``: 2 bad input, 3 infeasible, 4 the service or the network."""
+    if error.field == "zenoh":
+        return 4
+    if error.code in ("infeasible", "ik"):
+        return 3
+    if error.code in ("schema", "not_json", "error") or error.field in ("config", "file", "workers", "queue", "mode"):
+        return 2
+    return 4
 
 
 def _add_request_flags(p: argparse.ArgumentParser) -> None:
@@ -49,6 +69,13 @@ def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="stairs", description="Stair-descent trajectory planning for a toe-foot biped."
     )
+    from importlib import metadata
+
+    try:
+        version = metadata.version("stairs-descent")
+    except metadata.PackageNotFoundError:
+        version = "0+unknown"
+    parser.add_argument("--version", action="version", version=f"stairs {version}")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("plan", help="plan a descent in-process and print the comparison table")
     _add_request_flags(p)
@@ -80,6 +107,7 @@ def _parser() -> argparse.ArgumentParser:
     h.add_argument("--timeout", type=float, default=5.0, help="seconds to wait for the answer")
 
     sub.add_parser("robots", help="list the robots and their derived sagittal geometry")
+    sub.add_parser("schema", help="print the JSON Schema of a request (stairs plan --config, the service)")
     v = sub.add_parser("view", help="open a recording in the rerun viewer of the installed rerun-sdk")
     v.add_argument("file", type=Path, help="a .rrd file written by stairs plan --rrd or stairs request --rrd")
 
@@ -380,9 +408,14 @@ def main(argv: Sequence[str] | None = None) -> int:
 
             print(robot_table())
             return 0
+        if args.command == "schema":
+            from stairs.planning.request import PlanRequest
+
+            print(json.dumps(PlanRequest.model_json_schema(), indent=2))
+            return 0
     except StairsError as err:
         print(f"stairs: error: {err}", file=sys.stderr)
-        return 2
+        return exit_code(err)
     except OSError as err:
         print(f"stairs: error: {err}", file=sys.stderr)
         return 2

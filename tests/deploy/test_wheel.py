@@ -28,11 +28,11 @@ def test_the_wheel_plans_beside_robot_framework(tmp_path: Path) -> None:
     _run(sys.executable, "-m", "venv", venv, cwd=tmp_path)
     python = venv / "bin" / "python"
     _run(python, "-m", "pip", "install", "--quiet", "--no-deps", "robotframework", wheel, cwd=tmp_path)
-    # The dependencies (Pinocchio, torch, ...) come from this environment, read-only; its own
-    # .pth files (the editable install of the source tree) are not run from a path added so.
+    # The dependencies (Pinocchio, torch, ...) come from this environment, read-only, with its
+    # .pth files (Pinocchio's wheel is found through one); the wheel's own `stairs` comes first.
     site = Path(subprocess.run([python, "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"],
                                capture_output=True, text=True, check=True).stdout.strip())  # fmt: skip
-    (site / "dependencies.pth").write_text(sysconfig.get_path("purelib") + "\n")
+    (site / "dependencies.pth").write_text(f"import site; site.addsitedir({sysconfig.get_path('purelib')!r})\n")
     probe = (
         "import robot, robot.model, stairs, stairs.robot.model; "
         "print(robot.__file__); print(hasattr(robot.model, 'TestSuite')); print(stairs.__file__)"

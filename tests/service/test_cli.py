@@ -94,10 +94,11 @@ def test_config_file_with_flag_override(tmp_path: Path) -> None:
         (["--rise", "0.45", "--tread", "0.5", "--theta-c0", "derive"], None),
     ],
 )
-def test_errors_exit_2_with_message_and_write_nothing(
+def test_errors_exit_2_or_3_with_message_and_write_nothing(
     argv: list[str], message: str | None, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    assert main(["plan", *argv, "--out", str(tmp_path / "out")]) == 2
+    # 2: bad input; 3: a well-formed request that cannot be planned (the rise too high).
+    assert main(["plan", *argv, "--out", str(tmp_path / "out")]) == (2 if message is not None else 3)
     err = capsys.readouterr().err
     if message is not None:
         assert err == message
@@ -126,13 +127,13 @@ def test_console_script_is_installed(tmp_path: Path) -> None:
 def test_unreachable_service_and_busy_port_are_errors_not_tracebacks(capsys: pytest.CaptureFixture[str]) -> None:
     import socket
 
-    assert main(["request", "--connect", "tcp/127.0.0.1:1", "--steps", "1"]) == 2
+    assert main(["request", "--connect", "tcp/127.0.0.1:1", "--steps", "1"]) == 4
     assert capsys.readouterr().err.startswith("stairs: error: zenoh: cannot reach the service: Unable to connect")
     with socket.socket() as busy:
         busy.bind(("127.0.0.1", 0))
         busy.listen()
         port = busy.getsockname()[1]
-        assert main(["serve", "--listen", f"tcp/127.0.0.1:{port}", "--workers", "1"]) == 2
+        assert main(["serve", "--listen", f"tcp/127.0.0.1:{port}", "--workers", "1"]) == 4
     err = capsys.readouterr().err
     assert err.startswith(
         f"stairs: error: zenoh: cannot serve on zenoh: Can not create a new TCP listener bound to tcp/127.0.0.1:{port}"
@@ -181,7 +182,7 @@ def test_a_real_robot_the_gait_does_not_fit_is_an_error_not_a_traceback(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "plan.json"
-    assert main(["plan", *FAST, "--robot", "g1", "--strategy", "circular", "--json", str(out)]) == 2
+    assert main(["plan", *FAST, "--robot", "g1", "--strategy", "circular", "--json", str(out)]) == 3
     err = capsys.readouterr().err
     assert err.startswith(
         "stairs: error: robot.name: solver 'whole-body' failed for leg 1 at t = 0.0000 s: circular: the g1 sole"
@@ -201,3 +202,27 @@ def test_a_real_robot_plans_from_the_cli_with_its_meshes_and_plots(tmp_path: Pat
     assert doc["request"]["foot"]["theta_b"] == 0.8  # the human's toe-off angle
     assert doc["plans"]["circular"]["foot_distance"]["leg1"]["min_distance"] > 0.0
     assert rrd.stat().st_size > 1_000_000  # the human's meshes are in it
+
+
+def test_version_and_the_request_schema(capsys: pytest.CaptureFixture[str]) -> None:
+    from importlib import metadata
+
+    from stairs.planning.request import PlanRequest
+
+    with pytest.raises(SystemExit) as done:
+        main(["--version"])
+    assert done.value.code == 0
+    assert capsys.readouterr().out == f"stairs {metadata.version('stairs-descent')}\n"
+    assert main(["schema"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    assert set(schema["properties"]) == set(PlanRequest.model_fields)
+    assert schema["properties"]["rate_hz"]["maximum"] == 2000.0
+    assert schema["additionalProperties"] is False
+
+
+def test_exit_codes_are_documented() -> None:
+    from stairs.service.cli import EXIT_CODES
+
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    for status in EXIT_CODES:
+        assert f"| {status} |" in readme
