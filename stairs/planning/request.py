@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import json
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any
 
 from pydantic import (
+    AfterValidator,
     BaseModel,
     ConfigDict,
     Field,
@@ -18,10 +19,10 @@ from pydantic import (
 
 from stairs.exceptions import RequestError
 from stairs.ik import SOLVERS
-from stairs.planning.hip import STRATEGIES
+from stairs.planning.hip import STRATEGIES, choices_text
 from stairs.planning.planner import LIMITS, PlannerConfig
 from stairs.planning.timing import FootParameters, Timing
-from stairs.robot.catalogue import PAPER_ROBOT, REAL_ROBOTS
+from stairs.robot.catalogue import PAPER_ROBOT, REAL_ROBOTS, ROBOT_NAMES
 from stairs.robot.parameters import MAX_LENGTH_M, MAX_MASS_KG, BipedParameters
 
 __all__ = ["MAX_RISE_M", "MAX_SECONDS", "MAX_TREAD_M", "PlanRequest", "load_json", "parse_request"]
@@ -45,6 +46,31 @@ Length = Annotated[float, Field(gt=0.0, le=MAX_LENGTH_M, allow_inf_nan=False)]
 Mass = Annotated[float, Field(gt=0.0, le=MAX_MASS_KG, allow_inf_nan=False)]
 Seconds = Annotated[float, Field(gt=0.0, le=MAX_SECONDS, allow_inf_nan=False)]
 Angle = Annotated[float, Field(allow_inf_nan=False)]
+
+
+def _known(registry: Any, kind: str) -> Any:
+    def check(value: str) -> str:
+        if value not in registry:
+            raise ValueError(f"Input should be {choices_text(list(registry))}")
+        return value
+
+    check.__name__ = f"_known_{kind}"
+    return check
+
+
+def _enum(registry: Any) -> Any:
+    # Read when the schema is made, so that a strategy registered later is listed too.
+    def extra(schema: dict[str, Any]) -> None:
+        schema["enum"] = list(registry)
+
+    return extra
+
+
+_known_strategy = _known(STRATEGIES, "strategy")
+_known_robot = _known(ROBOT_NAMES, "robot")
+_robot_choices = _enum(ROBOT_NAMES)
+StrategyName = Annotated[str, AfterValidator(_known_strategy), Field(json_schema_extra=_enum(STRATEGIES))]
+"""A name in :data:`~stairs.planning.hip.STRATEGIES`."""
 
 
 class _Strict(BaseModel):
@@ -83,7 +109,7 @@ class RobotSpec(_Strict):
     """Which robot: the paper's (with optional overrides of any link length or mass) or a
     biped of example-robot-data, whose geometry comes from its model (docs/robots.md)."""
 
-    name: Literal["paper_toe_foot", "talos_legs", "romeo", "g1", "human"] = "paper_toe_foot"
+    name: Annotated[str, AfterValidator(_known_robot), Field(json_schema_extra=_robot_choices)] = PAPER_ROBOT
     links: Links = Field(default_factory=Links)
     masses: Masses = Field(default_factory=Masses)
 
@@ -154,11 +180,7 @@ class PlanRequest(_Strict):
     id: Annotated[str, Field(min_length=1, max_length=128, pattern=r"^[A-Za-z0-9_.:-]+$")] | None = None
     robot: RobotSpec = Field(default_factory=RobotSpec)
     stairs: StairsSpec = Field(default_factory=StairsSpec)
-    strategies: Annotated[
-        list[Literal["brachistochrone", "circular", "virtual_slope"]], Field(min_length=1, max_length=len(STRATEGIES))
-    ] = Field(
-        default_factory=lambda: list(STRATEGIES)  # type: ignore[arg-type]  # keys are the Literal's values
-    )
+    strategies: Annotated[list[StrategyName], Field(min_length=1)] = Field(default_factory=lambda: list(STRATEGIES))
     timing: TimingSpec = Field(default_factory=TimingSpec)
     foot: FootSpec = Field(default_factory=FootSpec)
     rate_hz: Annotated[float, Field(ge=LIMITS["rate_hz"][0], le=LIMITS["rate_hz"][1], allow_inf_nan=False)] = 1000.0
@@ -171,6 +193,13 @@ class PlanRequest(_Strict):
     def _known_solver(cls, value: str) -> str:
         if value not in SOLVERS:
             raise ValueError(f"unknown solver {value!r}; valid choices: {', '.join(sorted(SOLVERS))}")
+        return value
+
+    @field_validator("strategies")
+    @classmethod
+    def _each_once(cls, value: list[str]) -> list[str]:
+        if len(set(value)) != len(value):
+            raise ValueError("lists a strategy twice")  # the planner's own words (PlannerConfig)
         return value
 
     @model_validator(mode="after")

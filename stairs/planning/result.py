@@ -96,7 +96,7 @@ def result_document(request: PlanRequest, plan: Plan, timing: dict[str, float] |
             "profile": _xz(stairs.profile()),
         },
         "plans": {name: _strategy(sp, request) for name, sp in plan.plans.items()},
-        "paper_table_iv": {k: PAPER_TABLE_IV[k] for k in plan.plans},
+        "paper_table_iv": {k: PAPER_TABLE_IV[k] for k in plan.plans if k in PAPER_TABLE_IV},
         "events": [{"t": e.time, "leg": e.leg, "phase": e.name} for e in plan.feet.events],
         "timing": dict(timing if timing is not None else plan.timing),
         "warnings": list(plan.warnings),

@@ -36,9 +36,13 @@ def exit_code(error: StairsError) -> int:
 
 
 def _add_request_flags(p: argparse.ArgumentParser) -> None:
+    from stairs.ik import SOLVERS
+    from stairs.planning.hip import STRATEGIES
+    from stairs.robot.catalogue import ROBOT_NAMES
+
     p.add_argument("--config", type=Path, help="request as a JSON file; flags below override it")
     p.add_argument(
-        "--robot", help="robot: paper_toe_foot (default) or a biped of example-robot-data (stairs robots lists them)"
+        "--robot", help=f"robot: {', '.join(ROBOT_NAMES)} (default {ROBOT_NAMES[0]}; stairs robots describes them)"
     )
     p.add_argument("--rise", type=float, help="stair rise [m] (default 0.17)")
     p.add_argument("--tread", type=float, help="stair tread [m] (default 0.29)")
@@ -47,12 +51,10 @@ def _add_request_flags(p: argparse.ArgumentParser) -> None:
         "--strategy",
         action="append",
         dest="strategies",
-        help="hip strategy: brachistochrone, circular or virtual_slope (repeatable; default all)",
+        help=f"hip strategy: {', '.join(STRATEGIES)} (repeatable; default all)",
     )
     p.add_argument("--rate", type=float, dest="rate_hz", help="sampling rate [Hz] (default 1000)")
-    p.add_argument(
-        "--ik", help="inverse-kinematics solver: analytic, neural, neural-paper or neural-amortised (default analytic)"
-    )
+    p.add_argument("--ik", help=f"inverse-kinematics solver: {', '.join(SOLVERS)} (default analytic)")
     p.add_argument("--ik-seed", type=int, dest="ik_seed", help="seed of the neural IK solvers (default 0)")
     p.add_argument(
         "--theta-c0",

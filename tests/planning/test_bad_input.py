@@ -187,7 +187,7 @@ def test_config_sections_that_are_not_objects(tmp_path: Path) -> None:
         ('{"stairs": {"tread": 1e300}}', "stairs.tread: Input should be less than or equal to 2 (got 1e+300)"),
         ('{"timing": {"t3": 1e9}}', "timing.t3: Input should be less than or equal to 60 (got 1000000000.0)"),
         ('{"id": "' + "a" * 200 + '"}', "id: String should have at most 128 characters (got '" + "a" * 76 + "...)"),
-        ('{"strategies": ["circular", "circular", "circular", "circular"]}', "strategies: List should have at most 3 items after validation, not 4"),
+        ('{"strategies": ["circular", "circular", "circular", "circular"]}', "strategies: lists a strategy twice"),
         ("[" * 100_000 + "]" * 100_000, "request is nested too deeply to be read"),
     ],
 )  # fmt: skip

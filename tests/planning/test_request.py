@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import math
-import typing
+
+import pytest
 
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.request import PlanRequest, parse_request
@@ -32,23 +33,26 @@ def test_normalised_request_round_trips() -> None:
     assert parse_request(dumped) == request
 
 
-def test_schema_strategies_are_the_planners() -> None:
-    field = PlanRequest.model_fields["strategies"].annotation
-    (literal,) = typing.get_args(field)
-    assert set(typing.get_args(literal)) == set(STRATEGIES)
+def test_schema_choices_are_the_registries() -> None:
+    from stairs.robot.catalogue import ROBOT_NAMES
+
+    schema = PlanRequest.model_json_schema()
+    assert schema["properties"]["strategies"]["items"]["enum"] == list(STRATEGIES)
+    assert schema["$defs"]["RobotSpec"]["properties"]["name"]["enum"] == list(ROBOT_NAMES)
 
 
 def test_theta_c0_null_means_derive() -> None:
     assert parse_request({"foot": {"theta_c0": None}}).to_config().foot.theta_c0 is None
 
 
-def test_the_schema_names_every_known_robot() -> None:
-    import typing
-
-    from stairs.planning.request import RobotSpec
+def test_an_unknown_robot_lists_every_known_one() -> None:
+    from stairs.exceptions import RequestError
     from stairs.robot.catalogue import ROBOT_NAMES
 
-    assert typing.get_args(RobotSpec.model_fields["name"].annotation) == ROBOT_NAMES
+    with pytest.raises(RequestError) as err:
+        parse_request({"robot": {"name": "atlas"}})
+    choices = ", ".join(repr(n) for n in ROBOT_NAMES[:-1]) + f" or {ROBOT_NAMES[-1]!r}"
+    assert str(err.value) == f"robot.name: Input should be {choices} (got 'atlas')"
 
 
 def test_a_real_robot_plans_with_a_rigid_foot_and_its_toe_off_angle() -> None:
