@@ -9,6 +9,7 @@ __all__ = [
     "ERROR_CODES",
     "CollisionError",
     "InfeasiblePlan",
+    "InvalidParameter",
     "NoSolutionFound",
     "RequestError",
     "RobotCannotFollow",
@@ -64,6 +65,22 @@ class RequestError(StairsError):
     """A request field is malformed: wrong type, out of range, unknown choice."""
 
     code = "schema"
+
+
+class InvalidParameter(StairsError):
+    """A model parameter is out of its range; ``field`` names it as its own object does (``l1``),
+    and the request layer maps it to the request's path (``robot.links.l1``).
+
+    Attributes:
+        parameter: the parameter's name. value: the value refused.
+    """
+
+    code = "schema"
+
+    def __init__(self, parameter: str, value: float, reason: str) -> None:
+        self.parameter = parameter
+        self.value = value
+        super().__init__(parameter, reason)
 
 
 class InfeasiblePlan(StairsError):

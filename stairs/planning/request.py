@@ -17,7 +17,7 @@ from pydantic import (
     model_validator,
 )
 
-from stairs.exceptions import RequestError
+from stairs.exceptions import InvalidParameter, RequestError
 from stairs.ik import SOLVERS
 from stairs.planning.hip import STRATEGIES, choices_text
 from stairs.planning.planner import LIMITS, PlannerConfig
@@ -231,7 +231,11 @@ class PlanRequest(_Strict):
         """
         foot = self.foot.model_dump()
         if self.robot.name == PAPER_ROBOT:
-            robot = BipedParameters(**self.robot.links.model_dump(), **self.robot.masses.model_dump())
+            try:
+                robot = BipedParameters(**self.robot.links.model_dump(), **self.robot.masses.model_dump())
+            except InvalidParameter as err:
+                group = "links" if err.parameter.startswith("l") else "masses"
+                raise RequestError(f"robot.{group}.{err.parameter}", err.reason) from None
         else:
             from stairs.robot.real_robot import RealRobot  # loads example-robot-data: real robots only
 

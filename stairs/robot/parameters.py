@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
-from stairs.exceptions import RequestError
+from stairs.exceptions import InvalidParameter
 
 __all__ = ["MAX_LENGTH_M", "MAX_MASS_KG", "BipedParameters", "LegGeometry"]
 
@@ -77,10 +77,9 @@ class BipedParameters:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            group = "links" if f.name.startswith("l") else "masses"
-            top, unit = (MAX_LENGTH_M, "m") if group == "links" else (MAX_MASS_KG, "kg")
+            top, unit = (MAX_LENGTH_M, "m") if f.name.startswith("l") else (MAX_MASS_KG, "kg")
             if not math.isfinite(value) or not 0.0 < value <= top:
-                raise RequestError(f"robot.{group}.{f.name}", f"must be in (0, {top:g}] {unit}, got {value!r}")
+                raise InvalidParameter(f.name, value, f"must be in (0, {top:g}] {unit}, got {value!r}")
 
     def leg(self, index: int) -> LegGeometry:
         """Geometry of leg 1 (links 1, 2, 6, 7) or leg 2 (links 3, 4, 8, 9)."""

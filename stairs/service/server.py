@@ -228,26 +228,27 @@ class PlanningServer:
             self._jobs.pop(job.key, None)  # later identical requests are planned afresh
             queries = list(job.queries)
         error = future.exception()
-        if isinstance(error, WorkerDied):
-            outcome: Any = ("internal", f"planning failed: {error}", None)
+        planned = error is None or isinstance(error, StairsError)  # a refusal is a plan's answer too
+        failure: bytes | None = None
+        if isinstance(error, StairsError):
+            failure = _error_payload(error.code, error.reason, error.field)
+        elif isinstance(error, WorkerDied):
+            failure = _error_payload("internal", f"planning failed: {error}", None)
         elif error is not None:
-            outcome = ("internal", f"planning failed: {type(error).__name__}: {error}", None)
-        else:
-            outcome = future.result()
+            failure = _error_payload("internal", f"planning failed: {type(error).__name__}: {error}", None)
+        result, recording = (None, None) if failure is not None else future.result()
         for query in queries:
             try:
                 with query:
-                    if len(outcome) == 3:
-                        code, message, field_name = outcome
-                        query.reply_err(_error_payload(code, message, field_name), encoding=_JSON)
+                    if failure is not None:
+                        query.reply_err(failure, encoding=_JSON)
                         continue
-                    result, recording = outcome
                     if recording is not None:
                         query.reply(query.key_expr, recording, encoding=zenoh.Encoding(RRD_ENCODING))
                     query.reply(query.key_expr, result, encoding=_JSON)
             except zenoh.ZError:
                 continue  # that client is gone (timed out); the others still get the answer
-        self._release(len(queries), planned=error is None)
+        self._release(len(queries), planned=planned)
 
     def _release(self, answered: int, planned: bool) -> None:
         with self._lock:

@@ -9,14 +9,7 @@ import threading
 import time
 from typing import Any
 
-from stairs.exceptions import StairsError
-
-__all__ = ["WorkError", "plan_request", "start_worker", "warm_up"]
-
-
-WorkError = tuple[str, str, str | None]
-"""(code, message, field) of a request that cannot be planned; exceptions do not cross
-processes with their data intact, so the worker returns this instead."""
+__all__ = ["plan_request", "start_worker", "warm_up"]
 
 
 def start_worker(parent: int) -> None:
@@ -43,21 +36,22 @@ def warm_up() -> None:
     plan(PlannerConfig(strategies=("virtual_slope",), steps=1, rate_hz=50.0))
 
 
-def plan_request(data: dict[str, Any]) -> tuple[bytes, bytes | None] | WorkError:
+def plan_request(data: dict[str, Any]) -> tuple[bytes, bytes | None]:
     """Plan one validated request.
 
     Returns:
-        (result JSON bytes with ``"final": true``, recording bytes or None), or a WorkError.
+        (result JSON bytes with ``"final": true``, recording bytes or None).
+
+    Raises:
+        StairsError: the request cannot be planned (it pickles with its code, field and data,
+            so the replica answers with them).
     """
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request
     from stairs.planning.result import result_document
 
-    try:
-        request = parse_request(data)
-        result = plan(request.to_config())
-    except StairsError as err:
-        return (err.code, err.reason, err.field)
+    request = parse_request(data)
+    result = plan(request.to_config())
     timing = dict(result.timing)
     recording = None
     if request.outputs.recording:

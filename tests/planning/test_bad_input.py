@@ -199,11 +199,23 @@ def test_numbers_out_of_any_physical_range_are_schema_errors(text: str, message:
 
 
 def test_link_lengths_are_bounded_in_the_parameters_too() -> None:
+    # The robot layer names its own parameter; the request layer maps it to the request's path.
+    from stairs.exceptions import InvalidParameter
+    from stairs.planning.request import PlanRequest
     from stairs.robot.parameters import BipedParameters
 
-    with pytest.raises(RequestError) as err:
+    with pytest.raises(InvalidParameter) as low:
         BipedParameters(l1=1e200)
-    assert str(err.value) == "robot.links.l1: must be in (0, 2] m, got 1e+200"
+    assert (str(low.value), low.value.parameter, low.value.value) == (
+        "l1: must be in (0, 2] m, got 1e+200",
+        "l1",
+        1e200,
+    )
+    request = PlanRequest.model_construct(robot=PlanRequest().robot.model_copy(
+        update={"masses": PlanRequest().robot.masses.model_copy(update={"m3": -1.0})}))  # fmt: skip
+    with pytest.raises(RequestError) as high:
+        request.to_config()
+    assert str(high.value) == "robot.masses.m3: must be in (0, 500] kg, got -1.0"
 
 
 _JSON = st.recursive(

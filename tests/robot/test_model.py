@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from stairs.exceptions import RequestError
+from stairs.exceptions import InvalidParameter
 from stairs.robot import POINTS, BipedModel, BipedParameters, to_urdf
 
 angles = st.floats(-math.pi, math.pi, allow_nan=False)
@@ -89,9 +89,9 @@ def test_urdf_export_loads_into_pinocchio_with_identical_kinematics() -> None:
             np.testing.assert_allclose(data.oMf[urdf.getFrameId(point)].translation[[0, 2]], mine[i], atol=1e-12)
 
 
-def test_bad_link_length_names_the_field() -> None:
-    with pytest.raises(RequestError) as err:
+def test_bad_link_length_names_the_parameter() -> None:
+    with pytest.raises(InvalidParameter) as err:
         BipedParameters(l3=0.0)
-    assert str(err.value) == "robot.links.l3: must be in (0, 2] m, got 0.0"
-    with pytest.raises(RequestError, match=r"^robot\.masses\.m2: "):
+    assert str(err.value) == "l3: must be in (0, 2] m, got 0.0"
+    with pytest.raises(InvalidParameter, match=r"^m2: "):
         BipedParameters(m2=float("nan"))
