@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 import signal
 import threading
@@ -48,18 +47,13 @@ def plan_request(data: dict[str, Any]) -> tuple[bytes, bytes | None]:
     """
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request
-    from stairs.planning.result import result_document
+    from stairs.service.writers import JsonWriter, RerunWriter, Writer, render
 
     request = parse_request(data)
     result = plan(request.to_config())
-    timing = dict(result.timing)
-    recording = None
+    writers: list[Writer] = [JsonWriter(final=True)]
     if request.outputs.recording:
-        from stairs.service.recording import build_recording
-
-        start = time.perf_counter()
-        recording = build_recording(result, request.id)
-        timing["recording"] = time.perf_counter() - start
-    document = result_document(request, result, timing)
-    document["final"] = True
-    return json.dumps(document).encode(), recording
+        writers.append(RerunWriter())
+    outputs, _ = render(writers, request, result)
+    recording = outputs["recording"][""] if "recording" in outputs else None
+    return outputs["json"][""], recording

@@ -1,0 +1,43 @@
+"""``stairs plan``: plan in-process, render the outputs asked for, write them, print the table."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from stairs.service.request_flags import request_data
+
+__all__ = ["plan_command"]
+
+
+def plan_command(args: argparse.Namespace) -> int:
+    # Imported here so that `stairs --help` answers without loading Pinocchio and CasADi.
+    from stairs.planning.planner import plan
+    from stairs.planning.request import parse_request
+    from stairs.service.table import comparison_table
+    from stairs.service.writers import WRITERS, render
+
+    targets: dict[str, Path] = {}
+    for name, given in (("json", args.json_path), ("recording", args.rrd), ("plots", args.plots)):
+        if given is not None:
+            targets[name] = given
+        elif args.out is not None:
+            targets[name] = args.out / WRITERS[name].default_path
+    request = parse_request(request_data(args))
+    result = plan(request.to_config())
+    # Everything is rendered before anything is written: an error leaves no half output.
+    outputs, timing = render([WRITERS[name]() for name in targets], request, result)
+    for name, target in targets.items():
+        for relative, data in outputs[name].items():
+            path = target / relative if relative else target
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_bytes(data)
+    if not args.quiet:
+        print(comparison_table({name: sp.metrics.as_dict() for name, sp in result.plans.items()}))
+        for warning in result.warnings:
+            print(f"warning: {warning}")
+        stages = ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in timing.items())
+        print(f"timing: {stages}")
+        for name, target in targets.items():
+            print(f"wrote {name}: {target}")
+    return 0

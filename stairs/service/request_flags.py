@@ -1,0 +1,92 @@
+"""The request flags shared by ``stairs plan`` and ``stairs request``, merged into the request JSON."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from stairs.exceptions import StairsError
+
+__all__ = ["add_request_flags", "request_data", "section"]
+
+
+def add_request_flags(p: argparse.ArgumentParser) -> None:
+    from stairs.ik import SOLVERS
+    from stairs.planning.hip import STRATEGIES
+    from stairs.robot.catalogue import ROBOT_NAMES
+
+    p.add_argument("--config", type=Path, help="request as a JSON file; flags below override it")
+    p.add_argument(
+        "--robot", help=f"robot: {', '.join(ROBOT_NAMES)} (default {ROBOT_NAMES[0]}; stairs robots describes them)"
+    )
+    p.add_argument("--rise", type=float, help="stair rise [m] (default 0.17)")
+    p.add_argument("--tread", type=float, help="stair tread [m] (default 0.29)")
+    p.add_argument("--steps", type=int, help="number of rises (default 3)")
+    p.add_argument(
+        "--strategy",
+        action="append",
+        dest="strategies",
+        help=f"hip strategy: {', '.join(STRATEGIES)} (repeatable; default all)",
+    )
+    p.add_argument("--rate", type=float, dest="rate_hz", help="sampling rate [Hz] (default 1000)")
+    p.add_argument("--ik", help=f"inverse-kinematics solver: {', '.join(SOLVERS)} (default analytic)")
+    p.add_argument("--ik-seed", type=int, dest="ik_seed", help="seed of the neural IK solvers (default 0)")
+    p.add_argument(
+        "--theta-c0",
+        dest="theta_c0",
+        help="cycloid start parameter [rad] in [pi, 2 pi), or 'derive' to compute it from the stairs "
+        "(default pi + 0.01, Table III)",
+    )
+    p.add_argument("--json", type=Path, dest="json_path", help="write the result JSON here")
+    p.add_argument("--rrd", type=Path, help="write a rerun recording (.rrd) here")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+
+def section(data: dict[str, Any], key: str) -> dict[str, Any]:
+    """``data[key]`` to merge flags into; a non-object there is a schema error, not a crash."""
+    value = data.get(key)
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise StairsError(key, f"must be a JSON object, got {type(value).__name__}")
+    return dict(value)
+
+
+def request_data(args: argparse.Namespace) -> dict[str, Any]:
+    data: dict[str, Any] = {}
+    if args.config is not None:
+        try:
+            text = args.config.read_text()
+        except OSError as err:
+            raise StairsError("config", f"cannot read {args.config}: {err.strerror}") from None
+        from stairs.planning.request import load_json
+
+        try:
+            data = load_json(text)
+        except StairsError as err:
+            raise StairsError("config", f"{args.config}: {err.reason}") from None
+        if not isinstance(data, dict):
+            raise StairsError("config", f"{args.config} must hold a JSON object")
+    if args.robot is not None:
+        data["robot"] = {**section(data, "robot"), "name": args.robot}
+    flags = {k: getattr(args, k) for k in ("rise", "tread", "steps") if getattr(args, k) is not None}
+    if flags:
+        data["stairs"] = {**section(data, "stairs"), **flags}
+    if args.theta_c0 is not None:
+        foot = section(data, "foot")
+        if args.theta_c0 == "derive":
+            foot["theta_c0"] = None
+        else:
+            try:
+                foot["theta_c0"] = float(args.theta_c0)
+            except ValueError:
+                raise StairsError(
+                    "foot.theta_c0", f"must be a number in rad or 'derive', got {args.theta_c0!r}"
+                ) from None
+        data["foot"] = foot
+    for key in ("strategies", "rate_hz", "ik", "ik_seed"):
+        value = getattr(args, key)
+        if value is not None:
+            data[key] = value
+    return data
