@@ -10,7 +10,7 @@ import pytest
 from stairs.planning.collision import SLAB, FootDistance, StairsCollision
 from stairs.planning.feet import AIRBORNE
 from stairs.planning.plan import Plan
-from stairs.planning.planner import COAL_BROAD_PHASE
+from stairs.planning.strategy_planner import COAL_BROAD_PHASE
 from stairs.planning.stairs import Stairs
 from stairs.robot.model import BipedModel
 

@@ -221,7 +221,7 @@ def test_the_real_broad_phase_bound_holds_and_keeps_every_near_sample(real_plan:
     # The broad phase skips a sample only where the planar clearance exceeds 0.05 m + foot_reach;
     # that is safe because a real foot is never nearer the stairs than the planar foot minus
     # foot_reach. Check the bound on every sample coal measured, and that none near was skipped.
-    from stairs.planning.planner import COAL_BROAD_PHASE
+    from stairs.planning.strategy_planner import COAL_BROAD_PHASE
     from stairs.robot.real_robot import RealRobot
 
     reach = RealRobot.load(real_plan.robot_name).geometry.foot_reach

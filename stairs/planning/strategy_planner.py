@@ -1,0 +1,208 @@
+"""One hip strategy planned in stages: hip path, leg IK, kinematics, whole body, checks, metrics."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from stairs.exceptions import CollisionError, InfeasiblePlan, NoSolutionFound, RobotCannotFollow, TargetOutOfReach
+from stairs.planning.adaptive_height import KNEE_LIMIT, check_height, hip_ceiling
+from stairs.planning.feet import AIRBORNE
+from stairs.planning.hip import STRATEGIES
+from stairs.planning.hip_motion import HipMotion, HipPose
+from stairs.planning.metrics import Metrics, joint_derivatives, support_interval
+from stairs.planning.plan import StrategyPlan
+from stairs.planning.planning_context import PlanningContext
+from stairs.planning.swing_checks import IK_ALLOWANCE, foot_clearances, ignore_masks
+from stairs.planning.whole_body import centroidal_zmp, real_ankles, solve_real_robot
+from stairs.robot.model import POINTS
+from stairs.robot.parameters import LegGeometry
+
+__all__ = ["COAL_BROAD_PHASE", "plan_strategy"]
+
+_MAX_LOWERING_PASSES = 6
+
+COAL_BROAD_PHASE = 0.05
+"""Coal measures a swinging foot's distance only where the planar clearance is under this, in
+[m] (plus the foot's ``foot_reach`` for a real robot): the least distance and any penetration
+are always there. It saves most coal queries for the paper's robot; for a real robot the margin
+is wide enough to keep every swinging sample on the default stairs."""
+
+
+def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
+    """Plan the hip strategy ``name`` over the feet of ``ctx``; each stage's time goes to ``ctx.clock``."""
+    motion, pose = _hip_path(name, ctx)
+    ctx.clock.lap("curves")
+    joints, iterations, residual = _leg_ik(name, ctx, motion)
+    ctx.clock.lap("ik")
+    q_planar = ctx.model.configuration(motion.hip, joints)
+    xyz = ctx.model.points(q_planar)
+    points = {p: xyz[:, i] for i, p in enumerate(POINTS)}
+    ctx.clock.lap("kinematics")
+    full_model, q_full, configuration = ctx.model.model, q_planar, None
+    if ctx.real is not None:
+        try:
+            configuration = solve_real_robot(ctx.real, points, ctx.t).q
+        except RobotCannotFollow as err:
+            raise RobotCannotFollow(err.solver, err.leg, err.index, f"{name}: {err.problem}", err.time) from None
+        full_model, q_full = ctx.real.model, configuration
+    ctx.clock.lap("whole_body")
+    com, zmp_multibody = centroidal_zmp(full_model, q_full, ctx.t, points, ctx.feet.contact)
+    clearance, distances = _swing_checks(ctx, points, q_planar, q_full, residual)
+    targets = {"A1": ctx.feet.ankle[0], "A2": ctx.feet.ankle[1]}
+    if pose.height < ctx.initial.height - 1e-9:
+        ctx.warnings.append(
+            f"{name}: hip rest height lowered from the adaptive {ctx.initial.height:.4f} m to {pose.height:.4f} m "
+            f"above the stance tread so that both legs stay within reach (knee >= {KNEE_LIMIT} rad)"
+        )
+    metrics, support = _metrics(name, ctx, motion, joints, points, targets, clearance, com, zmp_multibody)
+    ctx.clock.lap("metrics")
+    return StrategyPlan(
+        strategy=name,
+        t=ctx.t,
+        joints=joints,
+        points=points,
+        targets=targets,
+        zmp_x=motion.zmp,
+        support=support,
+        clearance=clearance,
+        pose=pose,
+        curves=tuple(c.parameters if c is not None else {} for c in motion.curves),
+        ik_iterations=iterations,
+        ik_residual=residual,
+        metrics=metrics,
+        com=com,
+        zmp_x_multibody=zmp_multibody,
+        configuration=configuration,
+        foot_distance=distances,
+    )
+
+
+def _hip_path(name: str, ctx: PlanningContext) -> tuple[HipMotion, HipPose]:
+    """The strategy's hip path, lowered until both legs reach their ankles everywhere: the
+    paper's adaptive height, applied to the strategy's own curve."""
+    strategy, pose, legs, t = STRATEGIES[name], ctx.initial, ctx.legs, ctx.t
+    motion = HipMotion.plan(t, ctx.steps, ctx.stairs, ctx.config.timing, pose, strategy)
+    reach_legs, reach_ankles = legs, ctx.feet.ankle
+    if ctx.real is not None:
+        # A real ankle sits above its sole point: check the reach of the real thigh and shank.
+        h = ctx.real.geometry.ankle_height
+        reach_legs = tuple(LegGeometry(g.thigh, g.shank - h, g.sole, g.toe) for g in legs)  # type: ignore[assignment]
+        reach_ankles = real_ankles(ctx.feet.ankle, ctx.feet.sole, h)
+    for attempt in range(_MAX_LOWERING_PASSES + 1):
+        ceiling = np.minimum(
+            hip_ceiling(motion.hip, reach_ankles[0], reach_legs[0], 1, t),
+            hip_ceiling(motion.hip, reach_ankles[1], reach_legs[1], 2, t),
+        )
+        excess = float(np.max(motion.hip[:, 1] - ceiling))
+        if excess <= 1e-12:
+            break
+        if attempt == _MAX_LOWERING_PASSES:
+            raise InfeasiblePlan("stairs", f"{name}: no hip height keeps both legs within reach")
+        pose = HipPose(pose.forward, pose.height - excess - 1e-9)
+        check_height(pose.height, legs, ctx.stairs.rise)
+        motion = HipMotion.plan(t, ctx.steps, ctx.stairs, ctx.config.timing, pose, strategy)
+    return motion, pose
+
+
+def _leg_ik(name: str, ctx: PlanningContext, motion: HipMotion) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Joint angles theta1..theta9 [rad], IK iterations and residuals [m] per leg and sample."""
+    t, feet, solver = ctx.t, ctx.feet, ctx.solver
+    joints = np.empty((t.size, 9))
+    iterations = np.empty((2, t.size), dtype=np.int64)
+    residual = np.empty((2, t.size))
+    for leg in (1, 2):
+        try:
+            sol = solver.solve(feet.ankle[leg - 1] - motion.hip, ctx.legs[leg - 1], leg)
+        except TargetOutOfReach as err:
+            raise TargetOutOfReach(
+                err.leg, err.index, err.distance, err.reach, float(t[err.index]), err.shortest
+            ) from None
+        except NoSolutionFound as err:
+            raise NoSolutionFound(err.solver, err.leg, err.index, err.problem, float(t[err.index])) from None
+        col = 0 if leg == 1 else 2
+        joints[:, col] = sol.hip
+        joints[:, col + 1] = sol.knee
+        iterations[leg - 1] = sol.iterations
+        residual[leg - 1] = sol.residual
+        if not np.all(sol.converged):
+            worst = int(np.argmax(np.where(sol.converged, -np.inf, sol.residual)))
+            ctx.warnings.append(
+                f"{name}: ik solver {solver.name!r} stopped unconverged at {int(np.sum(~sol.converged))} samples of "
+                f"leg {leg}; largest residual {sol.residual[worst]:.3g} m at t = {t[worst]:.4f} s"
+            )
+    joints[:, 4] = 0.5 * math.pi
+    joints[:, 5], joints[:, 6] = feet.sole[0], feet.toe[0]
+    joints[:, 7], joints[:, 8] = feet.sole[1], feet.toe[1]
+    return joints, iterations, residual
+
+
+def _swing_checks(
+    ctx: PlanningContext,
+    points: dict[str, np.ndarray],
+    q_planar: np.ndarray,
+    q_full: np.ndarray,
+    residual: np.ndarray,
+) -> tuple[np.ndarray, tuple]:
+    """Planar clearance per leg and sample, and coal's distances; raises CollisionError."""
+    from stairs.planning.collision import StairsCollision
+
+    feet, t, stairs, real = ctx.feet, ctx.t, ctx.stairs, ctx.real
+    ignore = ignore_masks(feet, ctx.steps, t, ctx.config.timing.t3, stairs.profile().shape[0] - 1)
+    clearance = foot_clearances(points, feet, stairs, ignore, t, residual)
+    # Broad phase: coal looks only where the planar check finds a foot near the stairs; a real
+    # foot reaches at most foot_reach beyond the planar one.
+    if real is None:
+        near = (feet.contact == AIRBORNE) & (clearance < COAL_BROAD_PHASE)
+        distances = StairsCollision.planar(ctx.model, stairs).distances(q_planar, near, ignore)
+    else:
+        near = (feet.contact == AIRBORNE) & (clearance < COAL_BROAD_PHASE + real.geometry.foot_reach)
+        distances = StairsCollision.real(real, stairs).distances(q_full, near, ignore)
+    for leg, d in enumerate(distances, start=1):
+        inside = d.depth - np.minimum(residual[leg - 1], IK_ALLOWANCE)
+        if np.max(inside) > 1e-9:
+            i = int(np.argmax(inside))
+            raise CollisionError(leg, float(t[i]), -float(d.depth[i]))
+    return clearance, distances
+
+
+def _metrics(
+    name: str,
+    ctx: PlanningContext,
+    motion: HipMotion,
+    joints: np.ndarray,
+    points: dict[str, np.ndarray],
+    targets: dict[str, np.ndarray],
+    clearance: np.ndarray,
+    com: np.ndarray,
+    zmp_multibody: np.ndarray,
+) -> tuple[Metrics, np.ndarray]:
+    """The plan's metrics and its support interval (2, n) [m]; ZMP warnings go to ``ctx``."""
+    feet, t, real = ctx.feet, ctx.t, ctx.real
+    ik_error = max(float(np.max(np.linalg.norm(points[k] - targets[k], axis=1))) for k in targets)
+    airborne = feet.contact == AIRBORNE
+    min_clearance = float(np.min(clearance[airborne])) if np.any(airborne) else math.inf
+    lo, hi = support_interval(points, feet.contact, 0.0 if real is None else real.geometry.foot_back)
+    margin = float(np.min(np.minimum(motion.zmp - lo, hi - motion.zmp)))
+    margin_multibody = float(np.min(np.minimum(zmp_multibody - lo, hi - zmp_multibody)))
+    hip = points["H"]
+    hip_xyz = np.column_stack([hip[:, 0], np.zeros(t.size), hip[:, 1]])
+    _, acc, jerk = joint_derivatives(joints[:, :4], ctx.dt)
+    metrics = Metrics(
+        max_hip_height=float(np.max(hip[:, 1] - ctx.stairs.surface(hip[:, 0]))),
+        max_abs_joint_acc=float(np.max(np.abs(acc))),
+        max_abs_joint_jerk=float(np.max(np.abs(jerk))),
+        min_foot_clearance=min_clearance,
+        max_ik_error=ik_error,
+        zmp_margin=margin,
+        zmp_margin_multibody=margin_multibody,
+        max_com_hip_distance=float(np.max(np.linalg.norm(com - hip_xyz, axis=1))),
+    )
+    if margin < 0.0:
+        ctx.warnings.append(f"{name}: the one-mass ZMP leaves the support polygon by {-margin:.4f} m")
+    if margin_multibody < 0.0:
+        ctx.warnings.append(
+            f"{name}: the multibody ZMP (all link masses) leaves the support polygon by {-margin_multibody:.4f} m"
+        )
+    return metrics, np.stack([lo, hi])
