@@ -21,7 +21,7 @@ from machine import cpu_name
 
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.planning.request import parse_request
-from stairs.planning.result import result_document
+from stairs.planning.result_document import result_document
 from stairs.service.recording import build_recording
 
 

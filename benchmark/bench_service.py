@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from stairs.planning.planner import plan
 from stairs.planning.request import parse_request
-from stairs.planning.result import result_document
+from stairs.planning.result_document import result_document
 from stairs.service.client import PlanClient
 from tests.service.zenoh_helpers import client_session, free_port, replica, router_session, wait_for_replicas
 

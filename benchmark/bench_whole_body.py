@@ -16,9 +16,9 @@ import time
 from machine import cpu_name
 
 from stairs.ik.analytic_ik import AnalyticIK
+from stairs.planning.full_model import solve_real_robot
 from stairs.planning.planner import plan
 from stairs.planning.request import parse_request
-from stairs.planning.whole_body import solve_real_robot
 from stairs.robot.real_robot import RealRobot
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from stairs.planning.plan import Plan
+from stairs.planning.plan_result import Plan
 from stairs.planning.planner import PlannerConfig, plan
 
 

@@ -7,10 +7,10 @@ import math
 import numpy as np
 
 from stairs.exceptions import InfeasiblePlan
+from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip_motion import HipPose
 from stairs.planning.stairs import Stairs
 from stairs.planning.swing import lift_off
-from stairs.planning.timing import FootParameters, Timing
 from stairs.planning.zmp import PendulumSegment
 from stairs.robot.parameters import LegGeometry
 

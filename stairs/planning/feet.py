@@ -7,10 +7,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from stairs.planning.gait import Step
+from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.stairs import Stairs
 from stairs.planning.swing import SwingPath, lift_off
 from stairs.planning.time_law import smoothstep
-from stairs.planning.timing import FootParameters, Timing
 from stairs.robot.parameters import LegGeometry
 
 __all__ = ["AIRBORNE", "FLAT", "SOLE_PIVOT", "TOE_PIVOT", "FeetTrajectory", "PhaseEvent"]

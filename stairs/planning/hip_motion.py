@@ -7,9 +7,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from stairs.planning.gait import Step
+from stairs.planning.gait_parameters import Timing
 from stairs.planning.hip import HipCurve
 from stairs.planning.stairs import Stairs
-from stairs.planning.timing import Timing
 from stairs.planning.zmp import PendulumSegment
 
 __all__ = ["HipMotion", "HipPose"]

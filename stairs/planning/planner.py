@@ -9,7 +9,7 @@ from stairs.ik import make_solver
 from stairs.planning.adaptive_height import adaptive_pose
 from stairs.planning.feet import FeetTrajectory
 from stairs.planning.gait import step_sequence
-from stairs.planning.plan import Plan
+from stairs.planning.plan_result import Plan
 from stairs.planning.planner_config import LIMITS, PlannerConfig
 from stairs.planning.planning_context import PlanningContext
 from stairs.planning.stage_clock import StageClock

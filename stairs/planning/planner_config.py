@@ -7,9 +7,9 @@ from dataclasses import dataclass, field
 
 from stairs.exceptions import RequestError
 from stairs.ik import SOLVERS, make_solver
+from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.stairs import Stairs
-from stairs.planning.timing import FootParameters, Timing
 from stairs.robot.catalogue import PAPER_ROBOT, ROBOT_NAMES
 from stairs.robot.parameters import BipedParameters
 from stairs.robot.real_robot import RealRobot

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from typing import Annotated, Any
 
 from pydantic import (
@@ -19,9 +18,10 @@ from pydantic import (
 
 from stairs.exceptions import InvalidParameter, RequestError
 from stairs.ik import SOLVERS
+from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip import STRATEGIES, choices_text
 from stairs.planning.planner import LIMITS, PlannerConfig
-from stairs.planning.timing import FootParameters, Timing
+from stairs.planning.request_json import load_json, short
 from stairs.robot.catalogue import PAPER_ROBOT, REAL_ROBOTS, ROBOT_NAMES
 from stairs.robot.parameters import MAX_LENGTH_M, MAX_MASS_KG, BipedParameters
 
@@ -36,7 +36,6 @@ MAX_TREAD_M = 2.0
 MAX_SECONDS = 60.0
 """Latest instant of the step timing accepted, in [s]."""
 
-_MAX_INT_DIGITS = 32
 
 _DEFAULT_ROBOT = BipedParameters()
 _DEFAULT_TIMING = Timing()
@@ -256,28 +255,6 @@ class PlanRequest(_Strict):
         )
 
 
-def _short(value: object, limit: int = 80) -> str:
-    """``repr(value)``, cut to ``limit`` characters: an error message never echoes a whole payload."""
-    text = repr(value)
-    return text if len(text) <= limit else f"{text[: limit - 3]}..."
-
-
-def _parse_int(text: str) -> int | float:
-    # Python refuses integers of more than 4300 digits with a ValueError that names no field;
-    # as a float such a number is out of every range below, so the schema names its field.
-    return float(text) if len(text) > _MAX_INT_DIGITS else int(text)
-
-
-def load_json(text: str | bytes, error: type[RequestError] = RequestError) -> Any:
-    """Decode JSON text; anything that is not JSON (or nested too deeply to read) raises ``error``."""
-    try:
-        return json.loads(text, parse_int=_parse_int)
-    except (json.JSONDecodeError, UnicodeDecodeError) as err:
-        raise error(None, f"request is not valid JSON: {err}") from None
-    except RecursionError:
-        raise error(None, "request is nested too deeply to be read") from None
-
-
 def parse_request(data: str | bytes | dict[str, Any]) -> PlanRequest:
     """Validate a request from JSON text or a decoded object.
 
@@ -296,7 +273,7 @@ def parse_request(data: str | bytes | dict[str, Any]) -> PlanRequest:
         for e in err.errors():
             where = ".".join(str(p) for p in e["loc"]) or None
             got = e.get("input")
-            shown = "" if isinstance(got, (dict, list)) or got is None else f" (got {_short(got)})"
+            shown = "" if isinstance(got, (dict, list)) or got is None else f" (got {short(got)})"
             message = e["msg"].removeprefix("Value error, ")
             problems.append((where, f"{message}{shown}"))
         first, reason = problems[0]

@@ -9,13 +9,13 @@ import numpy as np
 from stairs.exceptions import CollisionError, InfeasiblePlan, NoSolutionFound, RobotCannotFollow, TargetOutOfReach
 from stairs.planning.adaptive_height import KNEE_LIMIT, check_height, hip_ceiling
 from stairs.planning.feet import AIRBORNE
+from stairs.planning.full_model import centroidal_zmp, real_ankles, solve_real_robot
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.hip_motion import HipMotion, HipPose
 from stairs.planning.metrics import Metrics, joint_derivatives, support_interval
-from stairs.planning.plan import StrategyPlan
+from stairs.planning.plan_result import StrategyPlan
 from stairs.planning.planning_context import PlanningContext
 from stairs.planning.swing_checks import IK_ALLOWANCE, foot_clearances, ignore_masks
-from stairs.planning.whole_body import centroidal_zmp, real_ankles, solve_real_robot
 from stairs.robot.model import POINTS
 from stairs.robot.parameters import LegGeometry
 
@@ -146,7 +146,7 @@ def _swing_checks(
     residual: np.ndarray,
 ) -> tuple[np.ndarray, tuple]:
     """Planar clearance per leg and sample, and coal's distances; raises CollisionError."""
-    from stairs.planning.collision import StairsCollision
+    from stairs.planning.coal_collision import StairsCollision
 
     feet, t, stairs, real = ctx.feet, ctx.t, ctx.stairs, ctx.real
     ignore = ignore_masks(feet, ctx.steps, t, ctx.config.timing.t3, stairs.profile().shape[0] - 1)

@@ -10,8 +10,8 @@ import casadi as ca
 import numpy as np
 
 from stairs.exceptions import InfeasiblePlan
+from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.time_law import smoothstep, smoothstep_between
-from stairs.planning.timing import FootParameters, Timing
 from stairs.robot.parameters import LegGeometry
 
 __all__ = ["MIN_BRIDGE", "SwingPath", "derive_theta_c0", "foot_points", "lift_off", "sole_return"]

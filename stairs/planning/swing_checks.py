@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from stairs.exceptions import CollisionError
-from stairs.planning.clearance import foot_clearance
 from stairs.planning.feet import AIRBORNE, FeetTrajectory
 from stairs.planning.gait import Step
+from stairs.planning.planar_clearance import foot_clearance
 from stairs.planning.stairs import Stairs
 
 __all__ = ["IK_ALLOWANCE", "foot_clearances", "ignore_masks"]

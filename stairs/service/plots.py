@@ -13,7 +13,7 @@ import numpy as np
 
 from stairs.planning.feet import AIRBORNE
 from stairs.planning.metrics import joint_derivatives
-from stairs.planning.plan import Plan, StrategyPlan
+from stairs.planning.plan_result import Plan, StrategyPlan
 
 __all__ = ["write_plots"]
 

@@ -27,7 +27,7 @@ import rerun.blueprint as rrb
 import rerun.urdf as rru
 
 from stairs.planning.metrics import joint_derivatives
-from stairs.planning.plan import Plan, StrategyPlan
+from stairs.planning.plan_result import Plan, StrategyPlan
 from stairs.robot.catalogue import PAPER_ROBOT
 from stairs.robot.real_robot import RealRobot
 from stairs.robot.urdf import to_urdf

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pinocchio as pin
 
-from stairs.planning.timing import FootParameters
+from stairs.planning.gait_parameters import FootParameters
 from stairs.robot.catalogue import PAPER_ROBOT, REAL_ROBOTS
 from stairs.robot.parameters import BipedParameters
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from stairs.planning.result import PAPER_TABLE_IV
+from stairs.planning.result_document import PAPER_TABLE_IV
 
 __all__ = ["comparison_table"]
 

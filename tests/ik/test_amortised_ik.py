@@ -15,7 +15,7 @@ from stairs.ik.analytic_ik import AnalyticIK
 from stairs.ik.cache_limits import CacheLimits
 from stairs.ik.network_cache import cache_dir
 from stairs.ik.workspace_network import WorkspaceNetwork
-from stairs.planning.plan import Plan
+from stairs.planning.plan_result import Plan
 from stairs.robot.parameters import LegGeometry
 
 

@@ -13,7 +13,7 @@ from stairs.ik.gradient_descent import THRESHOLD, Training
 from stairs.ik.instant_networks import InstantNetworks
 from stairs.ik.neural_ik import NeuralIK
 from stairs.ik.paper_ik import PaperIK
-from stairs.planning.plan import Plan
+from stairs.planning.plan_result import Plan
 from stairs.robot.parameters import LegGeometry
 
 # Ankle error allowed by the paper's stopping rule: E < 1e-6 cm^2.

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from stairs.planning.adaptive_height import KNEE_LIMIT, adaptive_pose
+from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.planning.stairs import Stairs
 from stairs.planning.swing import lift_off
-from stairs.planning.timing import FootParameters, Timing
 from stairs.robot.parameters import LegGeometry
 
 TIMING, FOOT = Timing(), FootParameters()

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from stairs.planning.clearance import foot_clearance
+from stairs.planning.planar_clearance import foot_clearance
 from stairs.planning.stairs import Stairs
 
 STAIRS = Stairs(rise=0.2, tread=0.3, steps=1, foot=0.17)  # nosing at x = 0.18

@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from stairs.planning.collision import SLAB, FootDistance, StairsCollision
+from stairs.planning.coal_collision import SLAB, FootDistance, StairsCollision
 from stairs.planning.feet import AIRBORNE
-from stairs.planning.plan import Plan
-from stairs.planning.strategy_planner import COAL_BROAD_PHASE
+from stairs.planning.plan_result import Plan
 from stairs.planning.stairs import Stairs
+from stairs.planning.strategy_planner import COAL_BROAD_PHASE
 from stairs.robot.model import BipedModel
 
 MODEL = BipedModel.build()

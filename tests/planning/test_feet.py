@@ -6,8 +6,8 @@ import numpy as np
 
 from stairs.planning.feet import FLAT, TOE_PIVOT, FeetTrajectory
 from stairs.planning.gait import step_sequence
+from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.stairs import Stairs
-from stairs.planning.timing import FootParameters, Timing
 from stairs.robot.parameters import LegGeometry
 
 LEG = LegGeometry(0.40, 0.40, 0.08, 0.04)

@@ -9,9 +9,9 @@ import pytest
 
 from stairs.planning.feet import AIRBORNE
 from stairs.planning.gait import step_sequence
-from stairs.planning.plan import Plan
+from stairs.planning.gait_parameters import Timing
+from stairs.planning.plan_result import Plan
 from stairs.planning.planner import PlannerConfig, plan
-from stairs.planning.timing import Timing
 from stairs.robot import POINTS
 
 TIMING = Timing()

@@ -6,9 +6,9 @@ import math
 
 import pytest
 
+from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.request import PlanRequest, parse_request
-from stairs.planning.timing import FootParameters, Timing
 from stairs.robot.parameters import BipedParameters
 
 

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from stairs.exceptions import InfeasiblePlan
+from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.swing import SwingPath, derive_theta_c0, foot_points, lift_off
 from stairs.planning.time_law import smoothstep
-from stairs.planning.timing import FootParameters, Timing
 from stairs.robot.parameters import LegGeometry
 
 LEG = LegGeometry(0.40, 0.40, 0.12, 0.05)

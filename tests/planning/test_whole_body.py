@@ -9,8 +9,8 @@ import pinocchio as pin
 import pytest
 
 from stairs.planning.feet import AIRBORNE, FLAT
-from stairs.planning.plan import Plan
-from stairs.planning.whole_body import GRAVITY, centroidal_zmp
+from stairs.planning.full_model import GRAVITY, centroidal_zmp
+from stairs.planning.plan_result import Plan
 from stairs.robot.model import BipedModel
 
 
@@ -139,7 +139,7 @@ def test_no_real_joint_leaves_its_limits(real_plan: Plan) -> None:
 
 
 def test_real_feet_never_enter_the_stairs(real_plan: Plan) -> None:
-    from stairs.planning.collision import StairsCollision
+    from stairs.planning.coal_collision import StairsCollision
     from stairs.robot.real_robot import RealRobot
 
     robot = RealRobot.load(real_plan.robot_name)
@@ -206,8 +206,8 @@ def test_a_stair_too_high_for_talos_is_refused_with_the_reason() -> None:
 
 def test_a_real_robot_without_a_toe_joint_needs_a_rigid_foot() -> None:
     from stairs.exceptions import RequestError
+    from stairs.planning.gait_parameters import FootParameters
     from stairs.planning.planner import PlannerConfig
-    from stairs.planning.timing import FootParameters
     from stairs.robot.real_robot import RealRobot
 
     with pytest.raises(RequestError) as err:

@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
-from stairs.planning.plan import Plan
+from stairs.planning.plan_result import Plan
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.planning.request import parse_request
-from stairs.planning.result import result_document
+from stairs.planning.result_document import result_document
 from stairs.service.cli import main, viewer_command
 from stairs.service.recording import ANIMATION_RATE_HZ, JOINT_NAMES, build_recording
 

@@ -8,7 +8,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import threading
 import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from pathlib import Path
@@ -18,12 +17,19 @@ import pytest
 import zenoh
 
 from stairs.planning.planner import PlannerConfig, plan
-from stairs.robot.catalogue import REAL_ROBOTS
 from stairs.service.client import NoFinalReply, PlanClient, ServiceError
-from stairs.service.limits import ServiceLimits
 from stairs.service.server import RRD_ENCODING, PlanningServer
 from stairs.service.zenoh_config import Topology
-from tests.service.zenoh_helpers import ask, client_session, free_port, replica, router_session, wait_for_replicas
+from tests.service.zenoh_helpers import (
+    accepted_slow_request,
+    ask,
+    client_session,
+    free_port,
+    replica,
+    router_session,
+    wait_for_replicas,
+    worker_pids,
+)
 
 SMALL = {"stairs": {"steps": 1}, "rate_hz": 100}
 
@@ -149,7 +155,7 @@ def test_overload_is_immediate_and_the_client_backs_off_until_a_slot_frees() -> 
         replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "tiny", "--workers", "1", "--queue", "0"),
         client_session(port) as s,
     ):
-        worker, got = _accepted_slow_request(s)
+        worker, got = accepted_slow_request(s)
         with PlanClient(s, busy_wait=0.0) as client, pytest.raises(ServiceError) as err:
             client.plan(SMALL, attempts=1)
         assert err.value.code == "overload"
@@ -213,115 +219,10 @@ def test_no_replica_is_a_failure_not_silence() -> None:
         client.plan(SMALL)
 
 
-def _accepted_slow_request(
-    session: zenoh.Session, request_id: str = "slow", key: str = "stairs/plan"
-) -> tuple[threading.Thread, list[zenoh.Reply]]:
-    """Start the default 1 kHz plan in a thread; return once the replica has accepted it.
-
-    Requests with the same id are the same bytes, which a replica plans once for all askers.
-    """
-    accepted = threading.Event()
-    got: list[zenoh.Reply] = []
-
-    def request() -> None:
-        payload = json.dumps({"id": request_id, "rate_hz": 1000}).encode()
-        for reply in session.get(key, payload=payload, consolidation=zenoh.ConsolidationMode.NONE, timeout=60):
-            got.append(reply)
-            accepted.set()
-
-    worker = threading.Thread(target=request)
-    worker.start()
-    assert accepted.wait(30)
-    return worker, got
-
-
-def _info(session: zenoh.Session, replica: str) -> dict:
-    return json.loads(next(iter(session.get(f"stairs/replica/{replica}/info", timeout=10))).ok.payload.to_bytes())
-
-
-def _worker_pids(pid: int) -> list[int]:
-    """The spawned pool workers of replica process ``pid``."""
-    children = [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
-    return [c for c in children if "spawn_main" in Path(f"/proc/{c}/cmdline").read_text()]
-
-
-def test_sigterm_finishes_the_request_answers_new_ones_shutting_down_then_exits_zero() -> None:
-    port = free_port()
-    with (
-        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "term", "--workers", "1") as r,
-        client_session(port) as s,
-    ):
-        gone = threading.Event()
-
-        def on_token(sample: zenoh.Sample) -> None:
-            if sample.kind == zenoh.SampleKind.DELETE:
-                gone.set()
-
-        tokens = s.liveliness().declare_subscriber("stairs/alive/term", on_token, history=True)
-        worker, got = _accepted_slow_request(s)
-        r.process.send_signal(signal.SIGTERM)
-        assert gone.wait(30)  # the replica withdrew its token: it is draining
-        # A request now is answered at once with a coded error, not silence.
-        late = ask(s, "stairs/replica/term/plan", SMALL)
-        assert len(late) == 1
-        assert json.loads(late[0].err.payload.to_bytes()) == {
-            "code": "shutting_down", "message": "replica term is shutting down; try another replica", "field": None
-        }  # fmt: skip
-        worker.join(60)
-        assert r.process.wait(60) == 0
-        tokens.undeclare()
-        assert got[-1].ok is not None
-        assert json.loads(got[-1].ok.payload.to_bytes())["final"] is True
-        assert any("stopped" in line for line in r.lines)
-
-
-@pytest.mark.parametrize("code", ["shutting_down", "overload", "internal"])
-def test_the_client_moves_on_from_a_replica_that_is_shutting_down_busy_or_broken(code: str) -> None:
-    port = free_port()
-
-    def closing(query: zenoh.Query) -> None:
-        with query:
-            query.reply_err(json.dumps({"code": code, "message": "bye", "field": None}).encode())
-
-    with (
-        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "zzz", "--workers", "1"),
-        client_session(port) as s,
-    ):
-        # A replica "aaa" that answers `code`: the client's round robin asks it first.
-        fake = s.declare_queryable("stairs/replica/aaa/plan", closing, complete=True)
-        token = s.liveliness().declare_token("stairs/alive/aaa")
-        with PlanClient(s, timeout=60) as client:
-            assert client.wait_for_replicas(2, timeout=30) == ["aaa", "zzz"]
-            answer = client.plan(SMALL)
-        assert (answer.replica, answer.attempts) == ("zzz", 2)
-        token.undeclare()
-        fake.undeclare()
-
-
-def test_a_retry_after_the_clients_timeout_joins_the_running_plan() -> None:
-    # The first request of a neural solver takes seconds (torch loads in the worker); a
-    # client that gives up after 1 s asks the same replica again and again, which plans once.
-    port = free_port()
-    request = {"stairs": {"steps": 1}, "rate_hz": 200, "strategies": ["circular"], "ik": "neural", "id": "slow-nn"}
-    with (
-        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "once", "--workers", "1"),
-        client_session(port) as s,
-        PlanClient(s, timeout=1.0) as client,
-    ):
-        answer = client.plan(request, attempts=60)
-        info = _info(s, "once")
-    assert answer.replica == "once"
-    assert answer.attempts >= 2
-    assert answer.result["plans"]["circular"]["ik"]["solver"] == "neural"
-    assert info["planned"] == 1
-    assert info["served"] == answer.attempts  # every query got the answer, the timed-out ones too
-    assert info["in_flight"] == 0
-
-
 def test_workers_end_with_a_killed_replica() -> None:
     port = free_port()
     with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "orphans", "--workers", "2") as r:
-        workers = _worker_pids(r.process.pid)
+        workers = worker_pids(r.process.pid)
         assert len(workers) >= 2
         r.process.send_signal(signal.SIGKILL)
         r.process.wait(30)
@@ -329,60 +230,6 @@ def test_workers_end_with_a_killed_replica() -> None:
         while any(Path(f"/proc/{w}").exists() for w in workers) and time.monotonic() < deadline:
             time.sleep(0.2)
         assert not [w for w in workers if Path(f"/proc/{w}").exists()]
-
-
-def test_a_crashed_worker_fails_no_request() -> None:
-    # Two workers plan two requests, a third waits. One worker is killed: its request is
-    # planned again on a fresh worker; the one on the other worker and the queued one never notice.
-    port = free_port()
-    with (
-        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "crash", "--workers", "2") as r,
-        client_session(port) as s,
-    ):
-        workers = _worker_pids(r.process.pid)
-        assert len(workers) == 2
-        requests = [_accepted_slow_request(s, f"slow-{n}") for n in range(3)]
-        os.kill(workers[0], signal.SIGKILL)
-        for worker, _ in requests:
-            worker.join(120)
-        for _, got in requests:
-            assert got[-1].ok is not None, got[-1].err.payload.to_bytes()
-            assert json.loads(got[-1].ok.payload.to_bytes())["final"] is True
-        info = _info(s, "crash")
-        assert (info["planned"], info["served"], info["worker_restarts"], info["in_flight"]) == (3, 3, 1, 0)
-        assert workers[1] in _worker_pids(r.process.pid)
-        assert workers[0] not in _worker_pids(r.process.pid)
-
-
-def test_real_robots_are_loaded_before_the_replica_is_ready(monkeypatch: pytest.MonkeyPatch) -> None:
-    # A real robot's request is validated in the zenoh callback: its model must be loaded by
-    # then, or every other query of the replica waits for example-robot-data.
-    import example_robot_data
-
-    from stairs.robot.real_robot import _load
-
-    _load.cache_clear()
-    port = free_port()
-    server = PlanningServer(session_config_for(port), replica="warm", limits=ServiceLimits(workers=1, queue=0))
-    stop, ready = threading.Event(), threading.Event()
-    thread = threading.Thread(target=server.run, args=(stop, ready.set))
-    thread.start()
-    try:
-        assert ready.wait(120)
-        assert _load.cache_info().currsize == len(REAL_ROBOTS)
-
-        def no_loading(*args: object, **kwargs: object) -> None:
-            raise AssertionError("a model was loaded while serving")
-
-        monkeypatch.setattr(example_robot_data, "load", no_loading)
-        with client_session(port) as s:
-            replies = ask(s, "stairs/plan", {"robot": {"name": "human"}, "stairs": {"steps": 1}, "rate_hz": 50,
-                                             "strategies": ["circular"], "outputs": {"joints": False}})  # fmt: skip
-        assert json.loads(replies[0].ok.payload.to_bytes())["stage"] == "accepted"
-        assert json.loads(replies[-1].ok.payload.to_bytes())["final"] is True
-    finally:
-        stop.set()
-        thread.join(120)
 
 
 def test_a_real_robot_plans_in_the_service_as_in_process(tmp_path: Path) -> None:

@@ -8,7 +8,7 @@ import pytest
 
 from stairs.planning.planner import plan
 from stairs.planning.request import parse_request
-from stairs.planning.result import result_document
+from stairs.planning.result_document import result_document
 from stairs.service.writers import WRITERS, JsonWriter, PlotsWriter, RerunWriter, render
 
 REQUEST = parse_request({"stairs": {"steps": 1}, "rate_hz": 100, "strategies": ["circular"], "id": "w-1"})

@@ -134,3 +134,35 @@ def listening_sockets(pid: int) -> set[tuple[str, str, int]]:
             if cols[9] in inodes and (cols[3] == "0A" or table.startswith("udp")):  # 0A: LISTEN
                 found.add((table, address, int(port, 16)))
     return found
+
+
+def accepted_slow_request(
+    session: zenoh.Session, request_id: str = "slow", key: str = "stairs/plan"
+) -> tuple[threading.Thread, list[zenoh.Reply]]:
+    """Start the default 1 kHz plan in a thread; return once the replica has accepted it.
+
+    Requests with the same id are the same bytes, which a replica plans once for all askers.
+    """
+    accepted = threading.Event()
+    got: list[zenoh.Reply] = []
+
+    def request() -> None:
+        payload = json.dumps({"id": request_id, "rate_hz": 1000}).encode()
+        for reply in session.get(key, payload=payload, consolidation=zenoh.ConsolidationMode.NONE, timeout=60):
+            got.append(reply)
+            accepted.set()
+
+    worker = threading.Thread(target=request)
+    worker.start()
+    assert accepted.wait(30)
+    return worker, got
+
+
+def info_of(session: zenoh.Session, replica: str) -> dict:
+    return json.loads(next(iter(session.get(f"stairs/replica/{replica}/info", timeout=10))).ok.payload.to_bytes())
+
+
+def worker_pids(pid: int) -> list[int]:
+    """The spawned pool workers of replica process ``pid``."""
+    children = [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+    return [c for c in children if "spawn_main" in Path(f"/proc/{c}/cmdline").read_text()]

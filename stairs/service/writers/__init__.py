@@ -15,7 +15,7 @@ from stairs.service.writers.rerun_writer import RerunWriter
 from stairs.service.writers.writer import Writer
 
 if TYPE_CHECKING:
-    from stairs.planning.plan import Plan
+    from stairs.planning.plan_result import Plan
     from stairs.planning.request import PlanRequest
 
 WRITERS: dict[str, type[Writer]] = {cls.name: cls for cls in (JsonWriter, RerunWriter, PlotsWriter)}

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 from stairs.service.writers.writer import Writer
 
 if TYPE_CHECKING:
-    from stairs.planning.plan import Plan
+    from stairs.planning.plan_result import Plan
     from stairs.planning.request import PlanRequest
 
 __all__ = ["JsonWriter"]
@@ -28,7 +28,7 @@ class JsonWriter(Writer):
         self.final = final
 
     def render(self, request: PlanRequest, plan: Plan, timing: dict[str, float]) -> dict[str, bytes]:
-        from stairs.planning.result import result_document
+        from stairs.planning.result_document import result_document
 
         document = result_document(request, plan, timing)
         if self.final:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 from stairs.service.writers.writer import Writer
 
 if TYPE_CHECKING:
-    from stairs.planning.plan import Plan
+    from stairs.planning.plan_result import Plan
     from stairs.planning.request import PlanRequest
 
 __all__ = ["RerunWriter"]

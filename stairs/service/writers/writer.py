@@ -6,7 +6,7 @@ import abc
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # the planner's types, for annotations only: writers load on demand
-    from stairs.planning.plan import Plan
+    from stairs.planning.plan_result import Plan
     from stairs.planning.request import PlanRequest
 
 __all__ = ["Writer"]

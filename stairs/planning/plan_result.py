@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from stairs.planning.collision import FootDistance
+from stairs.planning.coal_collision import FootDistance
 from stairs.planning.feet import FeetTrajectory
 from stairs.planning.hip_motion import HipPose
 from stairs.planning.metrics import Metrics
@@ -42,7 +42,7 @@ class StrategyPlan:
         zmp_x_multibody: (n,) ZMP x of the full model, in [m].
         configuration: (n, nq) the real robot's Pinocchio configurations (None for the paper's).
         foot_distance: per leg, coal's distance of the swinging foot from the stairs and its
-            closest instant (planning/collision.py).
+            closest instant (stairs/planning/coal_collision.py).
     """
 
     strategy: str

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from stairs.planning.plan import Plan, StrategyPlan
+from stairs.planning.plan_result import Plan, StrategyPlan
 from stairs.planning.request import PlanRequest
 from stairs.planning.stairs import TOE_SETBACK
 from stairs.robot.catalogue import PAPER_ROBOT
