@@ -9,6 +9,7 @@ import pickle
 import tempfile
 import threading
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -66,8 +67,8 @@ class NetworkCache:
     def path(self, key: str) -> Path:
         return self.directory / "ik" / f"{key}.pt"
 
-    def get(self, key: str, net: nn.Module) -> nn.Module | None:
-        """The network of ``key``: the one in memory, else ``net`` filled from disk, else None."""
+    def get(self, key: str, make: Callable[[], nn.Module]) -> nn.Module | None:
+        """The network of ``key``: the one in memory, else ``make()`` filled from disk, else None."""
         path = self.path(key)
         with self._lock:
             found = self._memory.get(key)
@@ -78,6 +79,7 @@ class NetworkCache:
             return found
         if not path.is_file():
             return None
+        net = make()
         try:
             net.load_state_dict(torch.load(path, map_location="cpu", weights_only=True))
         except (OSError, RuntimeError, EOFError, ValueError, KeyError, pickle.UnpicklingError) as err:

@@ -105,7 +105,7 @@ class WorkspaceNetwork(nn.Module):
         (a few seconds) and written to the cache for the next process."""
         key = cls.key(leg, seed)
         cache = NetworkCache.current()
-        cached = cache.get(key, cls(leg))
+        cached = cache.get(key, lambda: cls(leg))
         if not isinstance(cached, WorkspaceNetwork):
             cached = cls(leg)
             cached.fit(seed)

@@ -38,13 +38,9 @@ def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="stairs", description="Stair-descent trajectory planning for a toe-foot biped."
     )
-    from importlib import metadata
+    from stairs import __version__
 
-    try:
-        version = metadata.version("stairs-descent")
-    except metadata.PackageNotFoundError:
-        version = "0+unknown"
-    parser.add_argument("--version", action="version", version=f"stairs {version}")
+    parser.add_argument("--version", action="version", version=f"stairs {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("plan", help="plan a descent in-process and print the comparison table")
     add_request_flags(p)

@@ -26,13 +26,14 @@ class Job:
     """One request being planned, and every query waiting for its answer.
 
     Attributes:
-        key: fingerprint of the request's payload (identical retries join the same job).
+        key: fingerprint of the request's payload (identical retries join the same job), or
+            None for one that is never joined (an oversized payload, refused for its size).
         queries: the zenoh queries to answer, in arrival order.
         data: the validated, normalised request (None until validated).
         crashes: how many times a worker died while planning it.
     """
 
-    key: str
+    key: str | None
     queries: list[Any]
     data: dict[str, Any] | None = None
     crashes: int = 0

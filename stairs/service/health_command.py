@@ -21,22 +21,23 @@ def health_command(args: argparse.Namespace) -> int:
     # (or any at all with --any) reachable there.
     if args.connect:
         host = default_replica_id().rsplit("-", 1)[0]
-        targets = [(client_topology(args.connect), f"{args.prefix}/replica/*/info", None if args.any else f"{host}-")]
+        targets = [(client_topology(args.connect), f"{args.prefix}/replica/*/info", "" if args.any else f"{host}-")]
     else:
         records = [r for r in ReplicaRecord.live() if r.prefix == args.prefix]
         if not records:
             print(f"stairs: error: no replica with prefix {args.prefix} runs on this host", file=sys.stderr)
             return 1
-        targets = [(r.client(), f"{r.prefix}/replica/{r.replica}/info", r.replica) for r in records]
+        # Each record's key names its replica: only that one can answer.
+        targets = [(r.client(), f"{r.prefix}/replica/{r.replica}/info", "") for r in records]
     healthy = 0
-    for topology, key, wanted in targets:
+    for topology, key, id_prefix in targets:
         try:
             with zenoh.open(topology.config()) as session:
                 for reply in session.get(key, timeout=args.timeout):
                     if reply.ok is None:
                         continue
                     replica = str(json.loads(reply.ok.payload.to_bytes()).get("replica", ""))
-                    if wanted is None or replica == wanted or (wanted.endswith("-") and replica.startswith(wanted)):
+                    if replica.startswith(id_prefix):
                         print(f"healthy: replica {replica}")
                         healthy += 1
                         break

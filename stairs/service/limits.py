@@ -75,10 +75,14 @@ class ServiceLimits:
         return self.samples(request) * per_sample + FIXED_SECONDS.get(request.ik, 0.0)
 
     @staticmethod
-    def samples(request: PlanRequest) -> int:
-        t = request.timing
-        duration = (request.stairs.steps + 1) * t.t3 + t.t2
-        return int(duration * request.rate_hz + 1) * len(request.strategies)
+    def duration(request: PlanRequest) -> float:
+        """How long the planned descent lasts, in [s]."""
+        return (request.stairs.steps + 1) * request.timing.t3 + request.timing.t2
+
+    @classmethod
+    def samples(cls, request: PlanRequest) -> int:
+        """Samples over all strategies of ``request``."""
+        return int(cls.duration(request) * request.rate_hz + 1) * len(request.strategies)
 
     def max_samples_for(self, ik: str, real_robot: bool = False) -> int:
         """Most samples over all strategies that fit :attr:`max_request_s` with solver ``ik``."""
@@ -97,8 +101,7 @@ class ServiceLimits:
             raise LimitExceeded(
                 "rate_hz", f"{request.rate_hz:g} Hz exceeds this service's limit of {self.max_rate_hz:g} Hz"
             )
-        t = request.timing
-        duration = (request.stairs.steps + 1) * t.t3 + t.t2
+        duration = self.duration(request)
         if duration > self.max_duration_s:
             raise LimitExceeded(
                 "timing.t3", f"the descent lasts {duration:g} s, over this service's limit of {self.max_duration_s:g} s"

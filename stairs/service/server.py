@@ -10,11 +10,11 @@ import socket
 import threading
 from concurrent.futures import Future
 from dataclasses import dataclass, field
-from importlib import metadata
 from typing import Any
 
 import zenoh
 
+from stairs import __version__
 from stairs.exceptions import RequestError, StairsError
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.request import load_json, parse_request
@@ -131,7 +131,7 @@ class PlanningServer:
         stats = dispatcher.stats() if dispatcher is not None else {"queued": 0, "running": 0, "worker_restarts": 0}
         return {
             "service": "stairs",
-            "version": metadata.version("stairs-descent"),
+            "version": __version__,
             "replica": self.replica,
             "prefix": self.prefix,
             "robots": list(ROBOT_NAMES),
@@ -153,10 +153,11 @@ class PlanningServer:
     def _on_plan(self, query: zenoh.Query) -> None:
         payload = query.payload
         raw = payload.to_bytes() if payload is not None else b""
-        key = hashlib.sha256(raw).hexdigest()
+        # An oversized payload is refused for its size; it is never worth hashing.
+        key = hashlib.sha256(raw).hexdigest() if len(raw) <= self.limits.max_payload_bytes else None
         with self._lock:
             capacity = self.limits.workers + self.limits.queue
-            job = None if self._closing else self._jobs.get(key)
+            job = None if self._closing or key is None else self._jobs.get(key)
             if job is not None:
                 job.queries.append(query)  # an identical request in flight: answer both with one plan
                 refused = None
@@ -168,7 +169,8 @@ class PlanningServer:
                 refused = None
                 self._in_flight += 1
                 job = Job(key, [query])
-                self._jobs[key] = job
+                if key is not None:
+                    self._jobs[key] = job
             depth = max(0, self._in_flight - self.limits.workers)
         if job is None:
             if refused == "shutting_down":
@@ -213,7 +215,8 @@ class PlanningServer:
     def _fail(self, job: Job, code: str, message: str, field_name: str | None) -> None:
         """Answer every query of ``job`` with one error and free its slot."""
         with self._lock:
-            self._jobs.pop(job.key, None)
+            if job.key is not None:
+                self._jobs.pop(job.key, None)
             queries = list(job.queries)
         for query in queries:
             try:
@@ -225,7 +228,8 @@ class PlanningServer:
     def _finish(self, job: Job, future: Future) -> None:
         """Answer every query of ``job`` with the worker's outcome (runs on the dispatcher's thread)."""
         with self._lock:
-            self._jobs.pop(job.key, None)  # later identical requests are planned afresh
+            if job.key is not None:
+                self._jobs.pop(job.key, None)  # later identical requests are planned afresh
             queries = list(job.queries)
         error = future.exception()
         planned = error is None or isinstance(error, StairsError)  # a refusal is a plan's answer too
