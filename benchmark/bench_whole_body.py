@@ -16,7 +16,6 @@ import time
 from machine import cpu_name
 
 from stairs.ik.analytic_ik import AnalyticIK
-from stairs.planning.full_model import solve_real_robot
 from stairs.planning.planner import plan
 from stairs.planning.request import parse_request
 from stairs.robot.real_robot import RealRobot
@@ -32,12 +31,12 @@ def main() -> None:
     sp = plan(config).plans[args.strategy]
     points, t = sp.points, sp.t
     start = time.perf_counter()
-    sol = solve_real_robot(robot, points, t)
+    sol = robot.solve_whole_body(points, t)
     whole = (time.perf_counter() - start) / t.size
     analytic = AnalyticIK()
     start = time.perf_counter()
     for leg in (1, 2):
-        analytic.solve(sp.targets[f"A{leg}"] - points["H"], config.robot.leg(leg), leg)
+        analytic.solve(sp.targets[f"A{leg}"] - points["H"], config.robot.parameters.leg(leg), leg)
     closed = (time.perf_counter() - start) / t.size
     print(f"machine: {cpu_name()}, {args.robot}, {args.strategy}, {t.size} samples (the whole plan)")
     print("| solver | us per sample (both legs) | iterations mean / max | max sole error [m] |")

@@ -10,6 +10,7 @@ __all__ = [
     "CollisionError",
     "InfeasiblePlan",
     "InvalidParameter",
+    "InvalidRobotModel",
     "NoSolutionFound",
     "RequestError",
     "RobotCannotFollow",
@@ -81,6 +82,26 @@ class InvalidParameter(StairsError):
         self.parameter = parameter
         self.value = value
         super().__init__(parameter, reason)
+
+
+class InvalidRobotModel(StairsError):
+    """A robot description (a URDF, its legs) cannot make a biped the planner plans for;
+    ``field`` names the part as the robot's own description does (``urdf``, ``legs.0.knee``),
+    and the request layer maps it under ``robot.``.
+
+    Attributes:
+        part: that part. choices: the valid names where the part names one (joints, frames).
+    """
+
+    code = "schema"
+
+    def __init__(self, part: str, reason: str, choices: tuple[str, ...] = ()) -> None:
+        self.part = part
+        self.choices = choices
+        if choices:
+            shown = ", ".join(choices[:40]) + (f", ... ({len(choices)} in all)" if len(choices) > 40 else "")
+            reason = f"{reason}; valid choices: {shown}"
+        super().__init__(part, reason)
 
 
 class InfeasiblePlan(StairsError):

@@ -9,8 +9,8 @@ import numpy as np
 import pinocchio as pin
 
 from stairs.planning.stairs import Stairs
-from stairs.robot.model import BipedModel
-from stairs.robot.real_robot import RealRobot
+from stairs.robot.paper_robot import FOOT_RADIUS
+from stairs.robot.robot import Robot
 
 __all__ = ["FOOT_RADIUS", "SLAB", "FootDistance", "StairsCollision"]
 
@@ -19,8 +19,6 @@ SLAB = 1e-6
 Thin, so that a riser's slab does not reach back under its tread (the toe leaves a tread 1 cm
 behind its nosing)."""
 
-FOOT_RADIUS = 1e-6
-"""Radius of the capsule around each planar foot link, in [m] (added back to every distance)."""
 
 _WIDTH = 2.0  # [m] across the stairs: wider than any foot, so the y extent never matters
 
@@ -49,9 +47,9 @@ class StairsCollision:
 
     The stair outline of :meth:`Stairs.profile` becomes slabs of thickness SLAB behind each
     segment, fixed to the universe of a ``pinocchio.GeometryModel``; the feet are geometry
-    objects on the model's joints (:meth:`planar`: a capsule of radius FOOT_RADIUS per link
-    A-S and S-T of the paper's model; :meth:`real`: a real robot's own foot collision
-    geometry, or its foot meshes where it has none). Distances come from
+    objects on the model's joints (:meth:`for_robot`: for the paper's robot a capsule of radius
+    FOOT_RADIUS per link A-S and S-T, for a real robot its own foot collision geometry, or its
+    foot meshes where it has none). Distances come from
     ``pinocchio.computeDistances`` (coal's GJK/EPA), one pair per foot object and segment.
     A segment can be left out per sample (the treads a swinging foot leaves and lands on),
     as the planar check does. Thin slabs measure distance, not depth, so the solid stairs are
@@ -106,39 +104,11 @@ class StairsCollision:
                 self.pairs[(gid, k)] = len(self.pairs)
 
     @classmethod
-    def planar(cls, model: BipedModel, stairs: Stairs) -> StairsCollision:
-        """The paper's feet: a thin capsule along each foot link."""
-        p = model.parameters
-        feet = []
-        for leg, (sole, toe) in ((1, (p.l6, p.l7)), (2, (p.l8, p.l9))):
-            for joint, length in ((f"A{leg}", sole), (f"S{leg}", toe)):
-                jid = model.model.getJointId(joint)
-                # The capsule's axis is its local z; the link runs along the joint's local x.
-                turn = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.5 * np.pi, 0.0), np.array([0.5 * length, 0.0, 0.0]))
-                feet.append(
-                    (leg, pin.GeometryObject(f"foot{leg}_{joint}", jid, turn, coal.Capsule(FOOT_RADIUS, length)))
-                )
-        return cls(model.model, feet, stairs, FOOT_RADIUS)
-
-    @classmethod
-    def real(cls, robot: RealRobot, stairs: Stairs) -> StairsCollision:
-        """A real robot's feet: the geometry its model puts on each foot joint.
-
-        A mesh counts as its convex hull: an outer bound of the foot (so no collision is
-        missed), and coal measures a hull against a box in ~13 us where the mesh takes ~5 ms.
-        """
-        feet = []
-        for leg, chain in enumerate(robot.description.legs, start=1):
-            jid = robot.model.getJointId(chain.joints[-1])
-            for obj in robot.foot_geometry.geometryObjects:
-                if obj.parentJoint != jid:
-                    continue
-                shape = obj.geometry
-                if isinstance(shape, coal.BVHModelBase):
-                    shape.buildConvexHull(False, "Qt")
-                    shape = shape.convex
-                feet.append((leg, pin.GeometryObject(obj.name, jid, obj.placement, shape)))
-        return cls(robot.model, feet, stairs)
+    def for_robot(cls, robot: Robot, stairs: Stairs) -> StairsCollision:
+        """The robot's feet (:meth:`~stairs.robot.robot.Robot.foot_objects`) against ``stairs``:
+        the paper's, a thin capsule along each foot link; a real robot's, its foot geometry."""
+        feet, padding = robot.foot_objects()
+        return cls(robot.full_model, feet, stairs, padding)
 
     def distances(self, q: np.ndarray, check: np.ndarray, ignore: np.ndarray) -> tuple[FootDistance, FootDistance]:
         """Per-foot distances for configurations ``q`` (n, nq) of the model.

@@ -1,30 +1,16 @@
-"""The planned descent on a full multibody model: real-robot joints, true CoM, multibody ZMP."""
+"""The planned descent on a full multibody model: real ankles, true CoM, multibody ZMP."""
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 import pinocchio as pin
 
 from stairs.planning.feet import AIRBORNE
-from stairs.robot.real_robot import RealRobot
-from stairs.robot.whole_body_ik import WholeBodyIK, WholeBodySolution
 
-__all__ = ["GRAVITY", "centroidal_zmp", "foot_pitch", "real_ankles", "sole_targets", "solve_real_robot"]
+__all__ = ["GRAVITY", "centroidal_zmp", "real_ankles"]
 
 GRAVITY = 9.81
 """In [m/s^2], as in the planner's pendulum."""
-
-
-def foot_pitch(points: dict[str, np.ndarray], leg: int) -> np.ndarray:
-    """(n,) angle of the sole link A->S above the forward horizontal, in [rad] (toe up positive).
-
-    A real foot without a toe joint is rigid and carries its ankle: it follows the planar sole
-    link. (The planar toe link turns on its own while the sole returns level during the swing.)
-    """
-    d = points[f"S{leg}"] - points[f"A{leg}"]
-    return np.arctan2(d[:, 1], d[:, 0])
 
 
 def real_ankles(ankle: np.ndarray, sole_angle: np.ndarray, height: float) -> np.ndarray:
@@ -32,37 +18,6 @@ def real_ankles(ankle: np.ndarray, sole_angle: np.ndarray, height: float) -> np.
     [m] along the foot's upward normal; ``sole_angle`` (2, n) is the foot link's angle theta6."""
     normal = np.stack([np.sin(sole_angle), np.cos(sole_angle)], axis=-1)
     return ankle + height * normal
-
-
-def sole_targets(robot: RealRobot, points: dict[str, np.ndarray]) -> tuple[list[pin.SE3], list[pin.SE3]]:
-    """World poses of each sole frame: the planar foot (A, pitch) carried to the robot's foot.
-
-    The planar ankle A is the point of the sole under the real ankle; a pitch ``p`` turns the
-    foot about the world y axis so that its forward axis points ``p`` above the horizontal.
-    """
-    targets: list[list[pin.SE3]] = []
-    for leg in (1, 2):
-        a = points[f"A{leg}"]
-        pitch = foot_pitch(points, leg)
-        y = robot.geometry.leg_y[leg - 1]
-        offset = robot.sole_offsets[leg - 1]
-        poses = []
-        for (x, z), p in zip(a, pitch, strict=True):
-            c, s = math.cos(p), math.sin(p)
-            # R_y(-p): forward axis (1, 0, 0) -> (cos p, 0, sin p).
-            rotation = np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
-            poses.append(pin.SE3(rotation, np.array([x, y, z])) * offset)
-        targets.append(poses)
-    return targets[0], targets[1]
-
-
-def solve_real_robot(robot: RealRobot, points: dict[str, np.ndarray], t: np.ndarray) -> WholeBodySolution:
-    """Joint trajectories of ``robot`` that put its hips on H and its soles on the planned feet."""
-    hip = points["H"]
-    base = np.zeros((hip.shape[0], 3))
-    base[:, 0] = hip[:, 0] - robot.geometry.hip_offset[0]
-    base[:, 2] = hip[:, 1] - robot.geometry.hip_offset[1]
-    return WholeBodyIK(robot).solve(base, sole_targets(robot, points), t)
 
 
 def centroidal_zmp(

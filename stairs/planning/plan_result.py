@@ -11,8 +11,7 @@ from stairs.planning.feet import FeetTrajectory
 from stairs.planning.hip_motion import HipPose
 from stairs.planning.metrics import Metrics
 from stairs.planning.stairs import Stairs
-from stairs.robot.catalogue import PAPER_ROBOT
-from stairs.robot.model import BipedModel
+from stairs.robot.robot import Robot
 
 __all__ = ["Plan", "StrategyPlan"]
 
@@ -69,20 +68,22 @@ class Plan:
     """Everything one request produced.
 
     Attributes:
-        robot: the Pinocchio model used.
+        robot: the robot planned for (``robot.planar`` is the planar model planned with).
         stairs: the stairs used.
         feet: the planned feet, shared by every strategy.
         plans: strategy name -> plan, in request order.
         timing: stage name -> seconds spent, measured in-process.
         warnings: what the caller should know (reduced hip height, ZMP outside support, ...).
-        robot_name: ``paper_toe_foot`` or the real biped planned for (``robot`` is then its
-            planar model, and each strategy's ``configuration`` its joints).
     """
 
-    robot: BipedModel
+    robot: Robot
     stairs: Stairs
     feet: FeetTrajectory
     plans: dict[str, StrategyPlan]
     timing: dict[str, float] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
-    robot_name: str = PAPER_ROBOT
+
+    @property
+    def robot_name(self) -> str:
+        """The request's ``robot.name``."""
+        return self.robot.name

@@ -14,9 +14,6 @@ from stairs.planning.planner_config import LIMITS, PlannerConfig
 from stairs.planning.planning_context import PlanningContext
 from stairs.planning.stage_clock import StageClock
 from stairs.planning.strategy_planner import plan_strategy
-from stairs.robot.catalogue import PAPER_ROBOT
-from stairs.robot.model import BipedModel
-from stairs.robot.real_robot import RealRobot
 
 __all__ = ["LIMITS", "PlannerConfig", "plan"]  # the configuration is re-exported: callers plan with it
 
@@ -29,8 +26,9 @@ def plan(config: PlannerConfig) -> Plan:
         InfeasiblePlan: the stairs cannot be descended as asked; the message says why.
     """
     clock = StageClock()
-    model = BipedModel.build(config.robot)
-    legs = (config.robot.leg(1), config.robot.leg(2))
+    robot = config.robot
+    model = robot.planar
+    legs = (robot.parameters.leg(1), robot.parameters.leg(2))
     stairs = config.stairs()
     steps = step_sequence(config.steps)
     dt = 1.0 / config.rate_hz
@@ -43,14 +41,8 @@ def plan(config: PlannerConfig) -> Plan:
     clock.lap("sampling")
     solver = make_solver(config.ik, config.ik_seed)
     clock.lap("ik")  # building a neural solver imports torch: count it as IK time
-    warnings: list[str] = []
-    real = RealRobot.load(config.robot_name) if config.robot_name != PAPER_ROBOT else None
-    if real is not None and not real.description.toe_joint:
-        warnings.append(
-            f"{real.name} has no toe joint: its rigid foot rolls about its toe tip from the start of double "
-            f"support to foot.theta_b = {config.foot.theta_b:.4f} rad at lift-off (foot.theta_a = 0)"
-        )
+    warnings = robot.notes(config.foot.theta_b)
     clock.lap("setup")
-    ctx = PlanningContext(config, model, legs, stairs, steps, t, dt, feet, initial_pose, solver, real, warnings, clock)
+    ctx = PlanningContext(config, model, legs, stairs, steps, t, dt, feet, initial_pose, solver, robot, warnings, clock)
     plans = {name: plan_strategy(name, ctx) for name in config.strategies}
-    return Plan(model, stairs, feet, plans, clock.stages, warnings, config.robot_name)
+    return Plan(robot, stairs, feet, plans, clock.stages, warnings)

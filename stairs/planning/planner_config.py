@@ -10,9 +10,8 @@ from stairs.ik import SOLVERS, make_solver
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.stairs import Stairs
-from stairs.robot.catalogue import PAPER_ROBOT, ROBOT_NAMES
-from stairs.robot.parameters import BipedParameters
-from stairs.robot.real_robot import RealRobot
+from stairs.robot.paper_robot import PaperRobot
+from stairs.robot.robot import Robot
 
 __all__ = ["LIMITS", "MAX_SAMPLES", "MIN_PHASE_SAMPLES", "PlannerConfig"]
 
@@ -32,7 +31,7 @@ class PlannerConfig:
     """Everything the planner needs, validated when built.
 
     Attributes:
-        robot: link lengths [m] and masses [kg].
+        robot: the robot, resolved once (the paper's biped by default).
         rise: stair rise in [m]. tread: stair tread in [m]. steps: number of rises.
         strategies: hip strategies to plan, in order.
         timing: step timing (Table III).
@@ -40,11 +39,9 @@ class PlannerConfig:
         rate_hz: sampling rate in [Hz].
         ik: name of the inverse-kinematics solver.
         ik_seed: seed of the neural solvers (same seed, same answers).
-        robot_name: ``paper_toe_foot`` (the planar biped of ``robot``) or a real biped of
-            example-robot-data, whose derived planar geometry ``robot`` must then be.
     """
 
-    robot: BipedParameters = field(default_factory=BipedParameters)
+    robot: Robot = field(default_factory=PaperRobot)
     rise: float = 0.17
     tread: float = 0.29
     steps: int = 3
@@ -54,13 +51,10 @@ class PlannerConfig:
     rate_hz: float = 1000.0
     ik: str = "analytic"
     ik_seed: int = 0
-    robot_name: str = PAPER_ROBOT
 
     def __post_init__(self) -> None:
-        if self.robot_name not in ROBOT_NAMES:
-            raise RequestError(
-                "robot.name", f"unknown robot {self.robot_name!r}; valid choices: {', '.join(ROBOT_NAMES)}"
-            )
+        if not isinstance(self.robot, Robot):
+            raise RequestError("robot", f"must be a Robot (PaperRobot, RealRobot), got {type(self.robot).__name__}")
         lo, hi = LIMITS["rate_hz"]
         if not math.isfinite(self.rate_hz) or not lo <= self.rate_hz <= hi:
             raise RequestError("rate_hz", f"must be within [{lo:g}, {hi:g}] Hz, got {self.rate_hz!r}")
@@ -78,17 +72,10 @@ class PlannerConfig:
             raise RequestError("strategies", "lists a strategy twice")
         if self.ik not in SOLVERS:
             make_solver(self.ik)  # raises the error that lists the valid names
-        if self.robot_name != PAPER_ROBOT:
-            real = RealRobot.load(self.robot_name)
-            if self.robot != real.parameters():
-                raise RequestError(
-                    "robot",
-                    f"{self.robot_name} plans with the geometry derived from its model (RealRobot.parameters())",
-                )
-            if not real.description.toe_joint and not self.foot.rigid:
-                raise RequestError(
-                    "foot", f"{self.robot_name} has no toe joint: its foot must be rigid (FootParameters.rigid)"
-                )
+        if not self.robot.toe_joint and not self.foot.rigid:
+            raise RequestError(
+                "foot", f"{self.robot.name} has no toe joint: its foot must be rigid (FootParameters.rigid)"
+            )
         if not 0 <= self.ik_seed < 2**63:
             raise RequestError("ik_seed", f"must be within [0, 2^63), got {self.ik_seed}")
         t = self.timing
@@ -110,6 +97,5 @@ class PlannerConfig:
 
     def stairs(self) -> Stairs:
         """The stairs, sized for the longer foot."""
-        foot = max(self.robot.leg(1).foot, self.robot.leg(2).foot)
-        heel = 0.0 if self.robot_name == PAPER_ROBOT else RealRobot.load(self.robot_name).geometry.foot_back
-        return Stairs(self.rise, self.tread, self.steps, foot, heel)
+        p = self.robot.parameters
+        return Stairs(self.rise, self.tread, self.steps, max(p.leg(1).foot, p.leg(2).foot), self.robot.heel)

@@ -15,7 +15,7 @@ from stairs.planning.stage_clock import StageClock
 from stairs.planning.stairs import Stairs
 from stairs.robot.model import BipedModel
 from stairs.robot.parameters import LegGeometry
-from stairs.robot.real_robot import RealRobot
+from stairs.robot.robot import Robot
 
 __all__ = ["PlanningContext"]
 
@@ -28,7 +28,7 @@ class PlanningContext:
         config: the validated request. model: the planar Pinocchio model. legs: both legs.
         stairs: the staircase. steps: the gait's steps. t: sample times [s]. dt: their spacing [s].
         feet: both feet over the whole plan. initial: the adaptive hip rest pose.
-        solver: the leg IK solver. real: the real robot, or None for the paper's.
+        solver: the leg IK solver. robot: the robot planned for (``config.robot``).
         warnings: what the plan reports (appended to by every stage). clock: the stage times.
     """
 
@@ -42,6 +42,6 @@ class PlanningContext:
     feet: FeetTrajectory
     initial: HipPose
     solver: IKSolver
-    real: RealRobot | None
+    robot: Robot
     warnings: list[str] = field(default_factory=list)
     clock: StageClock = field(default_factory=StageClock)

@@ -9,23 +9,30 @@ from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
-    SerializerFunctionWrapHandler,
     ValidationError,
     field_validator,
-    model_serializer,
     model_validator,
 )
 
-from stairs.exceptions import InvalidParameter, RequestError
+from stairs.exceptions import RequestError
 from stairs.ik import SOLVERS
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip import STRATEGIES, choices_text
 from stairs.planning.planner import LIMITS, PlannerConfig
 from stairs.planning.request_json import load_json, short
-from stairs.robot.catalogue import PAPER_ROBOT, REAL_ROBOTS, ROBOT_NAMES
-from stairs.robot.parameters import MAX_LENGTH_M, MAX_MASS_KG, BipedParameters
+from stairs.planning.robot_spec import Links, Masses, RobotSpec
 
-__all__ = ["MAX_RISE_M", "MAX_SECONDS", "MAX_TREAD_M", "PlanRequest", "load_json", "parse_request"]
+__all__ = [
+    "MAX_RISE_M",
+    "MAX_SECONDS",
+    "MAX_TREAD_M",
+    "Links",
+    "Masses",
+    "PlanRequest",
+    "RobotSpec",
+    "load_json",
+    "parse_request",
+]
 
 MAX_RISE_M = 1.0
 """Highest stair rise accepted, in [m] (the planner refuses what a leg cannot reach with its reason)."""
@@ -37,12 +44,9 @@ MAX_SECONDS = 60.0
 """Latest instant of the step timing accepted, in [s]."""
 
 
-_DEFAULT_ROBOT = BipedParameters()
 _DEFAULT_TIMING = Timing()
 _DEFAULT_FOOT = FootParameters()
 
-Length = Annotated[float, Field(gt=0.0, le=MAX_LENGTH_M, allow_inf_nan=False)]
-Mass = Annotated[float, Field(gt=0.0, le=MAX_MASS_KG, allow_inf_nan=False)]
 Seconds = Annotated[float, Field(gt=0.0, le=MAX_SECONDS, allow_inf_nan=False)]
 Angle = Annotated[float, Field(allow_inf_nan=False)]
 
@@ -66,71 +70,12 @@ def _enum(registry: Any) -> Any:
 
 
 _known_strategy = _known(STRATEGIES, "strategy")
-_known_robot = _known(ROBOT_NAMES, "robot")
-_robot_choices = _enum(ROBOT_NAMES)
 StrategyName = Annotated[str, AfterValidator(_known_strategy), Field(json_schema_extra=_enum(STRATEGIES))]
 """A name in :data:`~stairs.planning.hip.STRATEGIES`."""
 
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class Links(_Strict):
-    """Link lengths l1..l9 in [m] (Table I): thighs l1, l3; shanks l2, l4; torso l5; soles l6, l8; toes l7, l9."""
-
-    l1: Length = _DEFAULT_ROBOT.l1
-    l2: Length = _DEFAULT_ROBOT.l2
-    l3: Length = _DEFAULT_ROBOT.l3
-    l4: Length = _DEFAULT_ROBOT.l4
-    l5: Length = _DEFAULT_ROBOT.l5
-    l6: Length = _DEFAULT_ROBOT.l6
-    l7: Length = _DEFAULT_ROBOT.l7
-    l8: Length = _DEFAULT_ROBOT.l8
-    l9: Length = _DEFAULT_ROBOT.l9
-
-
-class Masses(_Strict):
-    """Link masses m1..m9 in [kg] (Table I), numbered like the links."""
-
-    m1: Mass = _DEFAULT_ROBOT.m1
-    m2: Mass = _DEFAULT_ROBOT.m2
-    m3: Mass = _DEFAULT_ROBOT.m3
-    m4: Mass = _DEFAULT_ROBOT.m4
-    m5: Mass = _DEFAULT_ROBOT.m5
-    m6: Mass = _DEFAULT_ROBOT.m6
-    m7: Mass = _DEFAULT_ROBOT.m7
-    m8: Mass = _DEFAULT_ROBOT.m8
-    m9: Mass = _DEFAULT_ROBOT.m9
-
-
-class RobotSpec(_Strict):
-    """Which robot: the paper's (with optional overrides of any link length or mass) or a
-    biped of example-robot-data, whose geometry comes from its model (docs/robots.md)."""
-
-    name: Annotated[str, AfterValidator(_known_robot), Field(json_schema_extra=_robot_choices)] = PAPER_ROBOT
-    links: Links = Field(default_factory=Links)
-    masses: Masses = Field(default_factory=Masses)
-
-    @model_validator(mode="after")
-    def _overrides_only_for_the_paper_robot(self) -> RobotSpec:
-        if self.name != PAPER_ROBOT:
-            for section in ("links", "masses"):
-                if getattr(self, section).model_fields_set:
-                    raise ValueError(
-                        f"{section} overrides apply to {PAPER_ROBOT} only; {self.name} takes its own from its model"
-                    )
-        return self
-
-    @model_serializer(mode="wrap")
-    def _without_unused_links(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
-        # A real robot's normalised request has no links or masses: they are not its own, and
-        # parsing them back would read as overrides.
-        data: dict[str, Any] = handler(self)
-        if self.name != PAPER_ROBOT:
-            data.pop("links", None)
-            data.pop("masses", None)
-        return data
 
 
 class StairsSpec(_Strict):
@@ -205,7 +150,7 @@ class PlanRequest(_Strict):
     def _a_real_foot_is_rigid(self) -> PlanRequest:
         # Applied here, not in to_config, so that the normalised request (results, the
         # service's hand-over to its workers) carries the angles actually planned.
-        if self.robot.name == PAPER_ROBOT or REAL_ROBOTS[self.robot.name].toe_joint:
+        if self.robot.toe_joint:
             return self
         if "theta_a" in self.foot.model_fields_set and self.foot.theta_a != 0.0:
             # Not a ValueError: pydantic lets it through with its field, where it would name none.
@@ -216,30 +161,22 @@ class PlanRequest(_Strict):
             )
         update: dict[str, float] = {"theta_a": 0.0}
         if "theta_b" not in self.foot.model_fields_set:
-            update["theta_b"] = REAL_ROBOTS[self.robot.name].toe_off
+            update["theta_b"] = self.robot.default_toe_off()
         object.__setattr__(self, "foot", self.foot.model_copy(update=update))  # frozen: set once, here
         return self
 
     def to_config(self) -> PlannerConfig:
-        """The planner's validated configuration (raises RequestError for bad values).
+        """The planner's validated configuration, with the robot resolved once (raises
+        RequestError for bad values, naming the request field).
 
         A real robot plans with its derived planar geometry; without a toe joint its foot is
         rigid: it cannot turn about S, so ``foot.theta_a`` is 0 unless given (and must then be
         0), and ``foot.theta_b`` defaults to the robot's toe-off angle (docs/robots.md); the
         request's validation puts both in.
         """
+        robot = self.robot.resolve()
         foot = self.foot.model_dump()
-        if self.robot.name == PAPER_ROBOT:
-            try:
-                robot = BipedParameters(**self.robot.links.model_dump(), **self.robot.masses.model_dump())
-            except InvalidParameter as err:
-                group = "links" if err.parameter.startswith("l") else "masses"
-                raise RequestError(f"robot.{group}.{err.parameter}", err.reason) from None
-        else:
-            from stairs.robot.real_robot import RealRobot  # loads example-robot-data: real robots only
-
-            robot = RealRobot.load(self.robot.name).parameters()
-            foot["rigid"] = not REAL_ROBOTS[self.robot.name].toe_joint
+        foot["rigid"] = not robot.toe_joint
         return PlannerConfig(
             robot=robot,
             rise=self.stairs.rise,
@@ -251,7 +188,6 @@ class PlanRequest(_Strict):
             rate_hz=self.rate_hz,
             ik=self.ik,
             ik_seed=self.ik_seed,
-            robot_name=self.robot.name,
         )
 
 

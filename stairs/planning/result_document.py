@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict
 from typing import Any
 
 import numpy as np
@@ -10,7 +9,6 @@ import numpy as np
 from stairs.planning.plan_result import Plan, StrategyPlan
 from stairs.planning.request import PlanRequest
 from stairs.planning.stairs import TOE_SETBACK
-from stairs.robot.catalogue import PAPER_ROBOT
 from stairs.robot.model import POINTS
 
 __all__ = ["PAPER_TABLE_IV", "result_document"]
@@ -72,19 +70,8 @@ def result_document(request: PlanRequest, plan: Plan, timing: dict[str, float] |
         timing: stage timings [s] to report; defaults to the plan's own.
     """
     stairs = plan.stairs
-    used = plan.robot.parameters
-    robot: dict[str, Any] = {
-        "name": request.robot.name,
-        "links": {f"l{i}": getattr(used, f"l{i}") for i in range(1, 10)},
-        "masses": {f"m{i}": getattr(used, f"m{i}") for i in range(1, 10)},
-    }
-    if request.robot.name != PAPER_ROBOT:
-        from stairs.robot.real_robot import RealRobot
-
-        real = RealRobot.load(request.robot.name)
-        robot["summary"] = real.description.summary
-        robot["geometry"] = asdict(real.geometry)
-        robot["leg_joints"] = [list(leg.joints) for leg in real.description.legs]
+    robot = plan.robot.describe()
+    robot["name"] = request.robot.name
     return {
         "request": request.model_dump(mode="json"),
         "robot": robot,

@@ -9,7 +9,7 @@ import numpy as np
 from stairs.exceptions import CollisionError, InfeasiblePlan, NoSolutionFound, RobotCannotFollow, TargetOutOfReach
 from stairs.planning.adaptive_height import KNEE_LIMIT, check_height, hip_ceiling
 from stairs.planning.feet import AIRBORNE
-from stairs.planning.full_model import centroidal_zmp, real_ankles, solve_real_robot
+from stairs.planning.full_model import centroidal_zmp, real_ankles
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.hip_motion import HipMotion, HipPose
 from stairs.planning.metrics import Metrics, joint_derivatives, support_interval
@@ -40,16 +40,14 @@ def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
     xyz = ctx.model.points(q_planar)
     points = {p: xyz[:, i] for i, p in enumerate(POINTS)}
     ctx.clock.lap("kinematics")
-    full_model, q_full, configuration = ctx.model.model, q_planar, None
-    if ctx.real is not None:
-        try:
-            configuration = solve_real_robot(ctx.real, points, ctx.t).q
-        except RobotCannotFollow as err:
-            raise RobotCannotFollow(err.solver, err.leg, err.index, f"{name}: {err.problem}", err.time) from None
-        full_model, q_full = ctx.real.model, configuration
+    try:
+        q_full = ctx.robot.whole_body(points, ctx.t, q_planar)
+    except RobotCannotFollow as err:
+        raise RobotCannotFollow(err.solver, err.leg, err.index, f"{name}: {err.problem}", err.time) from None
+    configuration = q_full if ctx.robot.reports_configuration else None
     ctx.clock.lap("whole_body")
-    com, zmp_multibody = centroidal_zmp(full_model, q_full, ctx.t, points, ctx.feet.contact)
-    clearance, distances = _swing_checks(ctx, points, q_planar, q_full, residual)
+    com, zmp_multibody = centroidal_zmp(ctx.robot.full_model, q_full, ctx.t, points, ctx.feet.contact)
+    clearance, distances = _swing_checks(ctx, points, q_full, residual)
     targets = {"A1": ctx.feet.ankle[0], "A2": ctx.feet.ankle[1]}
     if pose.height < ctx.initial.height - 1e-9:
         ctx.warnings.append(
@@ -84,12 +82,11 @@ def _hip_path(name: str, ctx: PlanningContext) -> tuple[HipMotion, HipPose]:
     paper's adaptive height, applied to the strategy's own curve."""
     strategy, pose, legs, t = STRATEGIES[name], ctx.initial, ctx.legs, ctx.t
     motion = HipMotion.plan(t, ctx.steps, ctx.stairs, ctx.config.timing, pose, strategy)
-    reach_legs, reach_ankles = legs, ctx.feet.ankle
-    if ctx.real is not None:
-        # A real ankle sits above its sole point: check the reach of the real thigh and shank.
-        h = ctx.real.geometry.ankle_height
-        reach_legs = tuple(LegGeometry(g.thigh, g.shank - h, g.sole, g.toe) for g in legs)  # type: ignore[assignment]
-        reach_ankles = real_ankles(ctx.feet.ankle, ctx.feet.sole, h)
+    # A real ankle sits above its sole point: check the reach of the real thigh and shank (for
+    # the paper's robot the height is 0 and these are its own legs and ankles).
+    h = ctx.robot.ankle_height
+    reach_legs = tuple(LegGeometry(g.thigh, g.shank - h, g.sole, g.toe) for g in legs)
+    reach_ankles = real_ankles(ctx.feet.ankle, ctx.feet.sole, h) if h > 0.0 else ctx.feet.ankle
     for attempt in range(_MAX_LOWERING_PASSES + 1):
         ceiling = np.minimum(
             hip_ceiling(motion.hip, reach_ankles[0], reach_legs[0], 1, t),
@@ -139,26 +136,18 @@ def _leg_ik(name: str, ctx: PlanningContext, motion: HipMotion) -> tuple[np.ndar
 
 
 def _swing_checks(
-    ctx: PlanningContext,
-    points: dict[str, np.ndarray],
-    q_planar: np.ndarray,
-    q_full: np.ndarray,
-    residual: np.ndarray,
+    ctx: PlanningContext, points: dict[str, np.ndarray], q_full: np.ndarray, residual: np.ndarray
 ) -> tuple[np.ndarray, tuple]:
     """Planar clearance per leg and sample, and coal's distances; raises CollisionError."""
     from stairs.planning.coal_collision import StairsCollision
 
-    feet, t, stairs, real = ctx.feet, ctx.t, ctx.stairs, ctx.real
+    feet, t, stairs = ctx.feet, ctx.t, ctx.stairs
     ignore = ignore_masks(feet, ctx.steps, t, ctx.config.timing.t3, stairs.profile().shape[0] - 1)
     clearance = foot_clearances(points, feet, stairs, ignore, t, residual)
     # Broad phase: coal looks only where the planar check finds a foot near the stairs; a real
     # foot reaches at most foot_reach beyond the planar one.
-    if real is None:
-        near = (feet.contact == AIRBORNE) & (clearance < COAL_BROAD_PHASE)
-        distances = StairsCollision.planar(ctx.model, stairs).distances(q_planar, near, ignore)
-    else:
-        near = (feet.contact == AIRBORNE) & (clearance < COAL_BROAD_PHASE + real.geometry.foot_reach)
-        distances = StairsCollision.real(real, stairs).distances(q_full, near, ignore)
+    near = (feet.contact == AIRBORNE) & (clearance < COAL_BROAD_PHASE + ctx.robot.foot_reach)
+    distances = StairsCollision.for_robot(ctx.robot, stairs).distances(q_full, near, ignore)
     for leg, d in enumerate(distances, start=1):
         inside = d.depth - np.minimum(residual[leg - 1], IK_ALLOWANCE)
         if np.max(inside) > 1e-9:
@@ -179,11 +168,11 @@ def _metrics(
     zmp_multibody: np.ndarray,
 ) -> tuple[Metrics, np.ndarray]:
     """The plan's metrics and its support interval (2, n) [m]; ZMP warnings go to ``ctx``."""
-    feet, t, real = ctx.feet, ctx.t, ctx.real
+    feet, t = ctx.feet, ctx.t
     ik_error = max(float(np.max(np.linalg.norm(points[k] - targets[k], axis=1))) for k in targets)
     airborne = feet.contact == AIRBORNE
     min_clearance = float(np.min(clearance[airborne])) if np.any(airborne) else math.inf
-    lo, hi = support_interval(points, feet.contact, 0.0 if real is None else real.geometry.foot_back)
+    lo, hi = support_interval(points, feet.contact, ctx.robot.heel)
     margin = float(np.min(np.minimum(motion.zmp - lo, hi - motion.zmp)))
     margin_multibody = float(np.min(np.minimum(zmp_multibody - lo, hi - zmp_multibody)))
     hip = points["H"]

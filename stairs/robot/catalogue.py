@@ -4,10 +4,13 @@ from __future__ import annotations
 
 from stairs.robot.robot_description import LegChain, RobotDescription
 
-__all__ = ["PAPER_ROBOT", "REAL_ROBOTS", "ROBOT_NAMES"]
+__all__ = ["PAPER_ROBOT", "REAL_ROBOTS", "ROBOT_NAMES", "URDF_ROBOT"]
 
 PAPER_ROBOT = "paper_toe_foot"
 """The paper's planar 9-link toe-foot biped (Table I)."""
+
+URDF_ROBOT = "urdf"
+"""A biped described by the request itself: URDF text (``robot.urdf``) and its legs."""
 
 
 def _leg(prefix: str, names: tuple[str, ...], hip: str, knee: str, ankle: str, sole: str) -> LegChain:
@@ -89,5 +92,5 @@ REAL_ROBOTS: dict[str, RobotDescription] = {
 }
 """Loader name -> description; leg 1 is the left leg."""
 
-ROBOT_NAMES = (PAPER_ROBOT, *REAL_ROBOTS)
+ROBOT_NAMES = (PAPER_ROBOT, *REAL_ROBOTS, URDF_ROBOT)
 """Every valid ``robot.name``."""

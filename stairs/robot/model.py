@@ -1,4 +1,4 @@
-"""The paper's planar biped as a Pinocchio model, with forward kinematics of the named points."""
+"""The paper's planar biped as a Pinocchio model built from its URDF, with forward kinematics of the named points."""
 
 from __future__ import annotations
 
@@ -10,24 +10,16 @@ import numpy as np
 import pinocchio as pin
 
 from stairs.robot.parameters import BipedParameters
+from stairs.robot.urdf import to_urdf
 
-__all__ = ["POINTS", "BipedModel"]
+__all__ = ["JOINT_NAMES", "POINTS", "BipedModel"]
 
 # Named points of the paper's Fig. 1, in the order the result lists them.
 POINTS = ("H", "U", "K1", "A1", "S1", "T1", "K2", "A2", "S2", "T2")
 
-# Configuration layout: hip x, hip z, torso pitch, then per leg hip, knee, ankle, sole.
-NQ = 11
-
-
-def _rod_inertia(mass: float, length: float, axis: int) -> pin.Inertia:
-    """A thin rod of ``mass`` [kg] and ``length`` [m] along local ``axis`` (0 = x, 2 = z)."""
-    com = np.zeros(3)
-    com[axis] = 0.5 * length
-    i_perp = mass * length**2 / 12.0
-    inertia = np.diag([i_perp, i_perp, i_perp])
-    inertia[axis, axis] = 1e-9 * mass  # a rod has no inertia about its own axis
-    return pin.Inertia(mass, com, inertia)
+JOINT_NAMES = ("base_x", "H", "torso", "hip1", "K1", "A1", "S1", "hip2", "K2", "A2", "S2")
+"""The planar model's joints, in the order of :meth:`BipedModel.configuration`'s columns:
+hip x, hip z (prismatic), torso pitch, then per leg hip, knee, ankle, sole (revolute)."""
 
 
 @dataclass(frozen=True)
@@ -46,47 +38,20 @@ class BipedModel:
     parameters: BipedParameters
     model: pin.Model = field(repr=False)
     frame_ids: tuple[int, ...] = field(repr=False)
+    columns: tuple[int, ...] = field(repr=False)
+    """Per name of :data:`JOINT_NAMES`, its index in the model's configuration vector."""
 
     @classmethod
     def build(cls, parameters: BipedParameters | None = None) -> BipedModel:
-        """Build the model from a parameter set (Table I when ``parameters`` is None)."""
+        """Build the model from the robot's URDF (:func:`~stairs.robot.urdf.to_urdf`) for a
+        parameter set (Table I when ``parameters`` is None): one description of the robot."""
         p = parameters or BipedParameters()
-        model = pin.Model()
-        model.name = "paper_toe_foot"
-        eye = pin.SE3.Identity()
-
-        def joint(parent: int, kind: pin.JointModel, offset: tuple[float, float, float], name: str) -> int:
-            placement = pin.SE3(np.eye(3), np.array(offset))
-            jid = model.addJoint(parent, kind, placement, name)
-            if name in POINTS:  # fewer frames make the per-sample read-out cheaper
-                model.addJointFrame(jid)
-            return jid
-
-        base_x = joint(0, pin.JointModelPX(), (0, 0, 0), "base_x")
-        hip = joint(base_x, pin.JointModelPZ(), (0, 0, 0), "H")
-        torso = joint(hip, pin.JointModelRY(), (0, 0, 0), "torso")
-        model.appendBodyToJoint(torso, _rod_inertia(p.m5, p.l5, 2), eye)
-        model.addFrame(pin.Frame("U", torso, pin.SE3(np.eye(3), np.array([0.0, 0.0, p.l5])), pin.FrameType.OP_FRAME))
-        for leg, (lt, ls, la, lo, mt, ms, ma, mo) in {
-            1: (p.l1, p.l2, p.l6, p.l7, p.m1, p.m2, p.m6, p.m7),
-            2: (p.l3, p.l4, p.l8, p.l9, p.m3, p.m4, p.m8, p.m9),
-        }.items():
-            j_hip = joint(hip, pin.JointModelRY(), (0, 0, 0), f"hip{leg}")
-            model.appendBodyToJoint(j_hip, _rod_inertia(mt, lt, 0), eye)
-            j_knee = joint(j_hip, pin.JointModelRY(), (lt, 0, 0), f"K{leg}")
-            model.appendBodyToJoint(j_knee, _rod_inertia(ms, ls, 0), eye)
-            j_ankle = joint(j_knee, pin.JointModelRY(), (ls, 0, 0), f"A{leg}")
-            model.appendBodyToJoint(j_ankle, _rod_inertia(ma, la, 0), eye)
-            j_sole = joint(j_ankle, pin.JointModelRY(), (la, 0, 0), f"S{leg}")
-            model.appendBodyToJoint(j_sole, _rod_inertia(mo, lo, 0), eye)
-            model.addFrame(
-                pin.Frame(f"T{leg}", j_sole, pin.SE3(np.eye(3), np.array([lo, 0.0, 0.0])), pin.FrameType.OP_FRAME)
-            )
+        model = pin.buildModelFromXML(to_urdf(p))
         frame_ids = tuple(model.getFrameId(name) for name in POINTS)
-        return cls(parameters=p, model=model, frame_ids=frame_ids)
+        columns = tuple(model.joints[model.getJointId(name)].idx_q for name in JOINT_NAMES)
+        return cls(parameters=p, model=model, frame_ids=frame_ids, columns=columns)
 
-    @staticmethod
-    def configuration(hip: np.ndarray, joints: np.ndarray) -> np.ndarray:
+    def configuration(self, hip: np.ndarray, joints: np.ndarray) -> np.ndarray:
         """Pinocchio configurations from hip positions and the paper's joint angles.
 
         Args:
@@ -96,10 +61,11 @@ class BipedModel:
                 in eq. 1-2.
 
         Returns:
-            (n, 11) configurations [x, z, torso, hip1, knee1, ankle1, sole1, hip2, ...].
+            (n, 11) configurations of :attr:`model`; column ``columns[k]`` holds joint
+            ``JOINT_NAMES[k]`` ([x, z, torso, hip1, knee1, ankle1, sole1, hip2, ...]).
         """
         th = np.asarray(joints, dtype=float)
-        q = np.empty((th.shape[0], NQ))
+        q = np.empty((th.shape[0], len(JOINT_NAMES)))
         q[:, 0:2] = hip
         q[:, 2] = 0.5 * math.pi - th[:, 4]
         q[:, 3] = th[:, 0]
@@ -110,7 +76,9 @@ class BipedModel:
         q[:, 8] = th[:, 3]
         q[:, 9] = th[:, 7] - th[:, 2] - th[:, 3]
         q[:, 10] = th[:, 8] - th[:, 7]
-        return q
+        out = np.empty_like(q)
+        out[:, list(self.columns)] = q
+        return out
 
     def points(self, q: np.ndarray) -> np.ndarray:
         """Forward kinematics of the named points (:data:`POINTS`) for every configuration.

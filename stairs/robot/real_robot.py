@@ -1,70 +1,42 @@
-"""A biped of example-robot-data loaded in Pinocchio, with the sagittal geometry the planner needs."""
+"""A 3-D biped loaded in Pinocchio (example-robot-data, or a URDF in the request), with the
+sagittal geometry the planar planner needs."""
 
 from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
 
-from stairs.exceptions import RequestError
+from stairs.exceptions import InvalidRobotModel
 from stairs.robot.catalogue import REAL_ROBOTS
+from stairs.robot.leg_measures import flexion_signs, leg_measures, segment_masses
 from stairs.robot.parameters import BipedParameters, LegGeometry
-from stairs.robot.robot_description import LegChain, RobotDescription
+from stairs.robot.robot import Robot
+from stairs.robot.robot_description import RobotDescription
+from stairs.robot.sagittal_geometry import SagittalGeometry
+from stairs.robot.sole_targets import sole_targets
+from stairs.robot.urdf_text import UrdfText
 
-__all__ = ["RealRobot", "SagittalGeometry"]
+if TYPE_CHECKING:
+    from stairs.robot.whole_body_ik import WholeBodySolution
+
+__all__ = ["RealRobot"]
 
 # Share of the foot ahead of the ankle given to the planar toe link (it never bends: no toe joint).
 _TOE_SHARE = 0.3
 
 
 @dataclass(frozen=True)
-class SagittalGeometry:
-    """A real leg seen from the side at the neutral pose, by Pinocchio forward kinematics.
-
-    Attributes:
-        thigh: hip pitch joint to knee, in the sagittal (x, z) plane, in [m].
-        shank: knee to ankle pitch joint, in [m].
-        ankle_height: ankle pitch joint above the lowest point of the foot, in [m].
-        foot_front: ankle to the foremost point of the foot, along x, in [m].
-        foot_back: ankle to the hindmost point of the foot (the heel), in [m].
-        hip_height_max: hip above the soles standing with straight legs, in [m].
-        hip_height_min: hip above the soles with the knee bent by ``min(pi/2, knee limit)``
-            and the shank vertical, in [m].
-        hip_offset: (x, z) of the hip point relative to the base frame, in [m].
-        leg_y: lateral position of each sole relative to the base, in [m].
-        knee_limit: largest knee bend the joint limits allow, in [rad].
-        ankle_dorsiflexion: how far the ankle pitch joint lifts the toes towards the shank, and
-        ankle_plantarflexion: how far it lowers them, from the neutral pose, in [rad].
-        foot_reach: farthest point of the foot geometry, in the sagittal plane, from the
-            planar foot (the segment from the sole point under the ankle to the toe tip), in
-            [m]: a real foot is at most this much nearer the stairs than the planar foot.
-    """
-
-    thigh: float
-    shank: float
-    ankle_height: float
-    foot_front: float
-    foot_back: float
-    hip_height_max: float
-    hip_height_min: float
-    hip_offset: tuple[float, float]
-    leg_y: tuple[float, float]
-    knee_limit: float
-    ankle_dorsiflexion: float
-    ankle_plantarflexion: float
-    foot_reach: float
-
-
-@dataclass(frozen=True)
-class RealRobot:
+class RealRobot(Robot):
     """A real biped: its Pinocchio models, the legs' indices and the derived geometry.
 
-    Build with :meth:`load` (models are loaded once per process).
+    Build with :meth:`load` (a robot of example-robot-data, loaded once per process) or
+    :meth:`from_urdf` (URDF text, e.g. a request's); both check the description against the
+    model (:meth:`build`).
     """
 
     description: RobotDescription
@@ -73,7 +45,8 @@ class RealRobot:
     visual: pin.GeometryModel = field(repr=False)
     foot_geometry: pin.GeometryModel = field(repr=False)
     """The collision model, or the visual one where the feet have no collision geometry."""
-    urdf_path: str
+    urdf_path: str | None
+    """The package's URDF file (example-robot-data); None for a robot built from text."""
     geometry: SagittalGeometry
     leg_q: tuple[np.ndarray, np.ndarray] = field(repr=False)
     leg_v: tuple[np.ndarray, np.ndarray] = field(repr=False)
@@ -85,22 +58,87 @@ class RealRobot:
     """Per leg, the sign (+1 or -1) of the hip, knee and ankle pitch angles that flex them: the
     hip moves the knee forward, the knee moves the ankle back, the ankle lifts the toes. Models
     differ (and a model may mirror its legs' axes)."""
+    source: UrdfText | None = field(default=None, repr=False)
+    """The checked URDF text of a robot built from text."""
 
     @classmethod
     def load(cls, name: str) -> RealRobot:
         """The robot called ``name`` (a key of REAL_ROBOTS); a clear error lists the names otherwise."""
         if name not in REAL_ROBOTS:
-            raise RequestError("robot.name", f"unknown robot {name!r}; valid choices: {', '.join(REAL_ROBOTS)}")
+            raise InvalidRobotModel("name", f"unknown robot {name!r}", tuple(REAL_ROBOTS))
         return _load(name)
+
+    @classmethod
+    def from_urdf(cls, text: str, description: RobotDescription) -> RealRobot:
+        """A biped from URDF ``text`` on a free-flying base; no file is read (meshes are left
+        out, :class:`~stairs.robot.urdf_text.UrdfText`). Raises InvalidRobotModel naming the
+        part (``urdf``, ``legs.0.knee``, ...) that cannot make a biped."""
+        urdf = UrdfText.parse(text)
+        try:
+            model = pin.buildModelFromXML(urdf.text, pin.JointModelFreeFlyer())
+            collision = pin.buildGeomFromUrdfString(model, urdf.text, pin.GeometryType.COLLISION)
+            visual = pin.buildGeomFromUrdfString(model, urdf.text, pin.GeometryType.VISUAL)
+        except (RuntimeError, ValueError) as err:  # Pinocchio's words for a URDF it cannot read
+            raise InvalidRobotModel("urdf", f"Pinocchio cannot read it: {str(err).strip()[:300]}") from None
+        return cls.build(description, model, collision, visual, None, urdf)
+
+    @classmethod
+    def build(
+        cls,
+        description: RobotDescription,
+        model: pin.Model,
+        collision: pin.GeometryModel,
+        visual: pin.GeometryModel,
+        urdf_path: str | None,
+        source: UrdfText | None = None,
+    ) -> RealRobot:
+        """Measure the robot: its legs checked against the model, its sagittal geometry by FK
+        at the neutral pose."""
+        description.check(model)
+        return cls(description, model, collision, visual, urdf_path=urdf_path, source=source, **_measure(
+            model, collision, visual, description))  # fmt: skip
 
     @property
     def name(self) -> str:
         return self.description.name
 
+    @property
+    def summary(self) -> str:
+        return self.description.summary
+
+    @property
+    def full_model(self) -> pin.Model:
+        return self.model
+
+    @property
+    def toe_joint(self) -> bool:
+        return self.description.toe_joint
+
+    @property
+    def toe_off(self) -> float:
+        return self.description.toe_off
+
+    @property
+    def heel(self) -> float:
+        return self.geometry.foot_back
+
+    @property
+    def ankle_height(self) -> float:
+        return self.geometry.ankle_height
+
+    @property
+    def foot_reach(self) -> float:
+        return self.geometry.foot_reach
+
+    @property
+    def urdf_text(self) -> str | None:
+        return self.source.text if self.source is not None else None
+
     def neutral(self) -> np.ndarray:
         """The neutral configuration (base at the origin, upright), shape (nq,)."""
         return pin.neutral(self.model)
 
+    @functools.cached_property
     def parameters(self) -> BipedParameters:
         """The planar biped the planner plans for this robot (Table I's numbering).
 
@@ -120,43 +158,91 @@ class RealRobot:
             _TOE_SHARE * m["foot"], (1 - _TOE_SHARE) * m["foot"], _TOE_SHARE * m["foot"],
         )  # fmt: skip
 
+    def foot_objects(self) -> tuple[list[tuple[int, pin.GeometryObject]], float]:
+        """The geometry the model puts on each foot joint. A mesh counts as its convex hull: an
+        outer bound of the foot (so no collision is missed), and coal measures a hull against a
+        box in ~13 us where the mesh takes ~5 ms."""
+        import coal
 
-@functools.cache
-def _load(name: str) -> RealRobot:
-    import example_robot_data  # imported here: loading it costs ~0.5 s and only real robots need it
+        feet = []
+        for leg, chain in enumerate(self.description.legs, start=1):
+            jid = self.model.getJointId(chain.joints[-1])
+            for obj in self.foot_geometry.geometryObjects:
+                if obj.parentJoint != jid:
+                    continue
+                shape = obj.geometry
+                if isinstance(shape, coal.BVHModelBase):
+                    shape.buildConvexHull(False, "Qt")
+                    shape = shape.convex
+                feet.append((leg, pin.GeometryObject(obj.name, jid, obj.placement, shape)))
+        return feet, 0.0
 
-    description = REAL_ROBOTS[name]
-    wrapper = example_robot_data.load(name)
-    model = wrapper.model
+    def whole_body(self, points: dict[str, np.ndarray], t: np.ndarray, q_planar: np.ndarray) -> np.ndarray:
+        return self.solve_whole_body(points, t).q
+
+    def solve_whole_body(self, points: dict[str, np.ndarray], t: np.ndarray) -> WholeBodySolution:
+        """Joint trajectories that put the hips on H and the soles on the planned feet
+        (:class:`~stairs.robot.whole_body_ik.WholeBodyIK`), with the solver's errors and iterations."""
+        from stairs.robot.whole_body_ik import WholeBodyIK
+
+        hip = points["H"]
+        base = np.zeros((hip.shape[0], 3))
+        base[:, 0] = hip[:, 0] - self.geometry.hip_offset[0]
+        base[:, 2] = hip[:, 1] - self.geometry.hip_offset[1]
+        targets = sole_targets(points, self.geometry.leg_y, self.sole_offsets)
+        return WholeBodyIK(self).solve(base, targets, t)
+
+    def notes(self, theta_b: float) -> list[str]:
+        notes = super().notes(theta_b)
+        if self.source is not None and self.source.left_out:
+            notes.append(
+                f"robot.urdf: mesh geometry left out of {len(self.source.left_out)} links (a request reads no "
+                f"file): {', '.join(self.source.left_out[:10])}{', ...' if len(self.source.left_out) > 10 else ''}"
+            )
+        return notes
+
+    def describe(self) -> dict[str, Any]:
+        from dataclasses import asdict
+
+        out = super().describe()
+        out["summary"] = self.summary
+        out["geometry"] = asdict(self.geometry)
+        out["leg_joints"] = [list(leg.joints) for leg in self.description.legs]
+        return out
+
+
+def _measure(
+    model: pin.Model, collision: pin.GeometryModel, visual: pin.GeometryModel, description: RobotDescription
+) -> dict[str, Any]:
+    """The measured fields of a RealRobot, by FK at the neutral pose."""
     data = model.createData()
-    q = pin.neutral(model)
-    pin.framesForwardKinematics(model, data, q)
-    pin.updateGeometryPlacements(model, data, wrapper.collision_model, wrapper.collision_model.createData())
+    pin.framesForwardKinematics(model, data, pin.neutral(model))
 
     def joint(jname: str) -> int:
-        if not model.existJointName(jname):
-            raise RuntimeError(f"{name}: the model has no joint {jname!r}")
         return int(model.getJointId(jname))
 
     legs = description.legs
     # The foot's extent comes from its collision geometry, or its visual mesh where a model has
     # no collision geometry on the foot (the human model).
-    feet = wrapper.collision_model
+    feet = collision
     if not any(o.parentJoint == joint(legs[0].joints[-1]) for o in feet.geometryObjects):
-        feet = wrapper.visual_model
-    per_leg = [_leg_geometry(model, data, feet, leg, joint) for leg in legs]
+        feet = visual
+    per_leg = [leg_measures(model, data, feet, leg, joint, side) for side, leg in enumerate(legs)]
     thigh, shank, ankle_h, front, back, hip, _, knee_limit, _ = (
         float(np.mean(values)) for values in zip(*per_leg, strict=True)
     )
     reach = max(m.foot_reach for m in per_leg)  # a bound: the larger foot's
-    flexion = tuple(_flexion_signs(model, leg, joint) for leg in legs)
+    flexion = tuple(flexion_signs(model, leg, joint) for leg in legs)
     ankle_q = model.joints[joint(legs[0].ankle)].idx_q
     ankle_limits = (float(model.lowerPositionLimit[ankle_q]), float(model.upperPositionLimit[ankle_q]))
     dorsi, plantar = (abs(ankle_limits[1]), abs(ankle_limits[0])) if flexion[0][2] > 0 else (
         abs(ankle_limits[0]), abs(ankle_limits[1]))  # fmt: skip
-    hip_x = float(np.mean([data.oMi[joint(leg.hip)].translation[0] for leg in legs]))
-    hip_z = float(np.mean([data.oMi[joint(leg.hip)].translation[2] for leg in legs]))
     bend = min(0.5 * math.pi, knee_limit)
+    offsets = []
+    for leg, g in zip(legs, per_leg, strict=True):
+        ankle = data.oMi[joint(leg.ankle)].translation
+        foot_point = pin.SE3(np.eye(3), np.array([ankle[0], g.sole_y, ankle[2] - g.ankle_height]))
+        offsets.append(foot_point.inverse() * data.oMf[model.getFrameId(leg.sole)])
     geometry = SagittalGeometry(
         thigh=thigh,
         shank=shank,
@@ -165,116 +251,33 @@ def _load(name: str) -> RealRobot:
         foot_back=back,
         hip_height_max=hip,
         hip_height_min=ankle_h + LegGeometry(thigh, shank, front, 0.0).reach_at_knee(bend),
-        hip_offset=(hip_x, hip_z),
+        hip_offset=(
+            float(np.mean([data.oMi[joint(leg.hip)].translation[0] for leg in legs])),
+            float(np.mean([data.oMi[joint(leg.hip)].translation[2] for leg in legs])),
+        ),
         leg_y=(per_leg[0].sole_y, per_leg[1].sole_y),
         knee_limit=knee_limit,
         ankle_dorsiflexion=dorsi,
         ankle_plantarflexion=plantar,
         foot_reach=reach,
     )
-    leg_q = tuple(np.array([model.joints[joint(j)].idx_q for j in leg.joints]) for leg in legs)
-    leg_v = tuple(np.array([model.joints[joint(j)].idx_v for j in leg.joints]) for leg in legs)
-    sole_ids = tuple(int(model.getFrameId(leg.sole)) for leg in legs)
-    masses = _segment_masses(model, legs, joint)
-    offsets = []
-    for leg, g in zip(legs, per_leg, strict=True):
-        ankle = data.oMi[joint(leg.ankle)].translation
-        foot_point = pin.SE3(np.eye(3), np.array([ankle[0], g.sole_y, ankle[2] - g.ankle_height]))
-        offsets.append(foot_point.inverse() * data.oMf[model.getFrameId(leg.sole)])
-    return RealRobot(
-        description, model, wrapper.collision_model, wrapper.visual_model, feet, str(wrapper.urdf), geometry,
-        leg_q, leg_v, sole_ids, masses, tuple(offsets), flexion,  # type: ignore[arg-type]  # two legs each
-    )  # fmt: skip
+    return {
+        "foot_geometry": feet,
+        "geometry": geometry,
+        "leg_q": tuple(np.array([model.joints[joint(j)].idx_q for j in leg.joints]) for leg in legs),
+        "leg_v": tuple(np.array([model.joints[joint(j)].idx_v for j in leg.joints]) for leg in legs),
+        "sole_ids": tuple(int(model.getFrameId(leg.sole)) for leg in legs),
+        "masses": segment_masses(model, legs, joint),
+        "sole_offsets": tuple(offsets),
+        "flexion": flexion,
+    }
 
 
-class _LegMeasures(NamedTuple):
-    """One leg's measures at the neutral pose, in [m] and [rad] (SagittalGeometry averages them)."""
+@functools.cache
+def _load(name: str) -> RealRobot:
+    import example_robot_data  # imported here: loading it costs ~0.5 s and only real robots need it
 
-    thigh: float
-    shank: float
-    ankle_height: float
-    foot_front: float
-    foot_back: float
-    hip_height: float
-    sole_y: float
-    knee_limit: float
-    foot_reach: float
-
-
-def _leg_geometry(
-    model: pin.Model, data: pin.Data, collision: pin.GeometryModel, leg: LegChain, joint: Callable[[str], int]
-) -> _LegMeasures:
-    hip = data.oMi[joint(leg.hip)].translation
-    knee = data.oMi[joint(leg.knee)].translation
-    ankle = data.oMi[joint(leg.ankle)].translation
-    foot_joint = joint(leg.joints[-1])
-    corners = []
-    for obj in collision.geometryObjects:
-        if obj.parentJoint != foot_joint:
-            continue
-        obj.geometry.computeLocalAABB()
-        lo, hi = np.asarray(obj.geometry.aabb_local.min_), np.asarray(obj.geometry.aabb_local.max_)
-        placement = data.oMi[foot_joint] * obj.placement
-        for corner in np.array(np.meshgrid(*zip(lo, hi, strict=True))).T.reshape(-1, 3):
-            corners.append(placement.act(corner))
-    if not corners:
-        raise RuntimeError(f"no collision geometry on the foot joint {leg.joints[-1]!r}")
-    pts = np.array(corners)
-    sole_z = float(pts[:, 2].min())
-    sagittal = [0, 2]
-    knee_id = joint(leg.knee)
-    idx = model.joints[knee_id].idx_q
-    # The knee bends one way; its limit on that side is how far it can bend.
-    knee_limit = max(abs(float(model.upperPositionLimit[idx])), abs(float(model.lowerPositionLimit[idx])))
-    # Sagittal distance of each corner from the planar foot, the segment under the ankle.
-    front = float(pts[:, 0].max() - ankle[0])
-    along = np.clip(pts[:, 0] - ankle[0], 0.0, front)
-    reach = float(np.max(np.hypot(pts[:, 0] - ankle[0] - along, pts[:, 2] - sole_z)))
-    return _LegMeasures(
-        float(np.linalg.norm((knee - hip)[sagittal])),
-        float(np.linalg.norm((ankle - knee)[sagittal])),
-        float(ankle[2] - sole_z),
-        front,
-        float(ankle[0] - pts[:, 0].min()),
-        float(hip[2] - sole_z),
-        float(data.oMf[model.getFrameId(leg.sole)].translation[1]),
-        knee_limit,
-        reach,
+    wrapper = example_robot_data.load(name)
+    return RealRobot.build(
+        REAL_ROBOTS[name], wrapper.model, wrapper.collision_model, wrapper.visual_model, str(wrapper.urdf)
     )
-
-
-def _flexion_signs(model: pin.Model, leg: LegChain, joint: Callable[[str], int]) -> tuple[float, float, float]:
-    """Which way the hip, knee and ankle pitch joints flex, by FK at the neutral pose."""
-    data = model.createData()
-    q0 = pin.neutral(model)
-
-    def moved(jname: str) -> pin.Data:
-        q = q0.copy()
-        q[model.joints[joint(jname)].idx_q] += 1e-3
-        pin.framesForwardKinematics(model, data, q)
-        return data
-
-    pin.framesForwardKinematics(model, data, q0)
-    knee_x = float(data.oMi[joint(leg.knee)].translation[0])
-    ankle_x = float(data.oMi[joint(leg.ankle)].translation[0] - data.oMi[joint(leg.knee)].translation[0])
-    sole = model.getFrameId(leg.sole)
-    forward = np.array(data.oMf[sole].rotation).T @ np.array([1.0, 0.0, 0.0])  # world x in the sole frame
-    hip = 1.0 if float(moved(leg.hip).oMi[joint(leg.knee)].translation[0]) > knee_x else -1.0
-    d = moved(leg.knee)
-    shank_x = float(d.oMi[joint(leg.ankle)].translation[0] - d.oMi[joint(leg.knee)].translation[0])
-    knee = 1.0 if shank_x < ankle_x else -1.0
-    ankle = 1.0 if float((moved(leg.ankle).oMf[sole].rotation @ forward)[2]) > 0.0 else -1.0
-    return hip, knee, ankle
-
-
-def _segment_masses(model: pin.Model, legs: tuple[LegChain, LegChain], joint: Callable[[str], int]) -> dict[str, float]:
-    def body(jname: str) -> float:
-        return float(model.inertias[joint(jname)].mass)
-
-    total = float(pin.computeTotalMass(model))
-    leg = legs[0]
-    knee_at = leg.joints.index(leg.knee)
-    thigh = sum(body(j) for j in leg.joints[:knee_at])
-    shank = body(leg.knee)
-    foot = sum(body(j) for j in leg.joints[knee_at + 1 :])
-    return {"thigh": thigh, "shank": shank, "foot": foot, "torso": total - 2 * (thigh + shank + foot)}

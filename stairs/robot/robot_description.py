@@ -4,6 +4,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import pinocchio as pin
+
+from stairs.exceptions import InvalidRobotModel
+
 __all__ = ["LegChain", "RobotDescription"]
 
 
@@ -45,3 +49,29 @@ class RobotDescription:
     legs: tuple[LegChain, LegChain]
     toe_off: float
     toe_joint: bool = False
+
+    def check(self, model: pin.Model) -> None:
+        """Raise InvalidRobotModel (``legs.<side>.<what>``, with the valid names) unless every
+        name exists in ``model`` and each leg is one chain of 1-DoF joints."""
+        joints = tuple(model.names[j] for j in range(2, model.njoints))  # after the universe and the base
+        frames = tuple(f.name for f in model.frames)
+        for side, leg in enumerate(self.legs):
+            for i, name in enumerate(leg.joints):
+                if not model.existJointName(name):
+                    raise InvalidRobotModel(f"legs.{side}.joints.{i}", f"the model has no joint {name!r}", joints)
+                if model.joints[model.getJointId(name)].nq != 1:
+                    raise InvalidRobotModel(f"legs.{side}.joints.{i}", f"joint {name!r} is not a 1-DoF joint")
+            ids = [model.getJointId(name) for name in leg.joints]
+            for i in range(1, len(ids)):
+                if model.parents[ids[i]] != ids[i - 1]:
+                    raise InvalidRobotModel(
+                        f"legs.{side}.joints.{i}", f"joint {leg.joints[i]!r} is not a child of {leg.joints[i - 1]!r}"
+                    )
+            for role in ("hip", "knee", "ankle"):
+                name = getattr(leg, role)
+                if name not in leg.joints:
+                    raise InvalidRobotModel(
+                        f"legs.{side}.{role}", f"{name!r} is not one of the leg's joints", leg.joints
+                    )
+            if not model.existFrame(leg.sole):
+                raise InvalidRobotModel(f"legs.{side}.sole", f"the model has no frame {leg.sole!r}", frames)

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
 from stairs.exceptions import RobotCannotFollow
-from stairs.robot.real_robot import RealRobot
+
+if TYPE_CHECKING:  # the robot builds its solver: a run-time import would be circular
+    from stairs.robot.real_robot import RealRobot
 
 __all__ = ["WholeBodyIK", "WholeBodySolution"]
 

@@ -4,10 +4,12 @@ Entity tree (one subtree per strategy ``<s>``):
 
 - ``/stairs``: the stair outline, static.
 - ``/metrics``: the comparison table as a markdown text document, static.
-- ``/<s>/paper_toe_foot/...``: the robot loaded from its URDF (rerun's URDF support), static
-  geometry; ``/<s>/urdf_joints/<joint>``: its joint transforms on the ``t`` timeline.
-- ``/<s>/<robot>/<object>`` instead, for a real robot: each visual mesh of its package, moved
-  on ``t`` (:mod:`service.robot_meshes`).
+- ``/<s>/<urdf name>/...``: a robot that comes with a URDF reading no file (the paper's,
+  ``paper_toe_foot``; a request's URDF robot, under its ``<robot name>``) loaded through rerun's
+  URDF support, static geometry; ``/<s>/urdf_joints/<joint>``: its joint transforms on the ``t``
+  timeline; ``/<s>/urdf_root``: its root frame (moving on ``t`` for a free-flying base).
+- ``/<s>/<robot>/<object>`` instead, for a robot of example-robot-data: each visual mesh of its
+  package, moved on ``t`` (:mod:`stairs.service.robot_meshes`).
 - ``/<s>/robot/{torso,leg1,leg2}``: the same links as line strips (a light stick figure), on ``t``.
 - ``/<s>/paths/{hip,ankle1,ankle2,toe1,toe2}``: point paths at the animation rate, static.
 - ``/<s>/zmp/point``, ``/<s>/support/edges``: the ZMP and the support polygon on the ground, on ``t``.
@@ -20,17 +22,17 @@ from __future__ import annotations
 
 import tempfile
 from pathlib import Path
+from xml.etree import ElementTree as ET
 
 import numpy as np
+import pinocchio as pin
 import rerun as rr
 import rerun.blueprint as rrb
 import rerun.urdf as rru
 
 from stairs.planning.metrics import joint_derivatives
 from stairs.planning.plan_result import Plan, StrategyPlan
-from stairs.robot.catalogue import PAPER_ROBOT
-from stairs.robot.real_robot import RealRobot
-from stairs.robot.urdf import to_urdf
+from stairs.robot.model import JOINT_NAMES
 from stairs.service.robot_meshes import log_robot_meshes
 
 __all__ = ["ANIMATION_RATE_HZ", "JOINT_NAMES", "build_recording"]
@@ -38,9 +40,6 @@ __all__ = ["ANIMATION_RATE_HZ", "JOINT_NAMES", "build_recording"]
 ANIMATION_RATE_HZ = 50.0
 """[Hz] rate of the animated robot, ZMP, support polygon and the derivative series; the joint
 angles keep the plan's full rate."""
-
-JOINT_NAMES = ("base_x", "H", "torso", "hip1", "K1", "A1", "S1", "hip2", "K2", "A2", "S2")
-"""URDF joints in the order of :meth:`robot.model.BipedModel.configuration`."""
 
 _COLORS = {"brachistochrone": (230, 120, 30), "circular": (40, 150, 220), "virtual_slope": (120, 190, 60)}
 _CHAINS = (("H", "U"), ("H", "K1", "A1", "S1", "T1"), ("H", "K2", "A2", "S2", "T2"))
@@ -51,6 +50,14 @@ def _xyz(xz: np.ndarray) -> np.ndarray:
     """Sagittal [x, z] points as 3D [x, 0, z]."""
     xz = np.asarray(xz, dtype=np.float32)
     return np.stack([xz[..., 0], np.zeros_like(xz[..., 0]), xz[..., 1]], axis=-1)
+
+
+def _entity(plan: Plan) -> str:
+    """The entity-path part of the robot's geometry: its URDF's robot name (rerun's URDF
+    support), else the robot's name (its meshes)."""
+    if plan.robot.urdf_text is None:
+        return plan.robot.name
+    return ET.fromstring(plan.robot.urdf_text).get("name", plan.robot.name)
 
 
 def _blueprint(strategies: list[str], robot_name: str) -> rrb.Blueprint:
@@ -100,40 +107,47 @@ def _metrics_markdown(plan: Plan) -> str:
 
 
 def _log_urdf(
-    rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_path: Path, frames: np.ndarray, anim: list
+    rec: rr.RecordingStream, name: str, tree: rru.UrdfTree, model: pin.Model, q: np.ndarray, anim: list
 ) -> None:
-    """The paper's robot from its URDF, joints driven by the planned configuration."""
-    name = sp.strategy
-    # The prefix is one entity-path part: rerun escapes any slash in it.
-    tree = rru.UrdfTree.from_file_path(
-        urdf_path, entity_path_prefix=name, frame_prefix=f"{name}/", static_transform_entity_path=f"/{name}/tf_static"
-    )
+    """A robot from its URDF (rerun's URDF support), each joint of the Pinocchio ``model``
+    driven by its column of the configurations ``q`` (frames, nq); a free-flying root moves the
+    URDF's root frame."""
     tree.log_urdf_to_recording(rec)
     # Hang the URDF's root frame on the scene's root, where the stairs and paths live.
-    rec.log(
-        f"/{name}/urdf_root",
-        rr.Transform3D(translation=[0.0, 0.0, 0.0], parent_frame="tf#/", child_frame=f"{name}/{tree.root_link().name}"),
-        static=True,
-    )
-    q = plan.robot.configuration(sp.points["H"][frames], sp.joints[frames])
-    for i, joint_name in enumerate(JOINT_NAMES):
+    root = f"/{name}/urdf_root"
+    child = f"{name}/{tree.root_link().name}"
+    floating = model.njoints > 1 and model.joints[1].nq == 7
+    if floating:
+        rr.send_columns(
+            root,
+            indexes=anim,
+            columns=rr.Transform3D.columns(translation=q[:, 0:3], quaternion=q[:, 3:7]),
+            recording=rec,
+        )
+        rec.log(root, rr.Transform3D.from_fields(parent_frame="tf#/", child_frame=child), static=True)
+    else:
+        rec.log(root, rr.Transform3D(translation=[0.0, 0.0, 0.0], parent_frame="tf#/", child_frame=child), static=True)
+    for j in range(2 if floating else 1, model.njoints):
+        joint_name, idx = model.names[j], model.joints[j].idx_q
+        if model.joints[j].nq != 1:
+            continue
         joint = tree.get_joint_by_name(joint_name)
         if joint is None:
             raise KeyError(f"URDF has no joint {joint_name!r}")
-        if np.ptp(q[:, i]) == 0.0:  # a joint that never moves (the torso) is logged once
+        if np.ptp(q[:, idx]) == 0.0:  # a joint that never moves (the torso) is logged once
             rec.log(
-                f"/{name}/urdf_joints/{joint_name}", joint.compute_transform(float(q[0, i]), clamp=False), static=True
+                f"/{name}/urdf_joints/{joint_name}", joint.compute_transform(float(q[0, idx]), clamp=False), static=True
             )
             continue
         rr.send_columns(
             f"/{name}/urdf_joints/{joint_name}",
             indexes=anim,
-            columns=joint.compute_transform_columns(q[:, i].tolist(), clamp=False),
+            columns=joint.compute_transform_columns(q[:, idx].tolist(), clamp=False),
             recording=rec,
         )
 
 
-def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_path: Path) -> None:
+def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_path: Path | None) -> None:
     name = sp.strategy
     color = _COLORS.get(name, (200, 200, 200))
     t = sp.t
@@ -143,14 +157,24 @@ def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_pa
     anim = [rr.TimeColumn("t", duration=t[frames])]
     full = [rr.TimeColumn("t", duration=t)]
 
-    if plan.robot_name == PAPER_ROBOT:
-        _log_urdf(rec, plan, sp, urdf_path, frames, anim)
-    else:
+    robot = plan.robot
+    if robot.reports_configuration:
         if sp.configuration is None:
-            raise ValueError(f"{name}: a plan for {plan.robot_name} carries no configuration")
-        skipped = log_robot_meshes(
-            rec, f"/{name}/{plan.robot_name}", RealRobot.load(plan.robot_name), sp.configuration[frames], t[frames]
+            raise ValueError(f"{name}: a plan for {robot.name} carries no configuration")
+        q = sp.configuration[frames]
+    else:
+        q = robot.planar.configuration(sp.points["H"][frames], sp.joints[frames])
+    if urdf_path is not None:
+        # The prefix is one entity-path part: rerun escapes any slash in it.
+        tree = rru.UrdfTree.from_file_path(
+            urdf_path,
+            entity_path_prefix=name,
+            frame_prefix=f"{name}/",
+            static_transform_entity_path=f"/{name}/tf_static",
         )
+        _log_urdf(rec, name, tree, robot.full_model, q, anim)
+    else:
+        skipped = log_robot_meshes(rec, f"/{name}/{robot.name}", robot, q, t[frames])
         if skipped:
             rec.log(
                 f"/{name}/events",
@@ -226,12 +250,14 @@ def build_recording(plan: Plan, recording_id: str | None = None) -> bytes:
     rec = rr.RecordingStream("stairs", recording_id=recording_id, send_properties=False)
     stream = rr.binary_stream(recording=rec)
     strategies = list(plan.plans)
-    rec.send_blueprint(_blueprint(strategies, plan.robot_name))
+    rec.send_blueprint(_blueprint(strategies, _entity(plan)))
     rec.log("/stairs", rr.LineStrips3D([_xyz(plan.stairs.profile())], colors=[(150, 150, 150)]), static=True)
     rec.log("/metrics", rr.TextDocument(_metrics_markdown(plan), media_type=rr.MediaType.MARKDOWN), static=True)
     with tempfile.TemporaryDirectory() as folder:
-        urdf_path = Path(folder) / "paper_toe_foot.urdf"
-        urdf_path.write_text(to_urdf(plan.robot.parameters))
+        urdf_path = None
+        if plan.robot.urdf_text is not None:  # the robot comes with a URDF that reads no file
+            urdf_path = Path(folder) / f"{plan.robot.name}.urdf"
+            urdf_path.write_text(plan.robot.urdf_text)
         for sp in plan.plans.values():
             _log_strategy(rec, plan, sp, urdf_path)
     rec.flush()

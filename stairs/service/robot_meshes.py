@@ -15,7 +15,7 @@ import numpy as np
 import pinocchio as pin
 import rerun as rr
 
-from stairs.robot.real_robot import RealRobot
+from stairs.robot.robot import Robot
 
 __all__ = ["MESH_TYPES", "log_robot_meshes"]
 
@@ -26,15 +26,13 @@ primitive shapes) are left out of the recording and counted in the returned list
 _COLOR = (170, 175, 185, 255)
 
 
-def log_robot_meshes(
-    rec: rr.RecordingStream, root: str, robot: RealRobot, q: np.ndarray, times: np.ndarray
-) -> list[str]:
+def log_robot_meshes(rec: rr.RecordingStream, root: str, robot: Robot, q: np.ndarray, times: np.ndarray) -> list[str]:
     """Log ``robot``'s meshes under ``root`` at configurations ``q`` (n, nq) and ``times`` [s].
 
     Returns:
         The names of the visual objects that could not be logged (no mesh file Rerun opens).
     """
-    model, visual = robot.model, robot.visual
+    model, visual = robot.full_model, robot.visual
     data, vdata = model.createData(), visual.createData()
     n = q.shape[0]
     count = len(visual.geometryObjects)

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import pinocchio as pin
 
-from stairs.planning.gait_parameters import FootParameters
 from stairs.robot.catalogue import PAPER_ROBOT, REAL_ROBOTS
-from stairs.robot.parameters import BipedParameters
+from stairs.robot.paper_robot import PaperRobot
 
 __all__ = ["robot_table"]
 
@@ -21,12 +20,13 @@ def robot_table() -> str:
     """Markdown table: the paper's biped (Table I) and each real robot, geometry by Pinocchio FK."""
     from stairs.robot.real_robot import RealRobot  # loads example-robot-data
 
-    p = BipedParameters()
+    paper = PaperRobot()
+    p = paper.parameters
     rows = [
         _HEADER,
         "|---|---|---|---|---|---|---|---|---|---|---|",
         f"| {PAPER_ROBOT} (Table I) | {p.total_mass:.1f} | {p.l1:.3f} | {p.l2:.3f} | 0 | {p.l6 + p.l7:.3f} / 0 "
-        f"| {p.l1 + p.l2:.3f} / - | - | - | yes | {FootParameters().theta_b:.3f} |",
+        f"| {p.l1 + p.l2:.3f} / - | - | - | yes | {paper.toe_off:.3f} |",
     ]
     for name in REAL_ROBOTS:
         r = RealRobot.load(name)
@@ -35,6 +35,6 @@ def robot_table() -> str:
             f"| {name} | {pin.computeTotalMass(r.model):.1f} | {g.thigh:.3f} | {g.shank:.3f} | {g.ankle_height:.3f} "
             f"| {g.foot_front:.3f} / {g.foot_back:.3f} | {g.hip_height_max:.3f} / {g.hip_height_min:.3f} "
             f"| {g.knee_limit:.3f} | {g.ankle_dorsiflexion:.3f} / {g.ankle_plantarflexion:.3f} "
-            f"| {'yes' if r.description.toe_joint else 'no'} | {r.description.toe_off:.3f} |"
+            f"| {'yes' if r.toe_joint else 'no'} | {r.toe_off:.3f} |"
         )
     return "\n".join(rows)

@@ -10,7 +10,8 @@ from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.planning.stairs import Stairs
 from stairs.planning.swing import lift_off
-from stairs.robot.parameters import LegGeometry
+from stairs.robot.paper_robot import PaperRobot
+from stairs.robot.parameters import BipedParameters, LegGeometry
 
 TIMING, FOOT = Timing(), FootParameters()
 
@@ -45,7 +46,7 @@ def test_longer_legs_plan_higher_hips_end_to_end() -> None:
     low = plan(PlannerConfig(strategies=("brachistochrone",), steps=1, rate_hz=100.0))
     tall = plan(
         PlannerConfig(
-            robot=low.robot.parameters.__class__(l1=0.5, l2=0.5, l3=0.5, l4=0.5),
+            robot=PaperRobot(BipedParameters(l1=0.5, l2=0.5, l3=0.5, l4=0.5)),
             strategies=("brachistochrone",),
             steps=1,
             rate_hz=100.0,

@@ -45,7 +45,7 @@ def _fail(data: Any) -> StairsError:
         ({"ik_seed": -1}, "ik_seed: Input should be greater than or equal to 0 (got -1)"),
         (
             {"robot": {"name": "atlas"}},
-            "robot.name: Input should be 'paper_toe_foot', 'talos_legs', 'romeo', 'g1' or 'human' (got 'atlas')",
+            "robot.name: Input should be 'paper_toe_foot', 'talos_legs', 'romeo', 'g1', 'human' or 'urdf' (got 'atlas')",
         ),
         (
             {"robot": {"name": "g1", "links": {"l1": 0.5}}},

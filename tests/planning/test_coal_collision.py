@@ -12,9 +12,10 @@ from stairs.planning.feet import AIRBORNE
 from stairs.planning.plan_result import Plan
 from stairs.planning.stairs import Stairs
 from stairs.planning.strategy_planner import COAL_BROAD_PHASE
-from stairs.robot.model import BipedModel
+from stairs.robot.paper_robot import PaperRobot
 
-MODEL = BipedModel.build()
+ROBOT = PaperRobot()
+MODEL = ROBOT.planar
 STAIRS = Stairs(0.17, 0.29, 2, MODEL.parameters.leg(1).foot)
 
 
@@ -37,7 +38,7 @@ def _pose(ankle: tuple[float, float], foot_angle: float = 0.0) -> np.ndarray:
 
 
 def _foot(q: np.ndarray) -> FootDistance:
-    collision = StairsCollision.planar(MODEL, STAIRS)
+    collision = StairsCollision.for_robot(ROBOT, STAIRS)
     check = np.array([[True], [False]])
     ignore = np.zeros((2, 1, collision.segments), dtype=bool)
     return collision.distances(q, check, ignore)[0]
@@ -100,7 +101,7 @@ def test_a_real_foot_is_its_lowest_hull_point_above_the_landing(lift: float) -> 
 
     robot = RealRobot.load("talos_legs")
     stairs = Stairs(0.17, 0.29, 2, robot.geometry.foot_front)
-    collision = StairsCollision.real(robot, stairs)
+    collision = StairsCollision.for_robot(robot, stairs)
     q = robot.neutral()
     q[2] = robot.geometry.hip_height_max - robot.geometry.hip_offset[1] + lift  # soles at z = lift
     q[0] = 0.05  # the whole foot over the landing, clear of its nosing

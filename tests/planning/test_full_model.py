@@ -143,7 +143,7 @@ def test_real_feet_never_enter_the_stairs(real_plan: Plan) -> None:
     from stairs.robot.real_robot import RealRobot
 
     robot = RealRobot.load(real_plan.robot_name)
-    hulls = StairsCollision.real(robot, real_plan.stairs)
+    hulls = StairsCollision.for_robot(robot, real_plan.stairs)
     model, data = robot.model, robot.model.createData()
     gdata = hulls.geometry.createData()
     for sp in real_plan.plans.values():
@@ -211,9 +211,7 @@ def test_a_real_robot_without_a_toe_joint_needs_a_rigid_foot() -> None:
     from stairs.robot.real_robot import RealRobot
 
     with pytest.raises(RequestError) as err:
-        PlannerConfig(
-            robot=RealRobot.load("talos_legs").parameters(), robot_name="talos_legs", foot=FootParameters(theta_a=0.0)
-        )
+        PlannerConfig(robot=RealRobot.load("talos_legs"), foot=FootParameters(theta_a=0.0))
     assert str(err.value) == "foot: talos_legs has no toe joint: its foot must be rigid (FootParameters.rigid)"
 
 

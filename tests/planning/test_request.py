@@ -14,7 +14,7 @@ from stairs.robot.parameters import BipedParameters
 
 def test_defaults_are_the_papers_tables() -> None:
     config = parse_request({}).to_config()
-    assert config.robot == BipedParameters(
+    assert config.robot.parameters == BipedParameters(
         l1=0.40, l2=0.40, l3=0.40, l4=0.40, l5=0.30, l6=0.12, l7=0.05, l8=0.12, l9=0.05,
         m1=6, m2=4, m3=6, m4=4, m5=30, m6=0.70, m7=0.15, m8=0.70, m9=0.15,
     )  # fmt: skip

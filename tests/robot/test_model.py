@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from stairs.exceptions import InvalidParameter
 from stairs.robot import POINTS, BipedModel, BipedParameters, to_urdf
+from stairs.robot.model import JOINT_NAMES
 
 angles = st.floats(-math.pi, math.pi, allow_nan=False)
 lengths = st.floats(0.05, 1.0)
@@ -70,23 +71,43 @@ def test_total_mass_is_the_sum_of_table_one() -> None:
     assert model.parameters.total_mass == pytest.approx(51.7)
 
 
-def test_urdf_export_loads_into_pinocchio_with_identical_kinematics() -> None:
+def test_the_model_is_its_urdf_with_thin_rod_links() -> None:
+    """One description: the model is Pinocchio's reading of ``to_urdf``, and every link is a
+    thin rod (mass, centre at mid-length, I = m l^2 / 12 across it), written out here."""
     params = BipedParameters(l1=0.45, l4=0.38, l7=0.06, m5=25.0)
     ours = BipedModel.build(params)
     urdf = pin.buildModelFromXML(to_urdf(params))
-    assert pin.computeTotalMass(urdf) == pytest.approx(params.total_mass)
-    rng = np.random.default_rng(7)
-    names = ["base_x", "H", "torso", "hip1", "K1", "A1", "S1", "hip2", "K2", "A2", "S2"]
-    for _ in range(20):
-        q = rng.uniform(-2, 2, 11)
-        q_urdf = np.zeros(urdf.nq)
-        for i, name in enumerate(names):
-            q_urdf[urdf.joints[urdf.getJointId(name)].idx_q] = q[i]
-        data = urdf.createData()
-        pin.framesForwardKinematics(urdf, data, q_urdf)
-        mine = ours.points(q[None])[0]
-        for i, point in enumerate(POINTS):
-            np.testing.assert_allclose(data.oMf[urdf.getFrameId(point)].translation[[0, 2]], mine[i], atol=1e-12)
+    assert [urdf.names[j] for j in range(urdf.njoints)] == list(ours.model.names)
+    assert [f.name for f in urdf.frames] == [f.name for f in ours.model.frames]
+    rods = {
+        "torso": (params.m5, params.l5, 2),
+        "hip1": (params.m1, params.l1, 0), "K1": (params.m2, params.l2, 0),
+        "A1": (params.m6, params.l6, 0), "S1": (params.m7, params.l7, 0),
+        "hip2": (params.m3, params.l3, 0), "K2": (params.m4, params.l4, 0),
+        "A2": (params.m8, params.l8, 0), "S2": (params.m9, params.l9, 0),
+    }  # fmt: skip
+    for joint, (mass, length, axis) in rods.items():
+        inertia = ours.model.inertias[ours.model.getJointId(joint)]
+        assert inertia.mass == pytest.approx(mass), joint
+        lever = np.zeros(3)
+        lever[axis] = 0.5 * length
+        np.testing.assert_allclose(inertia.lever, lever, atol=1e-12, err_msg=joint)
+        across = [k for k in range(3) if k != axis]
+        np.testing.assert_allclose(np.diag(inertia.inertia)[across], mass * length**2 / 12.0, rtol=1e-9)
+    for joint in ("base_x", "H"):
+        assert ours.model.inertias[ours.model.getJointId(joint)].mass == 0.0
+
+
+def test_configuration_columns_follow_the_joint_names() -> None:
+    model = BipedModel.build()
+    th = np.arange(1.0, 10.0) / 10.0
+    q = model.configuration(np.array([[0.3, 0.9]]), th[None])[0]
+    by_name = {name: q[model.model.joints[model.model.getJointId(name)].idx_q] for name in JOINT_NAMES}
+    assert by_name["base_x"] == 0.3
+    assert by_name["H"] == 0.9
+    assert by_name["torso"] == pytest.approx(0.5 * math.pi - th[4])
+    assert by_name["K2"] == th[3]
+    assert by_name["S1"] == pytest.approx(th[6] - th[5])
 
 
 def test_bad_link_length_names_the_parameter() -> None:

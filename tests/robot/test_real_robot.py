@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from stairs.exceptions import RequestError
+from stairs.exceptions import InvalidRobotModel
 from stairs.robot.catalogue import REAL_ROBOTS, ROBOT_NAMES
 from stairs.robot.real_robot import RealRobot
 
@@ -36,7 +36,7 @@ def test_geometry_is_the_models_own_forward_kinematics(name: str) -> None:
 @pytest.mark.parametrize("name", list(REAL_ROBOTS))
 def test_planar_parameters_follow_the_geometry(name: str) -> None:
     robot = RealRobot.load(name)
-    p, g = robot.parameters(), robot.geometry
+    p, g = robot.parameters, robot.geometry
     assert (p.l1, p.l3) == (g.thigh, g.thigh)
     assert p.l2 == pytest.approx(g.shank + g.ankle_height)
     assert p.l6 + p.l7 == pytest.approx(g.foot_front)
@@ -51,10 +51,11 @@ def test_the_robots_differ_in_size() -> None:
 
 
 def test_unknown_robot_lists_the_choices() -> None:
-    with pytest.raises(RequestError) as err:
+    with pytest.raises(InvalidRobotModel) as err:
         RealRobot.load("atlas")
-    assert str(err.value) == "robot.name: unknown robot 'atlas'; valid choices: talos_legs, romeo, g1, human"
-    assert ROBOT_NAMES == ("paper_toe_foot", "talos_legs", "romeo", "g1", "human")
+    assert str(err.value) == "name: unknown robot 'atlas'; valid choices: talos_legs, romeo, g1, human"
+    assert err.value.choices == tuple(REAL_ROBOTS)
+    assert ROBOT_NAMES == ("paper_toe_foot", "talos_legs", "romeo", "g1", "human", "urdf")
 
 
 @pytest.mark.parametrize("name", list(REAL_ROBOTS))

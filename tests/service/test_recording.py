@@ -135,7 +135,8 @@ def test_urdf_joints_follow_the_planned_angles(chunks: dict[str, list], small_pl
         batch = root.to_record_batch()
         assert batch.column("Transform3D:parent_frame").to_pylist() == [["tf#/"]]
         assert batch.column("Transform3D:child_frame").to_pylist() == [[f"{name}/world"]]
-        q = small_plan.robot.configuration(sp.points["H"][::step], sp.joints[::step])
+        planar = small_plan.robot.planar
+        q = planar.configuration(sp.points["H"][::step], sp.joints[::step])[:, list(planar.columns)]
         for i, joint in enumerate(JOINT_NAMES):
             if joint in ("base_x", "H"):
                 continue  # prismatic joints: a translation, checked below

@@ -1,0 +1,123 @@
+"""The one interface the planner, the checks and the outputs see of a robot."""
+
+from __future__ import annotations
+
+import functools
+from abc import ABC, abstractmethod
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from stairs.robot.model import BipedModel
+from stairs.robot.parameters import BipedParameters
+
+__all__ = ["Robot"]
+
+
+class Robot(ABC):
+    """A biped to plan for: the planar 9-link biped the paper's planner plans with, and the full
+    Pinocchio model the plan is checked on and carried to.
+
+    A request resolves its robot once (:meth:`stairs.planning.request.PlanRequest.to_config`);
+    every stage asks the robot instead of asking which kind of robot it is. Subclasses:
+    :class:`~stairs.robot.paper_robot.PaperRobot` (the paper's planar biped, whose full model is
+    the planar one) and :class:`~stairs.robot.real_robot.RealRobot` (a 3-D biped from
+    example-robot-data or from a request's URDF).
+
+    Attributes:
+        visual: the visual geometry on :attr:`full_model` (a field or a property of the subclass).
+    """
+
+    visual: pin.GeometryModel
+
+    @property
+    @abstractmethod
+    def name(self) -> str:
+        """The request's ``robot.name`` for this robot."""
+
+    @property
+    @abstractmethod
+    def summary(self) -> str:
+        """One line for results and docs."""
+
+    @property
+    @abstractmethod
+    def parameters(self) -> BipedParameters:
+        """The planar biped planned for (Table I's numbering), lengths in [m], masses in [kg]."""
+
+    @property
+    @abstractmethod
+    def full_model(self) -> pin.Model:
+        """The Pinocchio model whose configurations :meth:`whole_body` returns (all link masses)."""
+
+    @property
+    @abstractmethod
+    def toe_joint(self) -> bool:
+        """Whether the feet bend at the toe (else a foot is rigid: ``foot.theta_a`` is 0)."""
+
+    @property
+    @abstractmethod
+    def toe_off(self) -> float:
+        """The default foot pitch at lift-off, ``foot.theta_b``, in [rad]."""
+
+    @property
+    def heel(self) -> float:
+        """Foot length behind the planar ankle point, in [m] (the stairs leave room for it)."""
+        return 0.0
+
+    @property
+    def ankle_height(self) -> float:
+        """Height of the ankle joint above the planar ankle point (on the sole), in [m]."""
+        return 0.0
+
+    @property
+    def foot_reach(self) -> float:
+        """Farthest a foot's geometry comes from the planar foot segment, in [m]."""
+        return 0.0
+
+    @property
+    def urdf_text(self) -> str | None:
+        """A URDF of :attr:`full_model` that reads no file (primitive shapes only), shown through
+        rerun's URDF support; None where the robot is shown with its package's meshes."""
+        return None
+
+    @functools.cached_property
+    def planar(self) -> BipedModel:
+        """The planar biped's Pinocchio model (built once per robot)."""
+        return BipedModel.build(self.parameters)
+
+    @abstractmethod
+    def foot_objects(self) -> tuple[list[tuple[int, pin.GeometryObject]], float]:
+        """Each foot's collision geometry on :attr:`full_model`, as (leg 1 or 2, object) pairs,
+        and the padding [m] added to every distance (a capsule's radius on a segment foot)."""
+
+    @abstractmethod
+    def whole_body(self, points: dict[str, np.ndarray], t: np.ndarray, q_planar: np.ndarray) -> np.ndarray:
+        """Configurations (n, full_model.nq) that carry the planned points (``H`` and both feet,
+        (n, 2) each in [m]) at times ``t`` [s] to the full model; ``q_planar`` are the planar
+        model's. Raises RobotCannotFollow where the robot's joints cannot."""
+
+    @property
+    def reports_configuration(self) -> bool:
+        """Whether a plan's ``configuration`` is this robot's own (not the planar model's)."""
+        return True
+
+    def notes(self, theta_b: float) -> list[str]:
+        """What a plan for this robot should say in its warnings; ``theta_b`` [rad] is the plan's
+        lift-off pitch."""
+        if self.toe_joint:
+            return []
+        return [
+            f"{self.name} has no toe joint: its rigid foot rolls about its toe tip from the start of double "
+            f"support to foot.theta_b = {theta_b:.4f} rad at lift-off (foot.theta_a = 0)"
+        ]
+
+    def describe(self) -> dict[str, Any]:
+        """The result's ``robot`` section: the name, the planar links and masses used."""
+        used = self.parameters
+        return {
+            "name": self.name,
+            "links": {f"l{i}": getattr(used, f"l{i}") for i in range(1, 10)},
+            "masses": {f"m{i}": getattr(used, f"m{i}") for i in range(1, 10)},
+        }
