@@ -45,3 +45,26 @@ def _ik_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
         del os.environ["STAIRS_CACHE_DIR"]
     else:
         os.environ["STAIRS_CACHE_DIR"] = old
+
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "docs" / "examples"
+
+
+@pytest.fixture(scope="session")
+def box_biped_robot() -> dict[str, object]:
+    """The request's ``robot`` section for the shipped box biped (docs/examples)."""
+    import json
+
+    return {
+        "name": "urdf",
+        "urdf": (EXAMPLES / "box_biped.urdf").read_text(),
+        "legs": json.loads((EXAMPLES / "box_biped_legs.json").read_text()),
+    }
+
+
+@pytest.fixture(scope="session")
+def box_biped_plan(box_biped_robot: dict[str, object]) -> Plan:
+    """Two steps of the default stairs at 200 Hz with the box biped, from its request."""
+    from stairs.planning.request import parse_request
+
+    return plan(parse_request({"robot": box_biped_robot, "stairs": {"steps": 2}, "rate_hz": 200.0}).to_config())

@@ -10,6 +10,7 @@ from stairs.exceptions import StairsError
 from stairs.ik.cache_limits import CacheLimits
 from stairs.planning.request import PlanRequest
 from stairs.robot.catalogue import PAPER_ROBOT
+from stairs.robot.urdf_text import MAX_URDF_BYTES
 
 __all__ = ["FIXED_SECONDS", "REAL_ROBOT_SECONDS_PER_SAMPLE", "SECONDS_PER_SAMPLE", "LimitExceeded", "ServiceLimits"]
 
@@ -43,7 +44,8 @@ class ServiceLimits:
     """Caps of one replica.
 
     Attributes:
-        max_payload_bytes: largest request accepted, in bytes.
+        max_payload_bytes: largest request accepted, in bytes: room for the largest URDF a
+            request may carry (``robot.urdf``) and 64 KiB more.
         max_steps: most stair steps per request.
         max_rate_hz: highest sampling rate, in [Hz].
         max_duration_s: longest descent, in [s].
@@ -57,7 +59,7 @@ class ServiceLimits:
         queue: requests waiting beyond those being planned; more get "overload".
     """
 
-    max_payload_bytes: int = 64 * 1024
+    max_payload_bytes: int = MAX_URDF_BYTES + 64 * 1024
     max_steps: int = 20
     max_rate_hz: float = 2000.0
     max_duration_s: float = 120.0

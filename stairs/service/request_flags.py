@@ -20,6 +20,15 @@ def add_request_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--robot", help=f"robot: {', '.join(ROBOT_NAMES)} (default {ROBOT_NAMES[0]}; stairs robots describes them)"
     )
+    p.add_argument(
+        "--urdf",
+        type=Path,
+        help="plan for the biped in this URDF file (robot.name 'urdf'; its text goes in the request, meshes are "
+        "left out); needs --legs",
+    )
+    p.add_argument(
+        "--legs", type=Path, help="JSON file: the URDF robot's two legs (robot.legs; docs/examples/box_biped_legs.json)"
+    )
     p.add_argument("--rise", type=float, help="stair rise [m] (default 0.17)")
     p.add_argument("--tread", type=float, help="stair tread [m] (default 0.29)")
     p.add_argument("--steps", type=int, help="number of rises (default 3)")
@@ -53,13 +62,17 @@ def section(data: dict[str, Any], key: str) -> dict[str, Any]:
     return dict(value)
 
 
+def _read(flag: str, path: Path) -> str:
+    try:
+        return path.read_text()
+    except (OSError, UnicodeDecodeError) as err:
+        raise StairsError(flag, f"cannot read {path}: {getattr(err, 'strerror', None) or err}") from None
+
+
 def request_data(args: argparse.Namespace) -> dict[str, Any]:
     data: dict[str, Any] = {}
     if args.config is not None:
-        try:
-            text = args.config.read_text()
-        except OSError as err:
-            raise StairsError("config", f"cannot read {args.config}: {err.strerror}") from None
+        text = _read("config", args.config)
         from stairs.planning.request import load_json
 
         try:
@@ -70,6 +83,17 @@ def request_data(args: argparse.Namespace) -> dict[str, Any]:
             raise StairsError("config", f"{args.config} must hold a JSON object")
     if args.robot is not None:
         data["robot"] = {**section(data, "robot"), "name": args.robot}
+    # The CLI reads the files named on its own command line; the request carries their text.
+    if args.urdf is not None:
+        data["robot"] = {**section(data, "robot"), "name": "urdf", "urdf": _read("urdf", args.urdf)}
+    if args.legs is not None:
+        from stairs.planning.request import load_json
+
+        try:
+            legs = load_json(_read("legs", args.legs))
+        except StairsError as err:
+            raise StairsError("legs", f"{args.legs}: {err.reason}") from None
+        data["robot"] = {**section(data, "robot"), "legs": legs}
     flags = {k: getattr(args, k) for k in ("rise", "tread", "steps") if getattr(args, k) is not None}
     if flags:
         data["stairs"] = {**section(data, "stairs"), **flags}

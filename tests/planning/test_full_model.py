@@ -12,6 +12,7 @@ from stairs.planning.feet import AIRBORNE, FLAT
 from stairs.planning.full_model import GRAVITY, centroidal_zmp
 from stairs.planning.plan_result import Plan
 from stairs.robot.model import BipedModel
+from stairs.robot.real_robot import RealRobot
 
 
 def _ground(n: int, z: float = 0.0) -> tuple[dict[str, np.ndarray], np.ndarray]:
@@ -75,9 +76,9 @@ def test_true_com_of_the_paper_robot_is_the_mass_weighted_link_midpoints(default
         assert sp.metrics.max_com_hip_distance > 0.01  # the one-mass model's assumption is off by cm
 
 
-PLANNABLE = ("talos_legs", "human")
+PLANNABLE = ("talos_legs", "human", "urdf")
 """The listed robots that follow the gait on the default stairs (docs/robots.md says why the
-others cannot)."""
+others cannot), and the box biped of docs/examples as a request's URDF robot."""
 
 
 @pytest.fixture(scope="module", params=PLANNABLE)
@@ -86,14 +87,29 @@ def real_plan(request: pytest.FixtureRequest) -> Plan:
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request
 
-    return plan(parse_request({"robot": {"name": request.param}}).to_config())
+    robot = request.getfixturevalue("box_biped_robot") if request.param == "urdf" else {"name": request.param}
+    return plan(parse_request({"robot": robot}).to_config())
+
+
+def _vertices(shape: object) -> np.ndarray:
+    """A convex hull's points, or a box's eight corners, in the shape's frame [m]."""
+    import coal
+
+    if isinstance(shape, coal.Box):
+        half = np.asarray(shape.halfSide)
+        return np.array(np.meshgrid(*[(-h, h) for h in half])).T.reshape(-1, 3)
+    return np.array(shape.points())  # type: ignore[attr-defined]
+
+
+def _real(plan: Plan) -> RealRobot:
+    assert isinstance(plan.robot, RealRobot)
+    return plan.robot
 
 
 def test_each_plannable_robot_plans_the_default_stairs(real_plan: Plan) -> None:
     from stairs.planning.feet import TOE_PIVOT
-    from stairs.robot.real_robot import RealRobot
 
-    robot = RealRobot.load(real_plan.robot_name)
+    robot = _real(real_plan)
     assert list(real_plan.plans) == ["brachistochrone", "circular", "virtual_slope"]
     for sp in real_plan.plans.values():
         assert sp.configuration is not None
@@ -106,9 +122,8 @@ def test_each_plannable_robot_plans_the_default_stairs(real_plan: Plan) -> None:
 
 
 def test_forward_kinematics_of_the_real_joints_reaches_the_planned_feet(real_plan: Plan) -> None:
-    from stairs.robot.real_robot import RealRobot
 
-    robot = RealRobot.load(real_plan.robot_name)
+    robot = _real(real_plan)
     model, data = robot.model, robot.model.createData()
     feet = real_plan.feet
     for sp in real_plan.plans.values():
@@ -128,9 +143,8 @@ def test_forward_kinematics_of_the_real_joints_reaches_the_planned_feet(real_pla
 
 
 def test_no_real_joint_leaves_its_limits(real_plan: Plan) -> None:
-    from stairs.robot.real_robot import RealRobot
 
-    model = RealRobot.load(real_plan.robot_name).model
+    model = _real(real_plan).model
     for sp in real_plan.plans.values():
         assert sp.configuration is not None
         q = sp.configuration[:, 7:]
@@ -140,9 +154,8 @@ def test_no_real_joint_leaves_its_limits(real_plan: Plan) -> None:
 
 def test_real_feet_never_enter_the_stairs(real_plan: Plan) -> None:
     from stairs.planning.coal_collision import StairsCollision
-    from stairs.robot.real_robot import RealRobot
 
-    robot = RealRobot.load(real_plan.robot_name)
+    robot = _real(real_plan)
     hulls = StairsCollision.for_robot(robot, real_plan.stairs)
     model, data = robot.model, robot.model.createData()
     gdata = hulls.geometry.createData()
@@ -151,20 +164,20 @@ def test_real_feet_never_enter_the_stairs(real_plan: Plan) -> None:
         for d in sp.foot_distance:
             # A foot leaving its tread touches it: depth 0 up to rounding.
             assert d.minimum > 0.0
-            assert float(d.depth.max()) < 1e-12
+            # coal's EPA rounds to ~1.3e-12 m for a box sole lying on the tread (the box biped; the
+            # vertices below are 1e-16 m from it).
+            assert float(d.depth.max()) < 1e-11
         # Independently of coal: every hull vertex of a swinging foot is above the stair surface.
         swinging = np.flatnonzero((real_plan.feet.contact == AIRBORNE).any(axis=0))
         for i in swinging[::25]:
             pin.updateGeometryPlacements(model, data, hulls.geometry, gdata, sp.configuration[i])
             for _, gid in hulls.links:
-                shape = hulls.geometry.geometryObjects[gid].geometry
-                pts = np.array(shape.points())
+                pts = _vertices(hulls.geometry.geometryObjects[gid].geometry)
                 world = pts @ gdata.oMg[gid].rotation.T + gdata.oMg[gid].translation
-                assert np.all(world[:, 2] >= real_plan.stairs.surface(world[:, 0]) - 1e-9)
+                assert np.all(world[:, 2] >= real_plan.stairs.surface(world[:, 0]) - 1e-12)
 
 
 def test_static_real_pose_zmp_is_the_com_projection() -> None:
-    from stairs.robot.real_robot import RealRobot
     from stairs.robot.whole_body_ik import WholeBodyIK
 
     robot = RealRobot.load("talos_legs")
@@ -208,7 +221,6 @@ def test_a_real_robot_without_a_toe_joint_needs_a_rigid_foot() -> None:
     from stairs.exceptions import RequestError
     from stairs.planning.gait_parameters import FootParameters
     from stairs.planning.planner import PlannerConfig
-    from stairs.robot.real_robot import RealRobot
 
     with pytest.raises(RequestError) as err:
         PlannerConfig(robot=RealRobot.load("talos_legs"), foot=FootParameters(theta_a=0.0))
@@ -220,9 +232,8 @@ def test_the_real_broad_phase_bound_holds_and_keeps_every_near_sample(real_plan:
     # that is safe because a real foot is never nearer the stairs than the planar foot minus
     # foot_reach. Check the bound on every sample coal measured, and that none near was skipped.
     from stairs.planning.strategy_planner import COAL_BROAD_PHASE
-    from stairs.robot.real_robot import RealRobot
 
-    reach = RealRobot.load(real_plan.robot_name).geometry.foot_reach
+    reach = _real(real_plan).geometry.foot_reach
     airborne = real_plan.feet.contact == AIRBORNE
     for sp in real_plan.plans.values():
         for leg, d in enumerate(sp.foot_distance):

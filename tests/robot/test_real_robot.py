@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -9,6 +12,9 @@ import pytest
 from stairs.exceptions import InvalidRobotModel
 from stairs.robot.catalogue import REAL_ROBOTS, ROBOT_NAMES
 from stairs.robot.real_robot import RealRobot
+from stairs.robot.robot_description import LegChain, RobotDescription
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "docs" / "examples"
 
 
 @pytest.mark.parametrize("name", list(REAL_ROBOTS))
@@ -83,3 +89,74 @@ def _neutral_sole(robot: RealRobot, leg: int) -> np.ndarray:
     data = robot.model.createData()
     pin.framesForwardKinematics(robot.model, data, robot.neutral())
     return np.array(data.oMf[robot.sole_ids[leg]].rotation)
+
+
+def _box_description() -> RobotDescription:
+    legs = json.loads((EXAMPLES / "box_biped_legs.json").read_text())
+    left, right = (LegChain(tuple(g["joints"]), g["hip"], g["knee"], g["ankle"], g["sole"]) for g in legs)
+    return RobotDescription("urdf", "the box biped", (left, right), toe_off=0.5)
+
+
+def test_a_urdf_robot_measures_what_its_urdf_was_built_with() -> None:
+    """The box biped's numbers, as its file's comment states them (thigh and shank 0.36 m, ankle
+    0.065 m above the sole, foot 0.16 m ahead of and 0.06 m behind the ankle, hips 0.2 m apart)."""
+    robot = RealRobot.from_urdf((EXAMPLES / "box_biped.urdf").read_text(), _box_description())
+    g = robot.geometry
+    assert (g.thigh, g.shank) == (pytest.approx(0.36, abs=1e-12), pytest.approx(0.36, abs=1e-12))
+    assert g.ankle_height == pytest.approx(0.065, abs=1e-12)
+    assert (g.foot_front, g.foot_back) == (pytest.approx(0.16, abs=1e-12), pytest.approx(0.06, abs=1e-12))
+    assert g.leg_y == (pytest.approx(0.1), pytest.approx(-0.1))
+    assert g.hip_height_max == pytest.approx(0.36 + 0.36 + 0.065, abs=1e-12)
+    assert g.knee_limit == 2.4
+    assert (g.ankle_dorsiflexion, g.ankle_plantarflexion) == (1.2, 0.9)  # its toes lift with negative pitch
+    assert robot.flexion == ((-1.0, 1.0, -1.0), (-1.0, 1.0, -1.0))
+    assert robot.masses == pytest.approx({"thigh": 5.0, "shank": 2.5, "foot": 0.8, "torso": 16.0})
+    assert pin.computeTotalMass(robot.model) == pytest.approx(32.6)
+    p = robot.parameters
+    assert (p.l2, p.l6 + p.l7) == (pytest.approx(0.425), pytest.approx(0.16))
+    assert robot.model.joints[1].nq == 7  # on a free-flying base, as the catalogue's robots
+    assert robot.urdf_path is None
+    assert robot.urdf_text is not None
+
+
+@pytest.mark.parametrize(
+    ("change", "part", "reason"),
+    [
+        ({"knee": "left_kneee"}, "legs.0.knee", "'left_kneee' is not one of the leg's joints"),
+        ({"joints": ["left_hip_yaw", "left_hip_pitch"]}, "legs.0.joints.1", "joint 'left_hip_pitch' is not a child"),
+        ({"sole": "left_toe"}, "legs.0.sole", "the model has no frame 'left_toe'"),
+        ({"joints": ["left_hip_yaw", "nope"]}, "legs.0.joints.1", "the model has no joint 'nope'"),
+    ],
+)
+def test_legs_that_do_not_fit_the_urdf_name_their_part(change: dict[str, object], part: str, reason: str) -> None:
+    d = _box_description()
+    left = d.legs[0]
+    fields = {"joints": left.joints, "hip": left.hip, "knee": left.knee, "ankle": left.ankle, "sole": left.sole}
+    fields.update({k: tuple(v) if isinstance(v, list) else v for k, v in change.items()})
+    if "joints" in change:
+        fields.update(hip=fields["joints"][0], knee=fields["joints"][0], ankle=fields["joints"][0])
+    bad = RobotDescription(d.name, d.summary, (LegChain(**fields), d.legs[1]), d.toe_off)  # type: ignore[arg-type]
+    with pytest.raises(InvalidRobotModel) as err:
+        RealRobot.from_urdf((EXAMPLES / "box_biped.urdf").read_text(), bad)
+    assert err.value.part == part
+    assert err.value.reason.startswith(reason)
+    if part != "legs.0.joints.1" or "no joint" in reason:
+        assert err.value.choices  # the valid names come with it
+
+
+def test_a_foot_with_only_mesh_geometry_is_refused_by_name() -> None:
+    text = (EXAMPLES / "box_biped.urdf").read_text()
+    text = text.replace('<box size="0.22 0.1 0.03"/>', '<mesh filename="foot.stl"/>', 2)  # the left foot's
+    with pytest.raises(InvalidRobotModel) as err:
+        RealRobot.from_urdf(text, _box_description())
+    assert str(err.value) == (
+        "legs.0.joints: the foot joint 'left_ankle_roll' carries no box, cylinder, sphere or mesh geometry"
+    )
+
+
+def test_pinocchio_refusing_the_urdf_is_a_urdf_error() -> None:
+    text = (EXAMPLES / "box_biped.urdf").read_text().replace('<parent link="left_thigh"/>', '<parent link="nowhere"/>')
+    with pytest.raises(InvalidRobotModel) as err:
+        RealRobot.from_urdf(text, _box_description())
+    assert err.value.part == "urdf"
+    assert err.value.reason.startswith("Pinocchio cannot read it")

@@ -204,6 +204,23 @@ def test_a_real_robot_plans_from_the_cli_with_its_meshes_and_plots(tmp_path: Pat
     assert rrd.stat().st_size > 1_000_000  # the human's meshes are in it
 
 
+def test_a_robot_from_a_urdf_file_plans_from_the_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from tests.conftest import EXAMPLES
+
+    urdf, legs = EXAMPLES / "box_biped.urdf", EXAMPLES / "box_biped_legs.json"
+    out = tmp_path / "plan.json"
+    args = ["plan", *FAST, "--strategy", "circular", "--urdf", str(urdf), "--legs", str(legs), "--json", str(out)]
+    assert main([*args, "--quiet"]) == 0
+    doc = json.loads(out.read_text())
+    assert doc["request"]["robot"]["urdf"] == urdf.read_text()  # the CLI read the file, the request holds its text
+    assert doc["robot"]["name"] == "urdf"
+    assert doc["robot"]["geometry"]["foot_front"] == pytest.approx(0.16)
+    assert doc["plans"]["circular"]["foot_distance"]["leg1"]["min_distance"] > 0.0
+    assert main(["plan", *FAST, "--urdf", str(urdf), "--out", str(tmp_path / "none")]) == 2
+    assert capsys.readouterr().err == "stairs: error: robot: robot.name 'urdf' needs robot.legs\n"
+    assert not (tmp_path / "none").exists()
+
+
 def test_version_and_the_request_schema(capsys: pytest.CaptureFixture[str]) -> None:
     from importlib import metadata
 
@@ -218,6 +235,9 @@ def test_version_and_the_request_schema(capsys: pytest.CaptureFixture[str]) -> N
     assert set(schema["properties"]) == set(PlanRequest.model_fields)
     assert schema["properties"]["rate_hz"]["maximum"] == 2000.0
     assert schema["additionalProperties"] is False
+    robot = schema["$defs"]["RobotSpec"]["properties"]
+    assert robot["name"]["enum"] == ["paper_toe_foot", "talos_legs", "romeo", "g1", "human", "urdf"]
+    assert {"urdf", "legs", "toe_off"} <= set(robot)
 
 
 def test_exit_codes_are_documented() -> None:

@@ -206,3 +206,32 @@ def test_meshes_rerun_cannot_open_are_listed_not_dropped() -> None:
     assert skipped == [o.name for o in robot.visual.geometryObjects]
     rec.flush()
     assert stream.read() is not None
+
+
+def test_a_urdf_robot_shows_through_its_own_urdf_on_a_moving_base(box_biped_plan: Plan, tmp_path: Path) -> None:
+    path = tmp_path / "box.rrd"
+    path.write_bytes(build_recording(box_biped_plan))
+    by_path: dict[str, list] = {}
+    for chunk in RrdReader(path).store().stream().to_chunks():
+        by_path.setdefault(str(chunk.entity_path), []).append(chunk)
+    model = box_biped_plan.robot.full_model
+    step = max(1, round(200 / ANIMATION_RATE_HZ))
+    for name, sp in box_biped_plan.plans.items():
+        assert sp.configuration is not None
+        q = sp.configuration[::step]
+        # The URDF's links under its <robot name>, the geometry of its own file (boxes, cylinders).
+        assert f"/{name}/box_biped/visual_geometries/left_foot/visual_0" in by_path
+        # The free-flying base moves the URDF's root frame as the plan moves the base.
+        root = by_path[f"/{name}/urdf_root"]
+        translation = np.array([row[0] for row in _column(root, "Transform3D:translation")])
+        np.testing.assert_allclose(translation, q[:, 0:3], atol=1e-6)
+        np.testing.assert_allclose(np.array([row[0] for row in _column(root, "Transform3D:quaternion")]), q[:, 3:7])
+        assert np.ptp(translation[:, 0]) > 0.5  # it walks down the stairs
+        # Each pitch joint turns about +y by its planned angle.
+        for joint in ("left_hip_pitch", "left_knee", "right_ankle_pitch"):
+            angle = q[:, model.joints[model.getJointId(joint)].idx_q]
+            quats = np.array(
+                [row[0] for row in _column(by_path[f"/{name}/urdf_joints/{joint}"], "Transform3D:quaternion")]
+            )
+            np.testing.assert_allclose(quats[:, [0, 2]], 0.0, atol=1e-6)
+            np.testing.assert_allclose(2.0 * np.arctan2(quats[:, 1], quats[:, 3]), angle, atol=1e-5)

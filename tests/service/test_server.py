@@ -121,7 +121,7 @@ def test_large_recording_and_default_consolidation(tmp_path: Path) -> None:
         ({"robot": {"name": "talos_legs"}, "stairs": {"steps": 12}, "rate_hz": 2000}, "limits", "rate_hz", "282003 samples over all strategies with talos_legs with ik 'analytic' would take about 62 s to plan, over this service's limit of 60 s per request (272727 samples at most); lower rate_hz or plan fewer strategies or steps"),
         (b'{"stairs": {"steps": ' + b"7" * 5000 + b"}}", "schema", "stairs.steps", "Input should be a finite number (got inf)"),
         ({"robot": {"links": {"l1": 1e200}}}, "schema", "robot.links.l1", "Input should be less than or equal to 2 (got 1e+200)"),
-        (b"x" * 70_000, "limits", None, "request of 70000 bytes exceeds the limit of 65536"),
+        (b"x" * 400_000, "limits", None, "request of 400000 bytes exceeds the limit of 327680"),
         (b"[" * 20_000 + b"]" * 20_000, "not_json", None, "request is nested too deeply to be read"),
         ({"stairs": {"tread": 0.15}}, "schema", "stairs.tread", None),
     ],
@@ -232,25 +232,35 @@ def test_workers_end_with_a_killed_replica() -> None:
         assert not [w for w in workers if Path(f"/proc/{w}").exists()]
 
 
-def test_a_real_robot_plans_in_the_service_as_in_process(tmp_path: Path) -> None:
+def test_a_real_robot_plans_in_the_service_as_in_process(tmp_path: Path, box_biped_robot: dict[str, object]) -> None:
     from stairs.planning.request import parse_request
 
     port = free_port()
-    request = {"robot": {"name": "talos_legs"}, "stairs": {"steps": 1}, "rate_hz": 100, "strategies": ["circular"]}
+    talos = {"robot": {"name": "talos_legs"}, "stairs": {"steps": 1}, "rate_hz": 100, "strategies": ["circular"]}
+    box = {**talos, "robot": box_biped_robot}
+    legs = json.loads(json.dumps(box_biped_robot["legs"]))
+    legs[0]["sole"] = "left_toe"
     with (
         replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "talos", "--workers", "1"),
         client_session(port) as s,
         PlanClient(s) as client,
     ):
-        result = client.plan({**request, "outputs": {"recording": True, "configuration": True}})
-    ref = plan(parse_request(request).to_config()).plans["circular"]
-    assert ref.configuration is not None
-    got = result.result["plans"]["circular"]
-    assert result.result["robot"]["name"] == "talos_legs"
-    np.testing.assert_array_equal(np.array(got["configuration"]), ref.configuration)
-    assert got["metrics"] == ref.metrics.as_dict()
-    assert result.recording is not None
-    _verify_rrd(result.recording, tmp_path)
+        results = [client.plan({**r, "outputs": {"recording": True, "configuration": True}}) for r in (talos, box)]
+        # A URDF the robot layer refuses is the worker's schema error, named by its request field.
+        *_, last = ask(s, "stairs/plan", {**box, "robot": {**box_biped_robot, "legs": legs}})
+        assert last.err is not None
+        body = json.loads(last.err.payload.to_bytes())
+        assert (body["code"], body["field"]) == ("schema", "robot.legs.0.sole")
+        assert body["message"].startswith("the model has no frame 'left_toe'; valid choices: universe, root_joint,")
+    for request, result in zip((talos, box), results, strict=True):
+        ref = plan(parse_request(request).to_config()).plans["circular"]
+        assert ref.configuration is not None
+        got = result.result["plans"]["circular"]
+        assert result.result["robot"]["name"] == parse_request(request).robot.name
+        np.testing.assert_array_equal(np.array(got["configuration"]), ref.configuration)
+        assert got["metrics"] == ref.metrics.as_dict()
+        assert result.recording is not None
+        _verify_rrd(result.recording, tmp_path)
 
 
 class _FakeQuery:
