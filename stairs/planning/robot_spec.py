@@ -133,6 +133,11 @@ class RobotSpec(_Strict):
         return data
 
     @property
+    def whole_body(self) -> bool:
+        """Whether this robot's plan solves a whole-body IK (all but the paper's planar biped)."""
+        return self.name != PAPER_ROBOT
+
+    @property
     def toe_joint(self) -> bool:
         """Whether this robot's feet bend at the toe (known without building the robot)."""
         return self.name == PAPER_ROBOT or (self.name in REAL_ROBOTS and REAL_ROBOTS[self.name].toe_joint)

@@ -9,7 +9,6 @@ from dataclasses import asdict, dataclass, field
 from stairs.exceptions import StairsError
 from stairs.ik.cache_limits import CacheLimits
 from stairs.planning.request import PlanRequest
-from stairs.robot.catalogue import PAPER_ROBOT
 from stairs.robot.urdf_text import MAX_URDF_BYTES
 
 __all__ = ["FIXED_SECONDS", "REAL_ROBOT_SECONDS_PER_SAMPLE", "SECONDS_PER_SAMPLE", "LimitExceeded", "ServiceLimits"]
@@ -72,7 +71,7 @@ class ServiceLimits:
     def estimate(self, request: PlanRequest) -> float:
         """Estimated planning time of ``request`` on this project's 2-core machine, in [s]."""
         per_sample = SECONDS_PER_SAMPLE[request.ik]
-        if request.robot.name != PAPER_ROBOT:
+        if request.robot.whole_body:
             per_sample += REAL_ROBOT_SECONDS_PER_SAMPLE
         return self.samples(request) * per_sample + FIXED_SECONDS.get(request.ik, 0.0)
 
@@ -117,7 +116,7 @@ class ServiceLimits:
             )
         estimate = self.estimate(request)
         if estimate > self.max_request_s:
-            real = request.robot.name != PAPER_ROBOT
+            real = request.robot.whole_body
             most = self.max_samples_for(request.ik, real)
             if request.ik in ("neural-paper", "neural"):
                 where, hint = "ik", "use 'neural-amortised' or 'analytic', or lower rate_hz"
