@@ -89,7 +89,7 @@ def main() -> None:
     config = PlannerConfig(strategies=("brachistochrone",))
     sp = plan(config).plans["brachistochrone"]
     rows = slice(None) if args.instants == 0 else slice(0, args.instants)
-    legs = {k: config.robot.leg(k) for k in (1, 2)}
+    legs = {k: config.robot.parameters.leg(k) for k in (1, 2)}
     targets = {k: (sp.targets[f"A{k}"] - sp.points["H"])[rows] for k in (1, 2)}
     n = sum(len(t) for t in targets.values())
     reference = {k: AnalyticIK().solve(targets[k], legs[k], k) for k in (1, 2)}
@@ -104,7 +104,7 @@ def main() -> None:
         "neural": BatchedIK(),
         "neural-amortised": AmortisedIK(),
         "analytic": AnalyticIK(),
-        "pinocchio-dls": PinocchioDLS(BipedModel.build(config.robot)),
+        "pinocchio-dls": PinocchioDLS(BipedModel.build(config.robot.parameters)),
     }
     if args.skip_paper:
         del solvers["neural-paper"]

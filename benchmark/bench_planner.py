@@ -80,7 +80,7 @@ def main() -> None:
     )
 
     # Pinocchio forward kinematics against the closed form, same joints, same machine.
-    model = result.robot
+    model = result.robot.planar
     q = model.configuration(sp.points["H"], sp.joints)
     p = model.parameters
     pin_times, np_times = [], []

@@ -33,19 +33,20 @@ def adaptive_pose(
     links at their lift-off angles (sole level, toe link at theta_b); its knee is at
     :data:`KNEE_LIMIT`, the most a knee stretches. The hip x comes from the one-mass model:
     the ZMP of the rest-to-rest pendulum must stay on the stance foot at the end of double
-    support (x = half a tread ahead) and at the end of the step (``delta`` ahead of the hip),
-    so the hip rests midway between those bounds. The hip height is then the highest at which
-    the landing leg reaches its toe-down ankle position, the lower over both legs.
+    support (x = half a tread ahead) and as it stops the hip (it leads the hip's rest point by
+    ``lead``, the most the ZMP passes it), so the hip rests midway between those bounds. The
+    hip height is then the highest at which the landing leg reaches its toe-down ankle
+    position, the lower over both legs.
     """
     d, h = stairs.tread, stairs.rise
     foot_length = min(leg.foot for leg in legs)
-    delta = 0.0
+    lead = 0.0
     height = math.nan
     forward = math.nan
-    # delta depends on the pendulum height, which depends on the hip height: three passes
+    # The lead depends on the pendulum height, which depends on the hip height: three passes
     # settle it to well below a micrometre.
     for _ in range(3):
-        forward = 0.5 * (0.5 * d + foot_length - delta)
+        forward = 0.5 * (0.5 * d + foot_length - lead)
         heights = []
         for i, leg in enumerate(legs, start=1):
             offset = lift_off(np.array([timing.t2]), leg, foot, timing)[0][0]
@@ -60,7 +61,8 @@ def adaptive_pose(
             heights.append(math.sqrt(reach**2 - dx**2) - h + float(offset[1]))
         height = min(heights)
         check_height(height, legs, h)
-        delta = PendulumSegment.rest_to_rest(0.0, d, height + h, timing.t_stop).zmp_offset
+        segment = PendulumSegment.rest_to_rest(0.0, d, height + h, timing.t_stop)
+        lead = float(np.max(segment.zmp(np.linspace(0.0, timing.t_stop, 301)))) - d
     return HipPose(forward=forward, height=height)
 
 

@@ -48,10 +48,21 @@ def support_interval(
 class Metrics:
     """Per-strategy figures of merit.
 
+    Derivatives are the sampled ones of :func:`joint_derivatives`: every planned trajectory is
+    C2 at every knot (C3 at the swing's blend and the hip's rests), so they converge with the
+    rate instead of growing with it (docs/model.md, "Smoothness").
+
     Attributes:
+        initial_hip_height: the adaptive initial hip height above the stance tread that this
+            strategy starts each step from (the paper's Table IV "Max z_Ci"), in [m].
         max_hip_height: largest hip height above the stair surface below it, in [m].
         max_abs_joint_acc: largest |d2 theta / dt2| over theta1..theta4, in [rad/s^2].
         max_abs_joint_jerk: largest |d3 theta / dt3| over theta1..theta4, in [rad/s^3].
+        max_abs_hip_z_acc: largest |d2 z_H / dt2| of the hip, in [m/s^2].
+        max_abs_hip_z_jerk: largest |d3 z_H / dt3| of the hip, in [m/s^3].
+        max_abs_stance_joint_acc: largest |d2 theta / dt2| of the stance leg's hip and knee in
+            single support, where the hip path alone drives them, in [rad/s^2].
+        max_abs_stance_joint_jerk: the same for |d3 theta / dt3|, in [rad/s^3].
         min_foot_clearance: least distance of a swinging foot (A-S-T) from the stair edges,
             risers and intermediate treads, in [m] (treads left or landed on excluded).
         max_ik_error: largest distance between an ankle from Pinocchio forward kinematics
@@ -64,9 +75,14 @@ class Metrics:
             model and the hip, which the one-mass model assumes to coincide, in [m].
     """
 
+    initial_hip_height: float
     max_hip_height: float
     max_abs_joint_acc: float
     max_abs_joint_jerk: float
+    max_abs_hip_z_acc: float
+    max_abs_hip_z_jerk: float
+    max_abs_stance_joint_acc: float
+    max_abs_stance_joint_jerk: float
     min_foot_clearance: float
     max_ik_error: float
     zmp_margin: float

@@ -14,11 +14,12 @@ from stairs.robot.model import POINTS
 __all__ = ["PAPER_TABLE_IV", "result_document"]
 
 PAPER_TABLE_IV = {
-    "brachistochrone": {"max_hip_height": 0.73, "max_abs_joint_acc": 32.0, "max_abs_joint_jerk": 2000.0},
-    "circular": {"max_hip_height": 0.73, "max_abs_joint_acc": 38.0, "max_abs_joint_jerk": 2700.0},
-    "virtual_slope": {"max_hip_height": 0.68, "max_abs_joint_acc": 48.0, "max_abs_joint_jerk": 4700.0},
+    "brachistochrone": {"initial_hip_height": 0.73, "max_abs_joint_acc": 32.0, "max_abs_joint_jerk": 2000.0},
+    "circular": {"initial_hip_height": 0.73, "max_abs_joint_acc": 38.0, "max_abs_joint_jerk": 2700.0},
+    "virtual_slope": {"initial_hip_height": 0.68, "max_abs_joint_acc": 48.0, "max_abs_joint_jerk": 4700.0},
 }
-"""The paper's Table IV (approximate values, its stairs unknown): metres, rad/s^2, rad/s^3."""
+"""The paper's Table IV (approximate values, its stairs unknown): metres, rad/s^2, rad/s^3. Its
+"Max z_Ci" row is the initial hip height of the adaptive policy (``initial_hip_height``)."""
 
 
 def _xz(a: np.ndarray) -> list[list[float]]:

@@ -54,7 +54,7 @@ def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
             f"{name}: hip rest height lowered from the adaptive {ctx.initial.height:.4f} m to {pose.height:.4f} m "
             f"above the stance tread so that both legs stay within reach (knee >= {KNEE_LIMIT} rad)"
         )
-    metrics, support = _metrics(name, ctx, motion, joints, points, targets, clearance, com, zmp_multibody)
+    metrics, support = _metrics(name, ctx, motion, pose, joints, points, targets, clearance, com, zmp_multibody)
     ctx.clock.lap("metrics")
     return StrategyPlan(
         strategy=name,
@@ -160,6 +160,7 @@ def _metrics(
     name: str,
     ctx: PlanningContext,
     motion: HipMotion,
+    pose: HipPose,
     joints: np.ndarray,
     points: dict[str, np.ndarray],
     targets: dict[str, np.ndarray],
@@ -178,10 +179,21 @@ def _metrics(
     hip = points["H"]
     hip_xyz = np.column_stack([hip[:, 0], np.zeros(t.size), hip[:, 1]])
     _, acc, jerk = joint_derivatives(joints[:, :4], ctx.dt)
+    _, hip_acc, hip_jerk = joint_derivatives(hip[:, 1:2], ctx.dt)
+    # Single support: the stance leg's hip and knee (theta1, theta2 or theta3, theta4) move
+    # only because the hip does.
+    stance = [(feet.contact[leg] != AIRBORNE) & (feet.contact[1 - leg] == AIRBORNE) for leg in (0, 1)]
+    stance_acc = [np.abs(acc[stance[leg]][:, 2 * leg : 2 * leg + 2]) for leg in (0, 1)]
+    stance_jerk = [np.abs(jerk[stance[leg]][:, 2 * leg : 2 * leg + 2]) for leg in (0, 1)]
     metrics = Metrics(
+        initial_hip_height=pose.height,
         max_hip_height=float(np.max(hip[:, 1] - ctx.stairs.surface(hip[:, 0]))),
         max_abs_joint_acc=float(np.max(np.abs(acc))),
         max_abs_joint_jerk=float(np.max(np.abs(jerk))),
+        max_abs_hip_z_acc=float(np.max(np.abs(hip_acc))),
+        max_abs_hip_z_jerk=float(np.max(np.abs(hip_jerk))),
+        max_abs_stance_joint_acc=max((float(np.max(a, initial=0.0)) for a in stance_acc), default=0.0),
+        max_abs_stance_joint_jerk=max((float(np.max(j, initial=0.0)) for j in stance_jerk), default=0.0),
         min_foot_clearance=min_clearance,
         max_ik_error=ik_error,
         zmp_margin=margin,

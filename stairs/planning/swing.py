@@ -21,6 +21,30 @@ MIN_BRIDGE = 1e-3
 
 TWO_PI = 2.0 * math.pi
 
+DEGREE = 7
+"""Degree of the Bezier bridge: four points lift it, four join the cycloid."""
+
+BRIDGE_LIFT = 0.75
+"""Height of the bridge's lifting control points above its start, in bridge lengths. Measured
+(circular, 500 Hz; least foot clearance [mm] / max |joint acc| [rad/s^2]) on 0.17 x 0.29,
+0.15 x 0.30, 0.18 x 0.30, 0.16 x 0.27 m stairs: 0.5 gives 5.5/35, 10/35, 2.3/35, 3.0/35;
+0.75 gives 6.0/36, 10/40, 2.7/36, 3.4/35; 1.0 gives 6.3/43, 10/47, 2.9/42, 3.7/39 (the paper's
+C1 cubic: 5.9/38, 10/37, 3.3/38, 3.9/38 at 200 Hz). The swing's shape is solved per stair in
+the stair-coverage work; this is its start."""
+
+
+def _end_points(end: np.ndarray, derivatives: tuple[np.ndarray, ...], blend: float) -> list[np.ndarray]:
+    """The last control points P_{n-k}, ..., P_n of the degree-n bridge whose derivatives at its
+    end are ``derivatives`` (per unit of path parameter s = blend u), in [m]."""
+    points = [end]  # P_n, P_{n-1}, ...
+    for k, d in enumerate(derivatives, start=1):
+        # d^k B / du^k at u = 1 is n! / (n - k)! * sum_i (-1)^i C(k, i) P_{n-i}: solve for P_{n-k}.
+        rest = d * blend**k / math.perm(DEGREE, k)
+        for i in range(k):
+            rest = rest - (-1) ** i * math.comb(k, i) * points[i]
+        points.append((-1) ** k * rest)
+    return points[::-1]
+
 
 def lift_off(
     tau: np.ndarray, leg: LegGeometry, foot: FootParameters, timing: Timing
@@ -109,14 +133,14 @@ def derive_theta_c0(radius: float, distance: float) -> float:
 class SwingPath:
     """Single-support swing of the ankle from the end of lift-off to the landing touch-down.
 
-    The path is a cubic Bezier bridge (P0..P3) followed by the cycloid of radius
+    The path is a degree-7 Bezier bridge (P0..P7) followed by the cycloid of radius
     ``r = drop / 2`` from ``theta_c0`` to ``2 pi``, ending where the reverse landing starts.
     One quintic time law drives a path parameter over both pieces, so the ankle leaves and
-    reaches rest with zero velocity and acceleration and its velocity is continuous at the
-    blend.
+    reaches rest with zero velocity and acceleration, and its velocity, acceleration and jerk
+    are continuous at the blend (the paper's cubic bridge matches the velocity only).
 
     Attributes:
-        control: (4, 2) Bezier control points in [m].
+        control: (8, 2) Bezier control points in [m].
         radius: cycloid radius r in [m].
         theta_c0: cycloid parameter at the blend, in [rad].
         landing: (2,) ankle position where the cycloid ends (landing touch-down), in [m].
@@ -151,19 +175,28 @@ class SwingPath:
                 f"{distance:.4f} m long, leaving no room for the Bezier bridge; use a larger theta_c0 "
                 "or null to derive it from the stairs",
             )
-        p3 = landing + radius * np.array([c0 - math.sin(c0) - TWO_PI, 1.0 - math.cos(c0)])
+        end_point = landing + radius * np.array([c0 - math.sin(c0) - TWO_PI, 1.0 - math.cos(c0)])
         # Path parameter split in proportion to length, so the speed is even along the path.
-        bridge_length = float(np.hypot(*(p3 - p0)))
+        bridge_length = float(np.hypot(*(end_point - p0)))
         cycloid_length = 4.0 * radius * (1.0 + math.cos(0.5 * c0))
         blend = bridge_length / (bridge_length + cycloid_length)
-        tangent = radius * np.array([1.0 - math.cos(c0), math.sin(c0)]) * (TWO_PI - c0) / (1.0 - blend)
-        # P1 straight above P0 lifts the toe off vertically; P2 matches the cycloid's velocity.
-        # The blend is C1 only: with P2 level with P3, the end acceleration 6 (P1 - 2 P2 + P3)
-        # points down (as the cycloid's does) only if P1 is below P3 ~ P0, and then the bridge
-        # dips below its start and the toe, on the tread at P0, would enter it.
-        p1 = p0 + np.array([0.0, bridge_length])
-        p2 = p3 - tangent * blend / 3.0
-        return cls(np.array([p0, p1, p2, p3]), radius, c0, landing, blend)
+        # The cycloid's first three derivatives at theta_c0 per unit of path parameter.
+        rate = (TWO_PI - c0) / (1.0 - blend)
+        velocity = radius * np.array([1.0 - math.cos(c0), math.sin(c0)]) * rate
+        acceleration = radius * np.array([math.sin(c0), math.cos(c0)]) * rate**2
+        jerk = radius * np.array([math.cos(c0), -math.sin(c0)]) * rate**3
+        # The last four points match the cycloid's position, velocity, acceleration and jerk:
+        # the blend is C3 (C2 is what a bounded jerk needs; C3 also makes the sampled jerk
+        # converge there). The paper's cubic bridge matches the velocity only, and cannot match
+        # the acceleration: with P2 level with P3 its end acceleration points down, as the
+        # cycloid's does, only if P1 is below P3 ~ P0, and then the toe enters its tread. Near
+        # its top the cycloid is concave, so the bridge reaches it from a little below; the
+        # first points lift it first: P1 straight above P0 (the toe lifts off vertically).
+        ends = _end_points(end_point, (velocity, acceleration, jerk), blend)
+        up = np.array([0.0, BRIDGE_LIFT * bridge_length])
+        ahead = np.array([bridge_length, 0.0])
+        control = np.array([p0, p0 + up, p0 + up + 0.5 * ahead, p0 + up + ahead, *ends])
+        return cls(control, radius, c0, landing, blend)
 
     def ankle(self, s: np.ndarray) -> np.ndarray:
         """Ankle positions (n, 2) in [m] at path parameters ``s`` in [0, 1]."""
@@ -171,8 +204,9 @@ class SwingPath:
         out = np.empty((s.size, 2))
         bridge = s < self.blend
         u = (s[bridge] / self.blend)[:, None]
-        p = self.control
-        out[bridge] = (1 - u) ** 3 * p[0] + 3 * (1 - u) ** 2 * u * p[1] + 3 * (1 - u) * u**2 * p[2] + u**3 * p[3]
+        out[bridge] = sum(
+            math.comb(DEGREE, i) * (1 - u) ** (DEGREE - i) * u**i * self.control[i] for i in range(DEGREE + 1)
+        )
         tc = self.theta_c0 + (TWO_PI - self.theta_c0) * (s[~bridge] - self.blend) / (1.0 - self.blend)
         out[~bridge, 0] = self.landing[0] + self.radius * (tc - np.sin(tc) - TWO_PI)
         out[~bridge, 1] = self.landing[1] + self.radius * (1.0 - np.cos(tc))

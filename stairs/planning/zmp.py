@@ -1,4 +1,4 @@
-"""Hip x from the ZMP cubic and the closed-form linear inverted pendulum (paper eq. 6-9, 18)."""
+"""Hip x from a polynomial ZMP and the closed-form linear inverted pendulum (paper eq. 6-9, 18)."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.polynomial import polynomial as poly
 
 __all__ = ["GRAVITY", "PendulumSegment"]
 
@@ -15,14 +16,16 @@ GRAVITY = 9.81
 
 @dataclass(frozen=True)
 class PendulumSegment:
-    """CoG x on [0, duration] with a cubic ZMP, ``p = x - (z_c / g) x''``.
+    """CoG x on [0, duration] with a polynomial ZMP ``p``, ``p = x - (z_c / g) x''``.
 
-    ``x(t) = C1 e^(w (t - T)) + C2 e^(-w t) + p(t) + p''(t) / w^2`` with ``w = sqrt(g / z_c)``
-    solves the ZMP equation exactly. (C1 is scaled by e^(-w T) against the paper's form to
-    keep the system well conditioned.)
+    ``x(t) = C1 e^(w (t - T)) + C2 e^(-w t) + p(t) + p''(t) / w^2 + p''''(t) / w^4 + ...``
+    with ``w = sqrt(g / z_c)`` solves the ZMP equation exactly (the series ends: p is a
+    polynomial). (C1 is scaled by e^(-w T) against the paper's form to keep the system well
+    conditioned.) :meth:`solve` is the paper's cubic, :meth:`rest_to_rest` the quintic the
+    planner uses.
 
     Attributes:
-        coefficients: a0..a3 of the ZMP cubic, in [m], [m/s], [m/s^2], [m/s^3].
+        coefficients: a0, a1, ... of the ZMP polynomial, in [m], [m/s], [m/s^2], ...
         c1: coefficient of e^(w (t - T)), in [m].
         c2: coefficient of e^(-w t), in [m].
         omega: pendulum rate w, in [1/s].
@@ -38,84 +41,94 @@ class PendulumSegment:
     duration: float
 
     @classmethod
+    def _fit(
+        cls, degree: int, zmp: list[tuple[int, float, float]], cog: list[tuple[int, float, float]], height: float,
+        duration: float,
+    ) -> PendulumSegment:  # fmt: skip
+        """The ZMP polynomial of ``degree`` and C1, C2 from conditions ``(derivative order, time
+        [s], value)`` on the ZMP and on the CoG: degree + 3 of them in all, one linear system."""
+        w = math.sqrt(GRAVITY / height)
+        n = degree + 1
+
+        def row(order: int, t: float) -> np.ndarray:
+            # d^order/dt^order of t^k at t, for k = 0..degree.
+            out = np.zeros(n)
+            for k in range(order, n):
+                out[k] = math.perm(k, order) * t ** (k - order)
+            return out
+
+        def cog_row(order: int, t: float) -> np.ndarray:
+            # The particular solution p + p''/w^2 + p''''/w^4 + ..., then the two exponentials.
+            particular = sum(row(order + 2 * j, t) / w ** (2 * j) for j in range(n // 2 + 1))
+            grow, fall = math.exp(w * (t - duration)), math.exp(-w * t)
+            return np.concatenate([particular, [w**order * grow, (-w) ** order * fall]])
+
+        m = [np.concatenate([row(order, t), [0.0, 0.0]]) for order, t, _ in zmp]
+        m += [cog_row(order, t) for order, t, _ in cog]
+        rhs = [value for *_, value in zmp + cog]
+        sol = np.linalg.solve(np.array(m), np.array(rhs))
+        return cls(sol[:n].copy(), float(sol[n]), float(sol[n + 1]), w, height, duration)
+
+    @classmethod
     def solve(
         cls, zmp: tuple[float, float], cog: tuple[float, float], height: float, duration: float
     ) -> PendulumSegment:
-        """The paper's six boundary conditions as one linear system.
+        """The paper's cubic ZMP and six boundary conditions as one linear system.
 
         ZMP position ``zmp`` [m] and zero ZMP velocity at both ends; CoG position ``cog`` [m]
         at both ends.
         """
-        w = math.sqrt(GRAVITY / height)
-        big_t = duration
-        decay = math.exp(-w * big_t)
-        # Unknowns: a0, a1, a2, a3, C1, C2.
-        m = np.array(
-            [
-                [1, 0, 0, 0, 0, 0],
-                [0, 1, 0, 0, 0, 0],
-                [1, big_t, big_t**2, big_t**3, 0, 0],
-                [0, 1, 2 * big_t, 3 * big_t**2, 0, 0],
-                [1, 0, 2 / w**2, 0, decay, 1],
-                [1, big_t, big_t**2 + 2 / w**2, big_t**3 + 6 * big_t / w**2, 1, decay],
-            ],
-            dtype=float,
-        )
-        rhs = np.array([zmp[0], 0.0, zmp[1], 0.0, cog[0], cog[1]])
-        sol = np.linalg.solve(m, rhs)
-        return cls(sol[:4].copy(), float(sol[4]), float(sol[5]), w, height, duration)
+        rows = [(0, 0.0, zmp[0]), (1, 0.0, 0.0), (0, duration, zmp[1]), (1, duration, 0.0)]
+        return cls._fit(3, rows, [(0, 0.0, cog[0]), (0, duration, cog[1])], height, duration)
 
     @classmethod
     def rest_to_rest(cls, start: float, end: float, height: float, duration: float) -> PendulumSegment:
-        """CoG from rest at ``start`` [m] to rest at ``end`` [m].
+        """CoG from rest at ``start`` [m] to rest at ``end`` [m], the ZMP joining rest too.
 
-        The ZMP starts ``delta`` behind the CoG and ends ``delta`` ahead of it; ``delta`` is
-        the one value for which the CoG velocity vanishes at both ends (the system is linear
-        in ``delta``, and by symmetry one condition gives both).
+        At rest the ZMP is under the CoG (``x'' = 0``): the quintic ZMP starts at ``start`` and
+        ends at ``end`` with zero velocity, and the CoG starts and ends there with zero
+        velocity. So the CoG's velocity, acceleration and jerk are zero at both ends, and the
+        motion joins the holds before and after it with a continuous acceleration and ZMP
+        (the paper's cubic starts the ZMP ``delta`` behind the CoG: its acceleration jumps by
+        ``w^2 delta``).
         """
-
-        def segment(delta: float) -> PendulumSegment:
-            return cls.solve((start - delta, end + delta), (start, end), height, duration)
-
-        v0 = segment(0.0).velocity(np.zeros(1))[0]
-        v1 = segment(1.0).velocity(np.zeros(1))[0]
-        if v1 == v0:
-            return segment(0.0)
-        return segment(-v0 / (v1 - v0))
+        rest = [(0, 0.0, start), (1, 0.0, 0.0), (0, duration, end), (1, duration, 0.0)]
+        return cls._fit(5, rest, rest, height, duration)
 
     @property
     def zmp_offset(self) -> float:
-        """CoG minus ZMP at t = 0, in [m] (the ``delta`` of :meth:`rest_to_rest`)."""
+        """CoG minus ZMP at t = 0, in [m] (0 for :meth:`rest_to_rest`)."""
         return float(self.position(np.zeros(1))[0] - self.zmp(np.zeros(1))[0])
 
-    def _parts(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _derivative(self, order: int, t: np.ndarray) -> np.ndarray:
+        """d^order x / dt^order at times ``t`` [s], from the closed form."""
         t = np.asarray(t, dtype=float)
-        return np.exp(self.omega * (t - self.duration)), np.exp(-self.omega * t)
+        w = self.omega
+        grow = np.exp(w * (t - self.duration))
+        fall = np.exp(-w * t)
+        total = w**order * self.c1 * grow + (-w) ** order * self.c2 * fall
+        c = poly.polyder(self.coefficients, order) if order else self.coefficients
+        while c.size and np.any(c != 0.0):
+            total = total + poly.polyval(t, c)
+            c = poly.polyder(c, 2) / w**2
+        return total
 
     def zmp(self, t: np.ndarray) -> np.ndarray:
         """ZMP x p(t), in [m]."""
-        a0, a1, a2, a3 = self.coefficients
-        t = np.asarray(t, dtype=float)
-        return a0 + t * (a1 + t * (a2 + t * a3))
+        return poly.polyval(np.asarray(t, dtype=float), self.coefficients)
 
     def position(self, t: np.ndarray) -> np.ndarray:
         """CoG x(t), in [m]."""
-        grow, decay = self._parts(t)
-        a2, a3 = self.coefficients[2:]
-        p_dd = 2 * a2 + 6 * a3 * np.asarray(t, dtype=float)
-        return self.c1 * grow + self.c2 * decay + self.zmp(t) + p_dd / self.omega**2
+        return self._derivative(0, t)
 
     def velocity(self, t: np.ndarray) -> np.ndarray:
         """CoG x'(t), in [m/s]."""
-        grow, decay = self._parts(t)
-        a1, a2, a3 = self.coefficients[1:]
-        t = np.asarray(t, dtype=float)
-        w = self.omega
-        return w * (self.c1 * grow - self.c2 * decay) + a1 + 2 * a2 * t + 3 * a3 * t**2 + 6 * a3 / w**2
+        return self._derivative(1, t)
 
     def acceleration(self, t: np.ndarray) -> np.ndarray:
         """CoG x''(t), in [m/s^2], from the closed form (not from the ZMP equation)."""
-        grow, decay = self._parts(t)
-        a2, a3 = self.coefficients[2:]
-        w2 = self.omega**2
-        return w2 * (self.c1 * grow + self.c2 * decay) + 2 * a2 + 6 * a3 * np.asarray(t, dtype=float)
+        return self._derivative(2, t)
+
+    def jerk(self, t: np.ndarray) -> np.ndarray:
+        """CoG x'''(t), in [m/s^3], from the closed form."""
+        return self._derivative(3, t)

@@ -9,9 +9,13 @@ from stairs.planning.result_document import PAPER_TABLE_IV
 __all__ = ["comparison_table"]
 
 _COLUMNS = (
-    ("max_hip_height", "max hip height [m]", "{:.3f}"),
+    ("initial_hip_height", "initial hip height [m]", "{:.3f}"),
     ("max_abs_joint_acc", "max |acc| [rad/s^2]", "{:.1f}"),
     ("max_abs_joint_jerk", "max |jerk| [rad/s^3]", "{:.0f}"),
+    ("max_abs_stance_joint_acc", "stance |acc| [rad/s^2]", "{:.2f}"),
+    ("max_abs_stance_joint_jerk", "stance |jerk| [rad/s^3]", "{:.1f}"),
+    ("max_abs_hip_z_acc", "hip z |acc| [m/s^2]", "{:.3f}"),
+    ("max_abs_hip_z_jerk", "hip z |jerk| [m/s^3]", "{:.2f}"),
     ("min_foot_clearance", "min clearance [m]", "{:.4f}"),
     ("max_ik_error", "max IK error [m]", "{:.1e}"),
     ("zmp_margin", "ZMP margin [m]", "{:.4f}"),

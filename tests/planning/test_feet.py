@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from stairs.planning.feet import FLAT, TOE_PIVOT, FeetTrajectory
 from stairs.planning.gait import step_sequence
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.stairs import Stairs
 from stairs.robot.parameters import LegGeometry
+from tests.planning.one_sided import acceleration_jump
 
 LEG = LegGeometry(0.40, 0.40, 0.08, 0.04)
 TIMING = Timing()
@@ -51,3 +53,25 @@ def test_a_rigid_foot_names_its_turns_about_the_toe_tip() -> None:
     ]
     assert not any("about S" in e.name for e in rigid.events)
     assert sum("about S" in e.name for e in paper.events) == 2 * len(paper.swings)
+
+
+@pytest.mark.parametrize("rigid", [False, True])
+@pytest.mark.parametrize(("rise", "tread"), [(0.17, 0.29), (0.15, 0.30), (0.12, 0.34)])
+def test_the_feet_have_no_acceleration_jump_at_any_knot(rise: float, tread: float, rigid: bool) -> None:
+    """Lift-off, bridge, cycloid and landing join with continuous acceleration: at every phase
+    change of either foot the jump is under 1e-3 of that coordinate's largest acceleration."""
+    foot = FootParameters(theta_a=0.0, rigid=True) if rigid else FootParameters()
+    stairs = Stairs(rise, tread, 3, LEG.foot)
+    steps = step_sequence(3)
+
+    def ankles(t: np.ndarray) -> np.ndarray:
+        f = FeetTrajectory.plan(t, steps, stairs, (LEG, LEG), foot, TIMING)
+        return np.concatenate([f.ankle[0], f.ankle[1]], axis=1)
+
+    t = np.arange(0.0, 4 * TIMING.t3 + TIMING.t2, 5e-4)
+    largest = np.abs(np.gradient(np.gradient(ankles(t), t, axis=0), t, axis=0)).max(axis=0)
+    events = FeetTrajectory.plan(t[:2], steps, stairs, (LEG, LEG), foot, TIMING).events
+    assert {e.name for e in events} >= {"swing: Bezier bridge", "swing: cycloid", "stance: foot flat"}
+    for event in events:
+        jump = acceleration_jump(ankles, event.time)
+        assert np.all(jump <= 1e-3 * largest), (event, jump, largest)

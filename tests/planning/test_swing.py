@@ -82,6 +82,41 @@ def test_swing_velocity_is_continuous_at_the_blend() -> None:
     assert np.linalg.norm(v[-1]) < 1e-9
 
 
+def _bezier_derivative(control: np.ndarray, order: int) -> np.ndarray:
+    """d^order B / du^order at u = 1 of the Bezier with ``control``, from its control points."""
+    n = control.shape[0] - 1
+    c = control.copy()
+    for k in range(order):
+        c = (n - k) * np.diff(c, axis=0)
+    return c[-1]
+
+
+@pytest.mark.parametrize(("rise", "tread", "c0"), [(0.17, 0.29, FOOT.theta_c0), (0.15, 0.32, 3.6), (0.18, 0.30, 3.3)])
+def test_the_bridge_joins_the_cycloid_up_to_its_jerk(rise: float, tread: float, c0: float) -> None:
+    """Position, velocity, acceleration and jerk of the bridge's end (its control points, exact)
+    equal the cycloid's at theta_c0 (its closed form), per unit of path parameter."""
+    foot = FootParameters(theta_c0=c0)
+    path = SwingPath.between(np.zeros(2), np.array([2 * tread, -2 * rise]), LEG, foot, TIMING)
+    assert path.control.shape == (8, 2)
+    b, r, c = path.blend, path.radius, path.theta_c0
+    rate = (2 * math.pi - c) / (1 - b)
+    cycloid = [
+        path.landing + r * np.array([c - math.sin(c) - 2 * math.pi, 1 - math.cos(c)]),
+        r * rate * np.array([1 - math.cos(c), math.sin(c)]),
+        r * rate**2 * np.array([math.sin(c), math.cos(c)]),
+        r * rate**3 * np.array([math.cos(c), -math.sin(c)]),
+    ]
+    np.testing.assert_allclose(path.control[-1], cycloid[0], atol=1e-15)
+    for order in (1, 2, 3):
+        bridge = _bezier_derivative(path.control, order) / b**order  # d/ds = d/du / blend
+        np.testing.assert_allclose(bridge, cycloid[order], rtol=1e-9, atol=1e-9 * np.abs(cycloid[order]).max())
+    # The toe lifts off vertically, and the bridge never dips below its start by more than the
+    # cycloid's own start does.
+    np.testing.assert_allclose(path.control[1, 0], path.control[0, 0])
+    z = path.ankle(np.linspace(0.0, b, 2001))[:, 1]
+    assert z.min() >= min(path.control[0, 1], cycloid[0][1]) - 1e-12
+
+
 def test_theta_c0_derivation_solves_corrected_eq5() -> None:
     r = 0.085
     for distance in (0.05, 0.15, 0.26):

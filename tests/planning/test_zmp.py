@@ -38,12 +38,27 @@ def test_closed_form_derivatives_agree_with_finite_differences() -> None:
     np.testing.assert_allclose(np.gradient(seg.velocity(T), h)[1:-1], seg.acceleration(T)[1:-1], atol=1e-5)
 
 
-def test_rest_to_rest_starts_and_ends_at_rest() -> None:
+@settings(max_examples=50, deadline=None)
+@given(st.floats(-0.2, 0.2), st.floats(0.05, 0.6), st.floats(0.3, 1.2), st.floats(0.5, 4.0))
+def test_rest_to_rest_joins_rest_with_continuous_acceleration(x0: float, travel: float, z: float, t: float) -> None:
+    seg = PendulumSegment.rest_to_rest(x0, x0 + travel, z, t)
+    ends = np.array([0.0, t])
+    np.testing.assert_allclose(seg.position(ends), [x0, x0 + travel], atol=1e-9)
+    # At rest before and after: no velocity, acceleration or jerk at either end, and the ZMP
+    # under the CoG there at rest too (so neither the hip nor the ZMP jumps at a knot).
+    for derivative in (seg.velocity, seg.acceleration, seg.jerk):
+        np.testing.assert_allclose(derivative(ends), 0.0, atol=1e-9 * max(1.0, 1.0 / t**3))
+    np.testing.assert_allclose(seg.zmp(ends), [x0, x0 + travel], atol=1e-9)
+    assert seg.zmp_offset == pytest.approx(0.0, abs=1e-9)
+    grid = np.linspace(0.0, t, 2001)
+    np.testing.assert_allclose(seg.zmp(grid), seg.position(grid) - z / GRAVITY * seg.acceleration(grid), atol=1e-9)
+
+
+def test_rest_to_rest_moves_forward_with_the_zmp_leading_and_trailing() -> None:
     seg = PendulumSegment.rest_to_rest(0.15, 0.44, 0.82, 3.0)
-    np.testing.assert_allclose(seg.velocity(np.array([0.0, 3.0])), [0.0, 0.0], atol=1e-12)
-    np.testing.assert_allclose(seg.position(np.array([0.0, 3.0])), [0.15, 0.44], atol=1e-12)
-    # CoG ahead of the ZMP at the start (it accelerates forward), behind at the end.
-    delta = seg.zmp_offset
-    assert delta > 0.0
-    assert seg.zmp(np.array([3.0]))[0] == pytest.approx(0.44 + delta, abs=1e-12)
     assert np.all(np.diff(seg.position(T)) >= 0.0)
+    # To set off, the ZMP first moves behind the CoG; to stop, ahead of it.
+    assert seg.zmp(T).min() < 0.15 - 1e-3
+    assert seg.zmp(T).max() > 0.44 + 1e-3
+    h = T[1] - T[0]
+    np.testing.assert_allclose(np.gradient(seg.acceleration(T), h)[1:-1], seg.jerk(T)[1:-1], atol=1e-5)

@@ -103,7 +103,7 @@ def test_static_parts_and_series_equal_the_result_json(chunks: dict[str, list], 
 def test_metrics_document_names_every_strategy(chunks: dict[str, list], small_plan: Plan) -> None:
     ((text,),) = _column(chunks["/metrics"], "TextDocument:text")
     for name, sp in small_plan.plans.items():
-        assert f"| {name} | {sp.metrics.max_hip_height:.3f} (" in text
+        assert f"| {name} | {sp.metrics.initial_hip_height:.3f} (" in text
 
 
 def test_rerun_verifies_the_file(rrd: Path) -> None:
