@@ -33,8 +33,12 @@ def test_a_flat_real_foot_supports_from_its_heel_the_paper_foot_from_its_ankle()
 
 @pytest.mark.parametrize(
     "request_data",
-    [{}, {"robot": {"name": "talos_legs"}, "stairs": {"steps": 2}}],
-    ids=["paper_toe_foot", "talos_legs"],
+    [
+        {},
+        {"robot": {"name": "talos_legs"}, "stairs": {"steps": 2}},
+        {"robot": {"name": "human"}, "stairs": {"steps": 2}},
+    ],
+    ids=["paper_toe_foot", "talos_legs", "human"],
 )
 def test_acceleration_and_jerk_are_properties_of_the_plan_not_of_the_rate(request_data: dict) -> None:
     """At 2 kHz max |acc| is within 2 % and max |jerk| within 5 % of 1 kHz, for every strategy,
