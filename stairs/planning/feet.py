@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from stairs.exceptions import InfeasiblePlan
 from stairs.planning.gait import Step
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.stairs import Stairs
 from stairs.planning.swing import SwingPath, lift_off
+from stairs.planning.swing_fit import SwingShape, fit_swing
 from stairs.planning.time_law import smoothstep
 from stairs.robot.parameters import LegGeometry
 
@@ -39,6 +41,8 @@ class FeetTrajectory:
         contact: (2, n) contact state (FLAT, SOLE_PIVOT, TOE_PIVOT, AIRBORNE).
         swings: the swing path of each step, in step order.
         events: phase changes in time order.
+        shapes: each swing's free parameters and clearance, as solved for the stairs
+            (:func:`~stairs.planning.swing_fit.fit_swing`).
     """
 
     ankle: np.ndarray
@@ -47,6 +51,7 @@ class FeetTrajectory:
     contact: np.ndarray
     swings: tuple[SwingPath, ...]
     events: tuple[PhaseEvent, ...]
+    shapes: tuple[SwingShape, ...] = ()
 
     @classmethod
     def plan(
@@ -90,13 +95,21 @@ class FeetTrajectory:
             b + int(np.searchsorted(tau[b:e], timing.t2, side="right")) for b, e in zip(begins, ends, strict=True)
         ]
         swings = []
+        shapes: list[SwingShape] = []
         events: list[PhaseEvent] = []
         s_grid = np.linspace(0.0, 1.0, 2001)
         for k, step in enumerate(steps):
             w = step.swing_leg - 1
             origin, target = stairs.ankle(step.swing_from), stairs.ankle(step.swing_to)
-            path = SwingPath.between(origin, target, legs[w], foot, timing)
+            try:
+                shape = fit_swing(origin, target, legs[w], foot, timing, stairs, (step.swing_from, step.swing_to))
+            except InfeasiblePlan as err:
+                where = f"the swing of leg {step.swing_leg} from tread {step.swing_from} to {step.swing_to}"
+                raise InfeasiblePlan(err.field, f"{where}: {err.reason}") from None
+            path = SwingPath.between(origin, target, legs[w], replace(foot, theta_c0=shape.theta_c0), timing,
+                                     radius=shape.radius)  # fmt: skip
             swings.append(path)
+            shapes.append(shape)
             lift = slice(begins[k], splits[k])
             ankle[w, lift] = origin + lifts[w][0][lift]
             sole[w, lift] = lifts[w][1][lift]
@@ -140,4 +153,4 @@ class FeetTrajectory:
                 PhaseEvent(t0 + period + timing.t2, step.swing_leg, "stance: foot flat"),
             ]
         events.sort(key=lambda e: (e.time, e.leg))
-        return cls(ankle, sole, toe, contact, tuple(swings), tuple(events))
+        return cls(ankle, sole, toe, contact, tuple(swings), tuple(events), tuple(shapes))

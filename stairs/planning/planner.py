@@ -14,6 +14,7 @@ from stairs.planning.planner_config import LIMITS, PlannerConfig
 from stairs.planning.planning_context import PlanningContext
 from stairs.planning.stage_clock import StageClock
 from stairs.planning.strategy_planner import plan_strategy
+from stairs.planning.swing_fit import swing_notes
 
 __all__ = ["LIMITS", "PlannerConfig", "plan"]  # the configuration is re-exported: callers plan with it
 
@@ -41,7 +42,7 @@ def plan(config: PlannerConfig) -> Plan:
     clock.lap("sampling")
     solver = make_solver(config.ik, config.ik_seed)
     clock.lap("ik")  # building a neural solver imports torch: count it as IK time
-    warnings = robot.notes(config.foot.theta_b)
+    warnings = robot.notes(config.foot.theta_b) + swing_notes(feet, steps)
     clock.lap("setup")
     ctx = PlanningContext(config, model, legs, stairs, steps, t, dt, feet, initial_pose, solver, robot, warnings, clock)
     plans = {name: plan_strategy(name, ctx) for name in config.strategies}

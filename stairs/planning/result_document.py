@@ -9,6 +9,7 @@ import numpy as np
 from stairs.planning.plan_result import Plan, StrategyPlan
 from stairs.planning.request import PlanRequest
 from stairs.planning.stairs import TOE_SETBACK
+from stairs.planning.swing_fit import SwingShape
 from stairs.robot.model import POINTS
 
 __all__ = ["PAPER_TABLE_IV", "result_document"]
@@ -64,6 +65,17 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
     return out
 
 
+def _swing(step: int, shape: SwingShape) -> dict[str, Any]:
+    return {
+        "step": step,
+        "theta_c0": shape.theta_c0,
+        "radius": shape.radius,
+        "adapted": list(shape.adapted),
+        "clearance": shape.clearance,
+        "reference_clearance": shape.reference_clearance,
+    }
+
+
 def result_document(request: PlanRequest, plan: Plan, timing: dict[str, float] | None = None) -> dict[str, Any]:
     """The result as a JSON-ready dict: the normalised request, what was used, the plans.
 
@@ -86,6 +98,7 @@ def result_document(request: PlanRequest, plan: Plan, timing: dict[str, float] |
         "plans": {name: _strategy(sp, request) for name, sp in plan.plans.items()},
         "paper_table_iv": {k: PAPER_TABLE_IV[k] for k in plan.plans if k in PAPER_TABLE_IV},
         "events": [{"t": e.time, "leg": e.leg, "phase": e.name} for e in plan.feet.events],
+        "swings": [_swing(k + 1, shape) for k, shape in enumerate(plan.feet.shapes)],
         "timing": dict(timing if timing is not None else plan.timing),
         "warnings": list(plan.warnings),
     }

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -14,7 +15,10 @@ from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.time_law import smoothstep, smoothstep_between
 from stairs.robot.parameters import LegGeometry
 
-__all__ = ["MIN_BRIDGE", "SwingPath", "derive_theta_c0", "foot_points", "lift_off", "sole_return"]
+__all__ = [
+    "BRIDGE_LIFT", "DEGREE", "MIN_BRIDGE", "SwingPath", "bridge_control", "derive_theta_c0", "foot_points", "lift_off",
+    "sole_return",
+]  # fmt: skip
 
 MIN_BRIDGE = 1e-3
 """[m] shortest horizontal extent of the Bezier bridge that we accept."""
@@ -31,19 +35,6 @@ BRIDGE_LIFT = 0.75
 0.75 gives 6.0/36, 10/40, 2.7/36, 3.4/35; 1.0 gives 6.3/43, 10/47, 2.9/42, 3.7/39 (the paper's
 C1 cubic: 5.9/38, 10/37, 3.3/38, 3.9/38 at 200 Hz). The swing's shape is solved per stair in
 the stair-coverage work; this is its start."""
-
-
-def _end_points(end: np.ndarray, derivatives: tuple[np.ndarray, ...], blend: float) -> list[np.ndarray]:
-    """The last control points P_{n-k}, ..., P_n of the degree-n bridge whose derivatives at its
-    end are ``derivatives`` (per unit of path parameter s = blend u), in [m]."""
-    points = [end]  # P_n, P_{n-1}, ...
-    for k, d in enumerate(derivatives, start=1):
-        # d^k B / du^k at u = 1 is n! / (n - k)! * sum_i (-1)^i C(k, i) P_{n-i}: solve for P_{n-k}.
-        rest = d * blend**k / math.perm(DEGREE, k)
-        for i in range(k):
-            rest = rest - (-1) ** i * math.comb(k, i) * points[i]
-        points.append((-1) ** k * rest)
-    return points[::-1]
 
 
 def lift_off(
@@ -129,6 +120,49 @@ def derive_theta_c0(radius: float, distance: float) -> float:
     return tc0
 
 
+def bridge_control(
+    p0: tuple[Any, Any], landing: tuple[Any, Any], c0: Any, radius: Any, ops: Any
+) -> tuple[list[tuple[Any, Any]], Any]:
+    """The bridge's control points P0..P7 and the blend parameter, for numbers (``ops`` =
+    :mod:`math`) or CasADi expressions (``ops`` = :mod:`casadi`, to solve the swing's shape).
+
+    The cycloid of ``radius`` ends at ``landing`` at theta_c = 2 pi and starts at ``c0``; the
+    path parameter is split between bridge and cycloid in proportion to their lengths (chord
+    and arc), so the speed is even along the path.
+    """
+    sin, cos = ops.sin, ops.cos
+    end = (landing[0] + radius * (c0 - sin(c0) - TWO_PI), landing[1] + radius * (1.0 - cos(c0)))
+    bridge_length = ops.sqrt((end[0] - p0[0]) ** 2 + (end[1] - p0[1]) ** 2)
+    cycloid_length = 4.0 * radius * (1.0 + cos(0.5 * c0))
+    blend = bridge_length / (bridge_length + cycloid_length)
+    # The cycloid's first three derivatives at theta_c0 per unit of path parameter.
+    rate = (TWO_PI - c0) / (1.0 - blend)
+    derivatives = (
+        (radius * (1.0 - cos(c0)) * rate, radius * sin(c0) * rate),
+        (radius * sin(c0) * rate**2, radius * cos(c0) * rate**2),
+        (radius * cos(c0) * rate**3, -radius * sin(c0) * rate**3),
+    )
+    # The last four points match the cycloid's position, velocity, acceleration and jerk:
+    # the blend is C3 (C2 is what a bounded jerk needs; C3 also makes the sampled jerk
+    # converge there). The paper's cubic bridge matches the velocity only, and cannot match
+    # the acceleration: with P2 level with P3 its end acceleration points down, as the
+    # cycloid's does, only if P1 is below P3 ~ P0, and then the toe enters its tread. Near
+    # its top the cycloid is concave, so the bridge reaches it from a little below; the
+    # first points lift it first: P1 straight above P0 (the toe lifts off vertically).
+    points = [end]  # P7, P6, ...
+    for k, d in enumerate(derivatives, start=1):
+        # d^k B / du^k at u = 1 is n! / (n - k)! * sum_i (-1)^i C(k, i) P_{n-i}: solve for P_{n-k}.
+        scale = blend**k / math.perm(DEGREE, k)
+        rest = [d[0] * scale, d[1] * scale]
+        for i in range(k):
+            w = (-1) ** i * math.comb(k, i)
+            rest = [rest[0] - w * points[i][0], rest[1] - w * points[i][1]]
+        points.append(((-1) ** k * rest[0], (-1) ** k * rest[1]))
+    up = BRIDGE_LIFT * bridge_length
+    lift = [(p0[0], p0[1] + up), (p0[0] + 0.5 * bridge_length, p0[1] + up), (p0[0] + bridge_length, p0[1] + up)]
+    return [p0, *lift, *points[::-1]], blend
+
+
 @dataclass(frozen=True)
 class SwingPath:
     """Single-support swing of the ankle from the end of lift-off to the landing touch-down.
@@ -155,19 +189,28 @@ class SwingPath:
 
     @classmethod
     def between(
-        cls, start: np.ndarray, end: np.ndarray, leg: LegGeometry, foot: FootParameters, timing: Timing
+        cls,
+        start: np.ndarray,
+        end: np.ndarray,
+        leg: LegGeometry,
+        foot: FootParameters,
+        timing: Timing,
+        radius: float | None = None,
     ) -> SwingPath:
-        """Swing from a flat foot with its ankle at ``start`` to one with its ankle at ``end``."""
+        """Swing from a flat foot with its ankle at ``start`` to one with its ankle at ``end``.
+
+        ``radius`` [m] is the cycloid's (the paper's ``drop / 2`` when None); a None
+        ``foot.theta_c0`` is derived from the swing's length (corrected eq. 5).
+        """
         offset, _, _ = lift_off(np.array([timing.t2]), leg, foot, timing)
         p0 = start + offset[0]
         landing = end + offset[0]
-        drop = float(start[1] - end[1])
         distance = float(end[0] - start[0])
-        radius = 0.5 * drop
+        r = 0.5 * float(start[1] - end[1]) if radius is None else radius
         c0 = foot.theta_c0
         if c0 is None:
-            c0 = derive_theta_c0(radius, distance - float(offset[0, 0]))
-        covered = radius * (TWO_PI - c0 + math.sin(c0))
+            c0 = derive_theta_c0(r, distance - float(offset[0, 0]))
+        covered = r * (TWO_PI - c0 + math.sin(c0))
         if distance - covered < MIN_BRIDGE:
             raise InfeasiblePlan(
                 "foot.theta_c0",
@@ -175,28 +218,8 @@ class SwingPath:
                 f"{distance:.4f} m long, leaving no room for the Bezier bridge; use a larger theta_c0 "
                 "or null to derive it from the stairs",
             )
-        end_point = landing + radius * np.array([c0 - math.sin(c0) - TWO_PI, 1.0 - math.cos(c0)])
-        # Path parameter split in proportion to length, so the speed is even along the path.
-        bridge_length = float(np.hypot(*(end_point - p0)))
-        cycloid_length = 4.0 * radius * (1.0 + math.cos(0.5 * c0))
-        blend = bridge_length / (bridge_length + cycloid_length)
-        # The cycloid's first three derivatives at theta_c0 per unit of path parameter.
-        rate = (TWO_PI - c0) / (1.0 - blend)
-        velocity = radius * np.array([1.0 - math.cos(c0), math.sin(c0)]) * rate
-        acceleration = radius * np.array([math.sin(c0), math.cos(c0)]) * rate**2
-        jerk = radius * np.array([math.cos(c0), -math.sin(c0)]) * rate**3
-        # The last four points match the cycloid's position, velocity, acceleration and jerk:
-        # the blend is C3 (C2 is what a bounded jerk needs; C3 also makes the sampled jerk
-        # converge there). The paper's cubic bridge matches the velocity only, and cannot match
-        # the acceleration: with P2 level with P3 its end acceleration points down, as the
-        # cycloid's does, only if P1 is below P3 ~ P0, and then the toe enters its tread. Near
-        # its top the cycloid is concave, so the bridge reaches it from a little below; the
-        # first points lift it first: P1 straight above P0 (the toe lifts off vertically).
-        ends = _end_points(end_point, (velocity, acceleration, jerk), blend)
-        up = np.array([0.0, BRIDGE_LIFT * bridge_length])
-        ahead = np.array([bridge_length, 0.0])
-        control = np.array([p0, p0 + up, p0 + up + 0.5 * ahead, p0 + up + ahead, *ends])
-        return cls(control, radius, c0, landing, blend)
+        control, blend = bridge_control(tuple(p0), tuple(landing), c0, r, math)
+        return cls(np.array(control, dtype=float), r, c0, landing, blend)
 
     def ankle(self, s: np.ndarray) -> np.ndarray:
         """Ankle positions (n, 2) in [m] at path parameters ``s`` in [0, 1]."""

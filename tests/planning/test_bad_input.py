@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -9,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from stairs.exceptions import CollisionError, InfeasiblePlan, RequestError, StairsError
+from stairs.exceptions import InfeasiblePlan, RequestError, StairsError
 from stairs.planning.planner import plan
 from stairs.planning.request import parse_request
 
@@ -106,30 +107,32 @@ def test_rise_the_leg_cannot_reach() -> None:
     assert "below the squat limit 0.4000 m" in err.reason
 
 
-def test_stairs_too_steep_for_the_brachistochrone() -> None:
-    data = {"stairs": {"rise": 0.19, "tread": 0.28}, "foot": {"theta_c0": None}}
-    err = _fail({**data, "strategies": ["brachistochrone"]})
+def test_steep_stairs_plan_the_brachistochrone_that_ends_before_its_bottom() -> None:
+    # dx/dz = 1.47 < pi/2: the paper's arc (horizontal at its end) does not exist; the cycloid
+    # from its cusp does.
+    data = {"stairs": {"rise": 0.19, "tread": 0.28}, "strategies": ["brachistochrone"], "rate_hz": 100}
+    sp = plan(parse_request(data).to_config()).plans["brachistochrone"]
+    curve = next(c for c in sp.curves if c)
+    assert curve["theta_H"] == 0.0
+    assert 0.0 < curve["theta_end"] < math.pi
+
+
+def test_a_rise_the_arc_cannot_descend_is_refused_with_the_numbers() -> None:
+    err = _fail({"stairs": {"rise": 0.30}, "strategies": ["circular"]})
     assert err.field == "stairs"
-    assert "dx/dz = 1.4737 < pi/2" in err.reason
-    # The same stairs plan with the circular arc.
-    assert "circular" in plan(parse_request({**data, "strategies": ["circular"]}).to_config()).plans
-
-
-def test_paper_theta_c0_too_long_for_the_swing() -> None:
-    err = _fail({"stairs": {"rise": 0.30}})
-    assert err.field == "foot.theta_c0"
-    assert err.reason.startswith(
-        "the cycloid from theta_c0 = 3.1516 rad covers 0.4682 m but the swing is only 0.2900 m"
-    )
+    assert err.reason.startswith("circular: the hip descends 0.3000 m over 0.2900 m")
 
 
 def test_stairs_where_no_swing_clears_the_nosing() -> None:
-    # r = rise / 2 fixes the cycloid: on these stairs its heel passes below the nosing.
-    err = _fail({"stairs": {"rise": 0.20, "tread": 0.28}, "foot": {"theta_c0": None}, "strategies": ["circular"]})
-    assert isinstance(err, CollisionError)
-    assert err.leg == 1
-    assert 2.0 < err.time < 3.5  # during the first swing
-    assert str(err).startswith(f"stairs: the foot of leg 1 penetrates the stairs by {-err.clearance:.4f} m at t = ")
+    # A 0.22 m tread under a 0.20 m rise: no theta_c0 and cycloid radius keep the paper's foot
+    # (0.17 m, toe down at theta_b) 1 cm from the nosing it leaves and the riser below it.
+    err = _fail({"stairs": {"rise": 0.20, "tread": 0.22}, "strategies": ["circular"], "rate_hz": 100})
+    assert err.field == "stairs"
+    assert err.reason.startswith(
+        "the swing of leg 1 from tread 0 to 1: no swing of theta_c0 in [pi, 2 pi) and cycloid radius up to 0.8000 m "
+        "keeps the foot"
+    )
+    assert "leaves -0.0075 m" in err.reason
 
 
 def test_duplicate_strategy() -> None:

@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from stairs.exceptions import InfeasiblePlan
 from stairs.planning.hip import STRATEGIES, Brachistochrone, CircularArc, VirtualSlope
+from stairs.planning.zmp import GRAVITY
 
 travel = st.floats(0.05, 1.0)
 
@@ -53,11 +54,52 @@ def test_brachistochrone_matches_its_parametric_form() -> None:
     assert np.all(curve.height(xb[1:-1]) < line.height(xb[1:-1]))
 
 
-def test_brachistochrone_refuses_steep_stairs() -> None:
-    with pytest.raises(InfeasiblePlan) as err:
-        Brachistochrone((0.0, 1.0), (0.25, 0.8))
-    assert err.value.field == "stairs"
-    assert "dx/dz = 1.2500 < pi/2 = 1.5708" in err.value.reason
+def _fastest_descent(dx: float, dz: float, nodes: int = 120) -> tuple[np.ndarray, np.ndarray, float]:
+    """The curve of least descent time from rest at (0, 0) to (dx, -dz), by direct numerical
+    minimisation (CasADi/IPOPT over the heights at evenly spaced x): x, z [m] and the time [s]."""
+    import casadi as ca
+
+    x = np.linspace(0.0, dx, nodes + 1)
+    z_inner = ca.SX.sym("z", nodes - 1)
+    z = ca.vertcat(0.0, z_inner, -dz)
+    speed = ca.sqrt(2 * GRAVITY * ca.fmax(-z, 0.0) + 1e-12)
+    length = ca.sqrt((x[1] - x[0]) ** 2 + (z[1:] - z[:-1]) ** 2)
+    time = ca.sum1(2 * length / (speed[1:] + speed[:-1]))
+    solver = ca.nlpsol("descent", "ipopt", {"x": z_inner, "f": time}, {"ipopt.print_level": 0, "print_time": False,
+                                                                           "ipopt.sb": "yes"})  # fmt: skip
+    guess = -dz * np.sqrt(x[1:-1] / dx)
+    sol = solver(x0=guess, ubx=0.0)
+    return x, np.concatenate([[0.0], np.asarray(sol["x"]).ravel(), [-dz]]), float(sol["f"])
+
+
+@pytest.mark.parametrize(("dx", "dz"), [(0.25, 0.20), (0.26, 0.19), (0.22, 0.22)])
+def test_the_steep_brachistochrone_is_the_fastest_descent_between_its_points(dx: float, dz: float) -> None:
+    """dx/dz < pi/2: the cycloid from its cusp, ending before its lowest point, against an
+    independent numerical minimisation of the descent time from rest."""
+    curve = Brachistochrone((0.0, 0.0), (dx, -dz))
+    assert curve.steep
+    assert 0.0 < curve.theta_end < math.pi
+    x, z_best, t_best = _fastest_descent(dx, dz)
+    t_cycloid = curve.theta_end * math.sqrt(curve.radius / GRAVITY)
+    assert t_cycloid == pytest.approx(t_best, rel=5e-3)
+    np.testing.assert_allclose(curve.height(x), z_best, atol=3e-3)
+    # Faster than the other strategies' curves between the same points (time by the same sum).
+    for other in (VirtualSlope((0.0, 0.0), (dx, -dz)),):
+        zo = other.height(x)
+        v = np.sqrt(2 * GRAVITY * np.maximum(-zo, 0.0))
+        t_other = float(np.sum(2 * np.hypot(np.diff(x), np.diff(zo)) / (v[1:] + v[:-1])))
+        assert t_cycloid < t_other
+
+
+def test_the_two_brachistochrones_meet_at_the_ratio_pi_over_two() -> None:
+    dz = 0.2
+    x = np.linspace(0.0, 0.5 * math.pi * dz, 50)
+    steep = Brachistochrone((0.0, 0.0), (0.5 * math.pi * dz * (1 - 1e-7), -dz))
+    paper = Brachistochrone((0.0, 0.0), (0.5 * math.pi * dz * (1 + 1e-7), -dz))
+    assert steep.steep
+    assert not paper.steep
+    np.testing.assert_allclose(steep.height(x), paper.height(x), atol=1e-5)
+    assert steep.theta_end == pytest.approx(math.pi, abs=1e-2)
 
 
 def test_circular_arc_equations_and_end_tangent() -> None:

@@ -1,0 +1,99 @@
+"""Which stairs plan: a sweep of rise x tread for every strategy, as a table and a figure.
+
+Run: .venv/bin/python benchmark/stair_envelope.py [--out docs/images/envelope.png]
+
+Each stair is planned with the default request (paper robot, 3 steps) at 100 Hz, one strategy
+at a time. A stair "plans" when every check holds and the whole swinging foot stays 1 cm from
+the stairs; "close" when it plans with less clearance; else the refusal's field is counted.
+The building-code envelope (rise 0.10-0.22 m, tread 0.22-0.36 m, 2 rise + tread 0.55-0.70 m)
+is outlined. To draw the same figure for an earlier commit, run this file against a worktree of
+it: ``git worktree add /tmp/before REV && PYTHONPATH=/tmp/before .venv/bin/python
+benchmark/stair_envelope.py --out before.png``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+from pathlib import Path
+
+import numpy as np
+from machine import cpu_name
+
+from stairs.exceptions import StairsError
+from stairs.planning.planner import PlannerConfig, plan
+
+STRATEGIES = ("brachistochrone", "circular", "virtual_slope")
+RISES = np.round(np.arange(0.08, 0.2401, 0.02), 2)
+TREADS = np.round(np.arange(0.20, 0.3801, 0.02), 2)
+
+
+def in_envelope(rise: float, tread: float) -> bool:
+    return (
+        0.10 - 1e-9 <= rise <= 0.22 + 1e-9
+        and 0.22 - 1e-9 <= tread <= 0.36 + 1e-9
+        and (0.55 - 1e-9 <= 2 * rise + tread <= 0.70 + 1e-9)
+    )
+
+
+def status(rise: float, tread: float, strategy: str) -> str:
+    try:
+        result = plan(PlannerConfig(rise=float(rise), tread=float(tread), rate_hz=100.0, strategies=(strategy,)))
+    except StairsError as err:
+        return f"refused: {err.field}"
+    return "plans" if result.plans[strategy].metrics.min_foot_clearance >= 0.01 - 1e-6 else "close"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, help="write the figure here (PNG)")
+    args = parser.parse_args()
+    grid = {(r, t, s): status(r, t, s) for r in RISES for t in TREADS for s in STRATEGIES}
+    print(f"machine: {cpu_name()}")
+    print("| strategy | envelope stairs that plan (1 cm clear) | close | refused (by field) |")
+    print("|---|---|---|---|")
+    envelope = [(r, t) for r in RISES for t in TREADS if in_envelope(r, t)]
+    for s in STRATEGIES:
+        counts = collections.Counter(grid[(r, t, s)] for r, t in envelope)
+        refused = ", ".join(
+            f"{k.removeprefix('refused: ')} {v}" for k, v in sorted(counts.items()) if k.startswith("refused")
+        )
+        print(f"| {s} | {counts['plans']} of {len(envelope)} | {counts['close']} | {refused or '-'} |")
+    missing = sorted({(r, t) for r, t in envelope for s in STRATEGIES if grid[(r, t, s)] != "plans"})
+    print("envelope stairs that do not plan for every strategy:", ", ".join(f"{r:.2f} x {t:.2f}" for r, t in missing))
+    if args.out is not None:
+        _figure(grid, args.out)
+        print(f"wrote {args.out}")
+
+
+def _figure(grid: dict[tuple[float, float, str], str], out: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    colors = {"plans": "#2e8b57", "close": "#e0a030"}
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.4), sharey=True)
+    for ax, s in zip(axes, STRATEGIES, strict=True):
+        for r in RISES:
+            for t in TREADS:
+                state = grid[(r, t, s)]
+                ax.scatter(t, r, s=70, marker="s", color=colors.get(state, "#c03030"))
+        # The envelope: the rise and tread box, cut by 2 rise + tread in [0.55, 0.70].
+        tt = np.linspace(0.22, 0.36, 50)
+        for total in (0.55, 0.70):
+            ax.plot(tt, np.clip((total - tt) / 2, 0.10, 0.22), "k--", lw=1)
+        ax.plot([0.22, 0.36, 0.36, 0.22, 0.22], [0.10, 0.10, 0.22, 0.22, 0.10], "k-", lw=0.8)
+        ax.set_title(s)
+        ax.set_xlabel("tread [m]")
+    axes[0].set_ylabel("rise [m]")
+    handles = [plt.Line2D([], [], marker="s", ls="", color=c, label=k) for k, c in (*colors.items(),)]
+    handles.append(plt.Line2D([], [], marker="s", ls="", color="#c03030", label="refused"))
+    fig.legend(handles=handles, loc="lower center", ncol=3)
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=100)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,268 @@
+"""The swing's shape solved for the stair it must clear: theta_c0 and the cycloid's radius, by CasADi."""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any
+
+import casadi as ca
+import numpy as np
+
+from stairs.exceptions import InfeasiblePlan
+from stairs.planning.gait import Step
+from stairs.planning.gait_parameters import FootParameters, Timing
+from stairs.planning.planar_clearance import foot_clearance
+from stairs.planning.stairs import Stairs
+from stairs.planning.swing import DEGREE, MIN_BRIDGE, TWO_PI, SwingPath, bridge_control, derive_theta_c0, lift_off
+from stairs.robot.parameters import LegGeometry
+
+if TYPE_CHECKING:  # feet.py builds on this module
+    from stairs.planning.feet import FeetTrajectory
+
+__all__ = ["CLEARANCE_MARGIN", "SwingShape", "fit_swing", "swing_notes"]
+
+CLEARANCE_MARGIN = 0.01
+"""Least distance [m] between the whole swinging foot (A-S-T) and the stairs: the toe's own
+setback behind the nosing at lift-off, kept over the whole swing."""
+
+_SAMPLES = 48  # per piece (bridge, cycloid) in the NLP; the exact check samples 2001 points
+_TOLERANCE = 1e-6  # [m] the exact check may fall short of the margin by this (the NLP's own tolerance)
+_RADIUS_MAX = 8.0  # times the paper's drop / 2: a short steep tread needs a nearly vertical drop
+
+
+@dataclass(frozen=True)
+class SwingShape:
+    """The swing's free parameters for one step.
+
+    Attributes:
+        theta_c0: cycloid parameter at the blend, in [rad].
+        radius: cycloid radius, in [m].
+        adapted: which of them differ from the request's (Table III's) values.
+        clearance: least distance of the whole foot from the stairs over the swing, in [m].
+        reference_clearance: the same with the request's values (negative: inside the stairs;
+            None where they leave no room for the bridge).
+    """
+
+    theta_c0: float
+    radius: float
+    adapted: tuple[str, ...]
+    clearance: float
+    reference_clearance: float | None
+
+
+def _exact_clearance(path: SwingPath, leg: LegGeometry, angles: tuple[float, float], stairs: Stairs,
+                     ignore: np.ndarray, samples: int = 2001) -> float:  # fmt: skip
+    """Least signed clearance of the foot over the swing, by the planner's own planar check."""
+    ankle = path.ankle(np.linspace(0.0, 1.0, samples))
+    sole, toe = angles
+    s = ankle + leg.sole * np.array([math.cos(sole), -math.sin(sole)])
+    t = s + leg.toe * np.array([math.cos(toe), -math.sin(toe)])
+    foot = np.stack([ankle, s, t], axis=1)
+    mask = np.broadcast_to(ignore, (foot.shape[0], ignore.size))
+    return float(foot_clearance(foot, stairs.profile(), stairs.surface(foot[..., 0]), mask).min())
+
+
+def fit_swing(
+    start: np.ndarray,
+    end: np.ndarray,
+    leg: LegGeometry,
+    foot: FootParameters,
+    timing: Timing,
+    stairs: Stairs,
+    treads: tuple[int, int],
+) -> SwingShape:
+    """See :func:`_fit_swing`; solved once per swing geometry in a process (steps and requests
+    of the same stairs repeat it)."""
+    return _fit_swing(tuple(map(float, start)), tuple(map(float, end)), leg, foot, timing, stairs, treads)
+
+
+@functools.lru_cache(maxsize=256)
+def _fit_swing(
+    start_xz: tuple[float, ...],
+    end_xz: tuple[float, ...],
+    leg: LegGeometry,
+    foot: FootParameters,
+    timing: Timing,
+    stairs: Stairs,
+    treads: tuple[int, int],
+) -> SwingShape:
+    """The request's swing (theta_c0, radius drop / 2) where it clears the stairs by
+    :data:`CLEARANCE_MARGIN`; else the nearest (theta_c0, radius) that does, by CasADi (IPOPT,
+    the foot's distance from every nosing, riser and tread it passes as constraints at sampled
+    path points). ``treads`` are the tread it leaves and the one it lands on (touched by design).
+
+    Raises:
+        InfeasiblePlan: on ``stairs`` when no shape clears the stairs, with the best clearance.
+    """
+    start, end = np.array(start_xz), np.array(end_xz)
+    offset, sole, toe = lift_off(np.array([timing.t2]), leg, foot, timing)
+    angles = (float(sole[0]), float(toe[0]))
+    drop, distance = float(start[1] - end[1]), float(end[0] - start[0])
+    r_ref = 0.5 * drop
+    c0_ref = foot.theta_c0 if foot.theta_c0 is not None else derive_theta_c0(r_ref, distance - float(offset[0, 0]))
+    segments = stairs.profile().shape[0] - 1
+    ignore = np.zeros(segments, dtype=bool)
+    ignore[[2 * treads[0], 2 * treads[1]]] = True
+    reference = None
+    try:
+        path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0_ref), timing)
+        reference = _exact_clearance(path, leg, angles, stairs, ignore)
+    except InfeasiblePlan:  # Table III's theta_c0 leaves no room for the bridge here
+        pass
+    if reference is not None and reference >= CLEARANCE_MARGIN - _TOLERANCE:
+        return SwingShape(c0_ref, r_ref, (), reference, reference)
+    # The NLP sees the foot at sampled path points; where the exact check finds it nearer
+    # between them, ask the NLP for that much more.
+    ask = CLEARANCE_MARGIN + 5e-4
+    bridge = max(MIN_BRIDGE, float(offset[0, 0])) + 1e-6  # the bridge covers at least the ankle's own lift-off travel
+    guess = _scan(start, end, leg, foot, timing, stairs, ignore, angles, (c0_ref, r_ref), distance - bridge)
+    nlp = _SwingNLP(start + offset[0], end + offset[0], leg, angles, stairs, ignore, (c0_ref, r_ref), distance - bridge)
+    for _ in range(4):
+        c0, r = nlp.solve(guess, ask)
+        path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0), timing, radius=r)
+        clearance = _exact_clearance(path, leg, angles, stairs, ignore)
+        if clearance >= CLEARANCE_MARGIN - _TOLERANCE:
+            break
+        ask += CLEARANCE_MARGIN - clearance + 2e-4
+    else:
+        raise InfeasiblePlan(
+            "stairs",
+            f"no swing of theta_c0 in [pi, 2 pi) and cycloid radius up to {_RADIUS_MAX * r_ref:.4f} m keeps the foot "
+            f"{CLEARANCE_MARGIN} m from the stairs: the best found, theta_c0 = {c0:.4f} rad and radius {r:.4f} m, "
+            f"leaves {clearance:.4f} m",
+        )
+    adapted = tuple(n for n, v, ref in (("theta_c0", c0, c0_ref), ("radius", r, r_ref)) if abs(v - ref) > 1e-9)
+    return SwingShape(c0, r, adapted, clearance, reference)
+
+
+def _point_segment_sq(px: ca.SX, pz: ca.SX, ax: ca.SX, az: ca.SX, bx: ca.SX, bz: ca.SX) -> ca.SX:
+    """Squared distances from points p to segments a-b, elementwise over CasADi vectors (any of
+    them may be constants)."""
+    abx, abz = bx - ax, bz - az
+    apx, apz = px - ax, pz - az
+    u = ca.fmin(ca.fmax((apx * abx + apz * abz) / (abx * abx + abz * abz + 1e-12), 0.0), 1.0)
+    return (apx - u * abx) ** 2 + (apz - u * abz) ** 2
+
+
+def _scan(
+    start: np.ndarray, end: np.ndarray, leg: LegGeometry, foot: FootParameters, timing: Timing, stairs: Stairs,
+    ignore: np.ndarray, angles: tuple[float, float], ref: tuple[float, float], reach: float,
+) -> tuple[float, float]:  # fmt: skip
+    """IPOPT is local and the clearance constraints are not convex: start it from the shape
+    nearest ``ref`` on a coarse grid that clears the stairs by the margin (the best one found
+    where none does). Raises InfeasiblePlan when no grid shape comes within 5 mm of it."""
+    c0_ref, r_ref = ref
+    best, nearest = (-math.inf, ref), (math.inf, ref)
+    for r in r_ref * np.array([0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.5, 8.0]):
+        for c0 in np.linspace(math.pi, TWO_PI - 0.05, 16):
+            if r * (TWO_PI - c0 + math.sin(c0)) > reach:
+                continue
+            path = SwingPath.between(start, end, leg, replace(foot, theta_c0=float(c0)), timing, radius=float(r))
+            clearance = _exact_clearance(path, leg, angles, stairs, ignore, samples=301)
+            cost = (c0 - c0_ref) ** 2 + ((r - r_ref) / r_ref) ** 2
+            if clearance > best[0]:
+                best = (clearance, (float(c0), float(r)))
+            if clearance >= CLEARANCE_MARGIN - _TOLERANCE and cost < nearest[0]:
+                nearest = (cost, (float(c0), float(r)))
+    if math.isfinite(nearest[0]):
+        return nearest[1]
+    if best[0] < CLEARANCE_MARGIN - 5e-3:
+        c0, r = best[1]
+        raise InfeasiblePlan(
+            "stairs",
+            f"no swing keeps the foot {CLEARANCE_MARGIN} m from the stairs: over theta_c0 in [pi, 2 pi) and "
+            f"cycloid radius {0.75 * r_ref:.4f}-{_RADIUS_MAX * r_ref:.4f} m the best, theta_c0 = {c0:.4f} rad "
+            f"and radius {r:.4f} m, leaves {best[0]:.4f} m",
+        )
+    return best[1]
+
+
+class _SwingNLP:
+    """The swing-shape NLP of one swing, built once: minimise the distance of (theta_c0, radius)
+    from the request's, the cycloid covering at most ``reach`` [m], every sampled foot point
+    ``margin`` from the stair segments it may not touch and every stair corner ``margin`` from
+    the foot's links (vectorised over the samples)."""
+
+    def __init__(
+        self, p0: np.ndarray, landing: np.ndarray, leg: LegGeometry, angles: tuple[float, float], stairs: Stairs,
+        ignore: np.ndarray, ref: tuple[float, float], reach: float,
+    ) -> None:  # fmt: skip
+        c0, r = ca.SX.sym("c0"), ca.SX.sym("r")
+        control, _ = bridge_control((float(p0[0]), float(p0[1])), (float(landing[0]), float(landing[1])), c0, r, ca)
+        u = np.linspace(0.0, 1.0, _SAMPLES)[1:]  # the bridge's start is the lift-off end, at rest
+        bernstein = np.array([math.comb(DEGREE, i) * (1 - u) ** (DEGREE - i) * u**i for i in range(DEGREE + 1)]).T
+        cx = ca.vertcat(*[p[0] for p in control])
+        cz = ca.vertcat(*[p[1] for p in control])
+        v = np.linspace(0.0, 1.0, _SAMPLES)[1:-1]
+        tc = c0 + (TWO_PI - c0) * ca.DM(v)
+        ax = ca.vertcat(ca.mtimes(ca.DM(bernstein), cx), landing[0] + r * (tc - ca.sin(tc) - TWO_PI))
+        az = ca.vertcat(ca.mtimes(ca.DM(bernstein), cz), landing[1] + r * (1 - ca.cos(tc)))
+        # Samples beside a touch by design (the toe 1 cm from a nosing at lift-off and landing).
+        self.near_end = np.concatenate([u < 0.15, v > 0.85])
+        sole, toe = angles
+        ds = (leg.sole * math.cos(sole), -leg.sole * math.sin(sole))
+        dt = (ds[0] + leg.toe * math.cos(toe), ds[1] - leg.toe * math.sin(toe))
+        points = ((ax, az), (ax + ds[0], az + ds[1]), (ax + dt[0], az + dt[1]))
+        profile = stairs.profile()
+        lo, hi = float(p0[0]) - 0.05, float(landing[0]) + leg.foot + 0.05
+        m = profile.shape[0]
+        kept = [
+            k for k in range(m - 1)
+            if not ignore[k] and max(profile[k : k + 2, 0]) >= lo and min(profile[k : k + 2, 0]) <= hi
+        ]  # fmt: skip
+        corners = [k for k in range(m) if lo <= profile[k, 0] <= hi
+                   and not ((k == 0 or ignore[k - 1]) and (k == m - 1 or ignore[k]))]  # fmt: skip
+        g = [_point_segment_sq(px, pz, *profile[k], *profile[k + 1]) for px, pz in points for k in kept]
+        g += [
+            _point_segment_sq(profile[k, 0], profile[k, 1], *points[i], *points[i + 1]) for k in corners for i in (0, 1)
+        ]
+        self.blocks = len(g)
+        room = reach - r * (TWO_PI - c0 + ca.sin(c0))  # the bridge goes forward
+        self.ref = ref
+        c0_ref, r_ref = ref
+        objective = (c0 - c0_ref) ** 2 + ((r - r_ref) / r_ref) ** 2
+        nlp = {"x": ca.vertcat(c0, r), "f": objective, "g": ca.vertcat(room, *g)}
+        options: dict[str, Any] = {
+            "ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": 100,
+            "ipopt.tol": 1e-10, "ipopt.bound_relax_factor": 0.0,
+            # Exact Hessians of the thousands of clearance constraints cost seconds per solve.
+            "ipopt.hessian_approximation": "limited-memory",
+        }  # fmt: skip
+        self.solver = ca.nlpsol("swing", "ipopt", nlp, options)
+
+    def solve(self, guess: tuple[float, float], margin: float) -> tuple[float, float]:
+        """The shape nearest the request's that keeps the sampled foot ``margin`` [m] clear
+        (the touches by design only :data:`CLEARANCE_MARGIN`); ``guess`` where IPOPT fails."""
+        per_block = np.where(self.near_end, CLEARANCE_MARGIN, margin) ** 2
+        lbg = np.concatenate([[0.0], np.tile(per_block, self.blocks)])
+        r_ref = self.ref[1]
+        sol = self.solver(
+            x0=guess, lbx=[math.pi, 0.5 * r_ref], ubx=[TWO_PI - 0.05, _RADIUS_MAX * r_ref], lbg=lbg, ubg=ca.inf
+        )
+        if not self.solver.stats()["success"]:
+            return guess  # the grid's shape clears the stairs; IPOPT could not bring it nearer the request's
+        x = np.asarray(sol["x"]).ravel()
+        return min(max(float(x[0]), math.pi), TWO_PI - 0.05), float(x[1])
+
+
+def swing_notes(feet: FeetTrajectory, steps: list[Step]) -> list[str]:
+    """One warning per swing geometry whose shape was adapted to the stairs."""
+    notes: list[str] = []
+    seen: set[tuple[float, float]] = set()
+    for step, shape in zip(steps, feet.shapes, strict=True):
+        key = (round(shape.theta_c0, 6), round(shape.radius, 6))
+        if not shape.adapted or key in seen:
+            continue
+        seen.add(key)
+        before = (
+            "leave no room for the bridge" if shape.reference_clearance is None
+            else f"keep it {shape.reference_clearance:.4f} m from them"
+        )  # fmt: skip
+        notes.append(
+            f"swing of step {step.index} (leg {step.swing_leg}, tread {step.swing_from} to {step.swing_to}): "
+            f"theta_c0 {shape.theta_c0:.4f} rad and cycloid radius {shape.radius:.4f} m, adapted so that the whole "
+            f"foot clears the stairs by {shape.clearance:.4f} m (the request's values {before})"
+        )
+    return notes

@@ -1,0 +1,120 @@
+"""The swing solved for its stair: Table III kept where it clears, the nearest clear shape otherwise."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from stairs.exceptions import InfeasiblePlan, StairsError
+from stairs.planning.feet import AIRBORNE
+from stairs.planning.planner import PlannerConfig, plan
+from stairs.planning.stairs import Stairs
+from stairs.planning.swing import SwingPath, lift_off
+from stairs.planning.swing_fit import CLEARANCE_MARGIN, fit_swing
+from stairs.robot.paper_robot import PaperRobot
+from stairs.robot.parameters import BipedParameters
+
+LEG = BipedParameters().leg(1)
+CONFIG = PlannerConfig()
+
+
+def _fit(rise: float, tread: float, treads: tuple[int, int]):
+    stairs = Stairs(rise, tread, 3, LEG.foot)
+    return fit_swing(stairs.ankle(treads[0]), stairs.ankle(treads[1]), LEG, CONFIG.foot, CONFIG.timing, stairs, treads)
+
+
+def test_table_three_is_kept_where_it_clears() -> None:
+    shape = _fit(0.10, 0.36, (0, 1))
+    assert shape.adapted == ()
+    assert (shape.theta_c0, shape.radius) == (CONFIG.foot.theta_c0, 0.05)
+    assert shape.clearance == shape.reference_clearance
+    assert shape.clearance >= CLEARANCE_MARGIN - 1e-9
+
+
+@pytest.mark.parametrize(("rise", "tread"), [(0.17, 0.29), (0.19, 0.26), (0.16, 0.26), (0.20, 0.30)])
+def test_an_adapted_swing_is_the_nearest_one_that_clears(rise: float, tread: float) -> None:
+    shape = _fit(rise, tread, (0, 1))
+    assert shape.adapted  # Table III's leaves under 1 cm, or no room for the bridge, here
+    assert shape.reference_clearance is None or shape.reference_clearance < CLEARANCE_MARGIN
+    assert shape.clearance >= CLEARANCE_MARGIN - 1e-6
+    assert math.pi <= shape.theta_c0 < 2 * math.pi
+    # Nearest: no shape on a grid that clears the stairs with room to spare (1 mm, the NLP's own
+    # slack between its samples is 0.5 mm) is nearer Table III's.
+    c0_ref, r_ref = CONFIG.foot.theta_c0, 0.5 * rise
+    stairs = Stairs(rise, tread, 3, LEG.foot)
+    _, sole, toe = lift_off(np.array([CONFIG.timing.t2]), LEG, CONFIG.foot, CONFIG.timing)
+    angles = (float(sole[0]), float(toe[0]))
+    ignore = np.zeros(stairs.profile().shape[0] - 1, dtype=bool)
+    ignore[[0, 2]] = True
+    cost = (shape.theta_c0 - c0_ref) ** 2 + ((shape.radius - r_ref) / r_ref) ** 2
+    for c0 in np.linspace(math.pi, 2 * math.pi - 0.05, 20):
+        for r in r_ref * np.linspace(0.5, 3.0, 20):
+            if (c0 - c0_ref) ** 2 + ((r - r_ref) / r_ref) ** 2 >= cost:
+                continue
+            try:
+                path = SwingPath.between(stairs.ankle(0), stairs.ankle(1), LEG, replace(CONFIG.foot, theta_c0=float(c0)),
+                                         CONFIG.timing, radius=float(r))  # fmt: skip
+            except InfeasiblePlan:
+                continue  # no room for the bridge
+            assert _clear_inside(path, angles, stairs, ignore) < CLEARANCE_MARGIN + 1e-3, (c0, r)
+
+
+def _clear_inside(path, angles, stairs, ignore) -> float:
+    """The least clearance away from the swing's two touches by design (its first and last 15 %)."""
+    from stairs.planning.planar_clearance import foot_clearance
+
+    s = np.linspace(0.15 * path.blend, 1.0 - 0.15 * (1.0 - path.blend), 501)
+    ankle = path.ankle(s)
+    sole, toe = angles
+    p = ankle + LEG.sole * np.array([math.cos(sole), -math.sin(sole)])
+    q = p + LEG.toe * np.array([math.cos(toe), -math.sin(toe)])
+    foot = np.stack([ankle, p, q], axis=1)
+    mask = np.broadcast_to(ignore, (foot.shape[0], ignore.size))
+    return float(foot_clearance(foot, stairs.profile(), stairs.surface(foot[..., 0]), mask).min())
+
+
+# A sample of the envelope (rise 0.10-0.22 m, tread 0.22-0.36 m, 2 rise + tread 0.55-0.70 m);
+# benchmark/stair_envelope.py sweeps it all.
+ENVELOPE_SAMPLE = [(0.10, 0.36), (0.14, 0.30), (0.17, 0.29), (0.18, 0.28), (0.19, 0.26), (0.20, 0.26), (0.22, 0.26)]
+
+
+@pytest.mark.parametrize(("rise", "tread"), ENVELOPE_SAMPLE)
+def test_envelope_stairs_plan_every_strategy_with_the_foot_a_centimetre_clear(rise: float, tread: float) -> None:
+    result = plan(PlannerConfig(rise=rise, tread=tread, rate_hz=100.0))
+    assert list(result.plans) == ["brachistochrone", "circular", "virtual_slope"]
+    stairs = result.stairs
+    for sp in result.plans.values():
+        assert sp.metrics.min_foot_clearance >= CLEARANCE_MARGIN - 1e-6
+        assert sp.metrics.max_ik_error < 1e-9
+        # Independently of the planar check: every foot link, sampled every millimetre, stays
+        # above the stair surface.
+        for leg in (1, 2):
+            air = result.feet.contact[leg - 1] == AIRBORNE
+            a, s, t = (sp.points[f"{p}{leg}"][air] for p in "AST")
+            for p, q in ((a, s), (s, t)):
+                for u in np.linspace(0.0, 1.0, 60):
+                    point = p + u * (q - p)
+                    assert np.all(point[:, 1] >= stairs.surface(point[:, 0]) - 1e-9)
+
+
+@pytest.mark.parametrize(("rise", "tread"), [(0.10, 0.36), (0.17, 0.29), (0.19, 0.26), (0.22, 0.26)])
+def test_a_shorter_robot_plans_the_envelope(rise: float, tread: float) -> None:
+    short = PaperRobot(BipedParameters(**{f"l{i}": 0.8 * getattr(BipedParameters(), f"l{i}") for i in range(1, 10)}))
+    result = plan(PlannerConfig(robot=short, rise=rise, tread=tread, rate_hz=100.0))
+    assert all(sp.metrics.min_foot_clearance >= CLEARANCE_MARGIN - 1e-6 for sp in result.plans.values())
+
+
+def test_a_taller_robot_plans_where_its_feet_fit_and_is_told_why_elsewhere() -> None:
+    tall = PaperRobot(BipedParameters(**{f"l{i}": 1.25 * getattr(BipedParameters(), f"l{i}") for i in range(1, 10)}))
+    result = plan(PlannerConfig(robot=tall, rise=0.17, tread=0.29, rate_hz=100.0))
+    assert all(sp.metrics.min_foot_clearance >= CLEARANCE_MARGIN - 1e-6 for sp in result.plans.values())
+    with pytest.raises(InfeasiblePlan) as err:  # its 0.2125 m foot on a 0.24 m tread under a 0.20 m rise
+        plan(PlannerConfig(robot=tall, rise=0.20, tread=0.24, rate_hz=100.0, strategies=("circular",)))
+    assert err.value.field == "stairs"
+    assert err.value.reason.startswith("the swing of leg 1 from tread 0 to 1: no swing of theta_c0")
+    with pytest.raises(StairsError) as short_tread:
+        plan(PlannerConfig(robot=tall, rise=0.18, tread=0.22, rate_hz=100.0))
+    assert short_tread.value.field == "stairs.tread"
