@@ -127,12 +127,18 @@ def _fit_swing(
             break
         ask += CLEARANCE_MARGIN - clearance + 2e-4
     else:
-        raise InfeasiblePlan(
-            "stairs",
-            f"no swing of theta_c0 in [pi, 2 pi) and cycloid radius up to {_RADIUS_MAX * r_ref:.4f} m keeps the foot "
-            f"{CLEARANCE_MARGIN} m from the stairs: the best found, theta_c0 = {c0:.4f} rad and radius {r:.4f} m, "
-            f"leaves {clearance:.4f} m",
-        )
+        # IPOPT's shapes keep missing the margin between its samples: the grid's own shape, if
+        # it clears at the full check, is the answer (not the nearest, but clear).
+        c0, r = guess
+        path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0), timing, radius=r)
+        clearance = _exact_clearance(path, leg, angles, stairs, ignore)
+        if clearance < CLEARANCE_MARGIN - _TOLERANCE:
+            raise InfeasiblePlan(
+                "stairs",
+                f"no swing of theta_c0 in [pi, 2 pi) and cycloid radius up to {_RADIUS_MAX * r_ref:.4f} m keeps the "
+                f"foot {CLEARANCE_MARGIN} m from the stairs: the best found, theta_c0 = {c0:.4f} rad and radius "
+                f"{r:.4f} m, leaves {clearance:.4f} m",
+            )
     adapted = tuple(n for n, v, ref in (("theta_c0", c0, c0_ref), ("radius", r, r_ref)) if abs(v - ref) > 1e-9)
     return SwingShape(c0, r, adapted, clearance, reference)
 
@@ -151,21 +157,30 @@ def _scan(
     ignore: np.ndarray, angles: tuple[float, float], ref: tuple[float, float], reach: float,
 ) -> tuple[float, float]:  # fmt: skip
     """IPOPT is local and the clearance constraints are not convex: start it from the shape
-    nearest ``ref`` on a coarse grid that clears the stairs by the margin (the best one found
-    where none does). Raises InfeasiblePlan when no grid shape comes within 5 mm of it."""
+    nearest ``ref`` on a grid that clears the stairs by the margin (a coarse grid first, a fine
+    one where the coarse finds none; the best one found where neither does). Raises
+    InfeasiblePlan when no grid shape comes within 5 mm of it."""
     c0_ref, r_ref = ref
     best, nearest = (-math.inf, ref), (math.inf, ref)
-    for r in r_ref * np.array([0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.5, 8.0]):
-        for c0 in np.linspace(math.pi, TWO_PI - 0.05, 16):
-            if r * (TWO_PI - c0 + math.sin(c0)) > reach:
-                continue
-            path = SwingPath.between(start, end, leg, replace(foot, theta_c0=float(c0)), timing, radius=float(r))
-            clearance = _exact_clearance(path, leg, angles, stairs, ignore, samples=301)
-            cost = (c0 - c0_ref) ** 2 + ((r - r_ref) / r_ref) ** 2
-            if clearance > best[0]:
-                best = (clearance, (float(c0), float(r)))
-            if clearance >= CLEARANCE_MARGIN - _TOLERANCE and cost < nearest[0]:
-                nearest = (cost, (float(c0), float(r)))
+    coarse = (
+        r_ref * np.array([0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.5, 8.0]),
+        np.linspace(math.pi, TWO_PI - 0.05, 16),
+    )
+    fine = (r_ref * np.linspace(0.75, _RADIUS_MAX, 30), np.linspace(math.pi, TWO_PI - 0.05, 48))
+    for radii, angles_c0 in (coarse, fine):
+        for r in radii:
+            for c0 in angles_c0:
+                if r * (TWO_PI - c0 + math.sin(c0)) > reach:
+                    continue
+                path = SwingPath.between(start, end, leg, replace(foot, theta_c0=float(c0)), timing, radius=float(r))
+                clearance = _exact_clearance(path, leg, angles, stairs, ignore, samples=301)
+                cost = (c0 - c0_ref) ** 2 + ((r - r_ref) / r_ref) ** 2
+                if clearance > best[0]:
+                    best = (clearance, (float(c0), float(r)))
+                if clearance >= CLEARANCE_MARGIN - _TOLERANCE and cost < nearest[0]:
+                    nearest = (cost, (float(c0), float(r)))
+        if math.isfinite(nearest[0]):
+            break
     if math.isfinite(nearest[0]):
         return nearest[1]
     if best[0] < CLEARANCE_MARGIN - 5e-3:
