@@ -21,13 +21,14 @@ from stairs.robot.parameters import LegGeometry
 if TYPE_CHECKING:  # feet.py builds on this module
     from stairs.planning.feet import FeetTrajectory
 
-__all__ = ["CLEARANCE_MARGIN", "SwingShape", "fit_swing", "swing_notes"]
+__all__ = ["CLEARANCE_MARGIN", "SwingShape", "fit_swing", "swing_clearance", "swing_notes"]
 
 CLEARANCE_MARGIN = 0.01
 """Least distance [m] between the whole swinging foot (A-S-T) and the stairs: the toe's own
 setback behind the nosing at lift-off, kept over the whole swing."""
 
 _SAMPLES = 48  # per piece (bridge, cycloid) in the NLP; the exact check samples 2001 points
+_GRID_SAMPLES = np.linspace(0.0, 1.0, 301)  # the starting grid's quicker look
 _TOLERANCE = 1e-6  # [m] the exact check may fall short of the margin by this (the NLP's own tolerance)
 _RADIUS_MAX = 8.0  # times the paper's drop / 2: a short steep tread needs a nearly vertical drop
 
@@ -52,10 +53,14 @@ class SwingShape:
     reference_clearance: float | None
 
 
-def _exact_clearance(path: SwingPath, leg: LegGeometry, angles: tuple[float, float], stairs: Stairs,
-                     ignore: np.ndarray, samples: int = 2001) -> float:  # fmt: skip
-    """Least signed clearance of the foot over the swing, by the planner's own planar check."""
-    ankle = path.ankle(np.linspace(0.0, 1.0, samples))
+def swing_clearance(
+    path: SwingPath, leg: LegGeometry, angles: tuple[float, float], stairs: Stairs, ignore: np.ndarray,
+    s: np.ndarray | None = None,
+) -> float:  # fmt: skip
+    """Least signed clearance [m] of the foot (sole and toe links at ``angles`` [rad]) along the
+    swing, at path parameters ``s`` (2001 over [0, 1] by default), by the planner's own planar
+    check; ``ignore`` marks the outline segments it may touch."""
+    ankle = path.ankle(np.linspace(0.0, 1.0, 2001) if s is None else s)
     sole, toe = angles
     s = ankle + leg.sole * np.array([math.cos(sole), -math.sin(sole)])
     t = s + leg.toe * np.array([math.cos(toe), -math.sin(toe)])
@@ -108,7 +113,7 @@ def _fit_swing(
     reference = None
     try:
         path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0_ref), timing)
-        reference = _exact_clearance(path, leg, angles, stairs, ignore)
+        reference = swing_clearance(path, leg, angles, stairs, ignore)
     except InfeasiblePlan:  # Table III's theta_c0 leaves no room for the bridge here
         pass
     if reference is not None and reference >= CLEARANCE_MARGIN - _TOLERANCE:
@@ -122,7 +127,7 @@ def _fit_swing(
     for _ in range(4):
         c0, r = nlp.solve(guess, ask)
         path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0), timing, radius=r)
-        clearance = _exact_clearance(path, leg, angles, stairs, ignore)
+        clearance = swing_clearance(path, leg, angles, stairs, ignore)
         if clearance >= CLEARANCE_MARGIN - _TOLERANCE:
             break
         ask += CLEARANCE_MARGIN - clearance + 2e-4
@@ -131,7 +136,7 @@ def _fit_swing(
         # it clears at the full check, is the answer (not the nearest, but clear).
         c0, r = guess
         path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0), timing, radius=r)
-        clearance = _exact_clearance(path, leg, angles, stairs, ignore)
+        clearance = swing_clearance(path, leg, angles, stairs, ignore)
         if clearance < CLEARANCE_MARGIN - _TOLERANCE:
             raise InfeasiblePlan(
                 "stairs",
@@ -173,7 +178,7 @@ def _scan(
                 if r * (TWO_PI - c0 + math.sin(c0)) > reach:
                     continue
                 path = SwingPath.between(start, end, leg, replace(foot, theta_c0=float(c0)), timing, radius=float(r))
-                clearance = _exact_clearance(path, leg, angles, stairs, ignore, samples=301)
+                clearance = swing_clearance(path, leg, angles, stairs, ignore, _GRID_SAMPLES)
                 cost = (c0 - c0_ref) ** 2 + ((r - r_ref) / r_ref) ** 2
                 if clearance > best[0]:
                     best = (clearance, (float(c0), float(r)))

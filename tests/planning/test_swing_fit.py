@@ -13,7 +13,7 @@ from stairs.planning.feet import AIRBORNE
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.planning.stairs import Stairs
 from stairs.planning.swing import SwingPath, lift_off
-from stairs.planning.swing_fit import CLEARANCE_MARGIN, fit_swing
+from stairs.planning.swing_fit import CLEARANCE_MARGIN, fit_swing, swing_clearance
 from stairs.robot.paper_robot import PaperRobot
 from stairs.robot.parameters import BipedParameters
 
@@ -62,18 +62,10 @@ def test_an_adapted_swing_is_the_nearest_one_that_clears(rise: float, tread: flo
             assert _clear_inside(path, angles, stairs, ignore) < CLEARANCE_MARGIN + 1e-3, (c0, r)
 
 
-def _clear_inside(path, angles, stairs, ignore) -> float:
+def _clear_inside(path: SwingPath, angles: tuple[float, float], stairs: Stairs, ignore: np.ndarray) -> float:
     """The least clearance away from the swing's two touches by design (its first and last 15 %)."""
-    from stairs.planning.planar_clearance import foot_clearance
-
     s = np.linspace(0.15 * path.blend, 1.0 - 0.15 * (1.0 - path.blend), 501)
-    ankle = path.ankle(s)
-    sole, toe = angles
-    p = ankle + LEG.sole * np.array([math.cos(sole), -math.sin(sole)])
-    q = p + LEG.toe * np.array([math.cos(toe), -math.sin(toe)])
-    foot = np.stack([ankle, p, q], axis=1)
-    mask = np.broadcast_to(ignore, (foot.shape[0], ignore.size))
-    return float(foot_clearance(foot, stairs.profile(), stairs.surface(foot[..., 0]), mask).min())
+    return swing_clearance(path, LEG, angles, stairs, ignore, s)
 
 
 # A sample of the envelope (rise 0.10-0.22 m, tread 0.22-0.36 m, 2 rise + tread 0.55-0.70 m);
