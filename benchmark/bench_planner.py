@@ -79,23 +79,33 @@ def main() -> None:
         f"{statistics.median(record_times) * 1e3:.0f} ms (median of 5, best {min(record_times) * 1e3:.0f} ms)"
     )
 
-    # Pinocchio forward kinematics against the closed form, same joints, same machine.
+    # Forward kinematics three ways, same joints, same machine: the planner's batched numpy
+    # composition of the model's placements, Pinocchio per sample, the closed form of one leg.
+    import pinocchio as pin
+
     model = result.robot.planar
     q = model.configuration(sp.points["H"], sp.joints)
     p = model.parameters
-    pin_times, np_times = [], []
+    data = model.model.createData()
+    batched_times, loop_times, np_times = [], [], []
     for _ in range(5):
         start = time.perf_counter()
         pts = model.points(q)
-        pin_times.append(time.perf_counter() - start)
+        batched_times.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        for qi in q:
+            pin.framesForwardKinematics(model.model, data, qi)
+        loop_times.append(time.perf_counter() - start)
         start = time.perf_counter()
         ref = _closed_form_points(sp.points["H"], sp.joints, (p.l1, p.l2, p.l6, p.l7))
         np_times.append(time.perf_counter() - start)
     err = float(np.max(np.abs(pts[:, 2:6] - ref)))
-    t_pin, t_np = min(pin_times), min(np_times)
+    t_b, t_loop, t_np = min(batched_times), min(loop_times), min(np_times)
     print(
-        f"\nforward kinematics of 10 points: Pinocchio {t_pin / n * 1e6:.2f} us/sample, closed-form numpy "
-        f"(leg 1, 4 points) {t_np / n * 1e6:.3f} us/sample, ratio {t_pin / t_np:.0f}x; max difference {err:.1e} m"
+        f"\nforward kinematics of 10 points: batched (BipedModel.points) {t_b / n * 1e6:.2f} us/sample; "
+        f"pin.framesForwardKinematics per sample from Python, without reading the frames out, "
+        f"{t_loop / n * 1e6:.2f} us/sample; closed-form numpy (leg 1, 4 points) {t_np / n * 1e6:.3f} us/sample; "
+        f"max difference {err:.1e} m"
     )
 
 

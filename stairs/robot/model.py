@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import operator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -49,6 +48,7 @@ class BipedModel:
         model = pin.buildModelFromXML(to_urdf(p))
         frame_ids = tuple(model.getFrameId(name) for name in POINTS)
         columns = tuple(model.joints[model.getJointId(name)].idx_q for name in JOINT_NAMES)
+        _check_planar(model)
         return cls(parameters=p, model=model, frame_ids=frame_ids, columns=columns)
 
     def configuration(self, hip: np.ndarray, joints: np.ndarray) -> np.ndarray:
@@ -83,23 +83,61 @@ class BipedModel:
     def points(self, q: np.ndarray) -> np.ndarray:
         """Forward kinematics of the named points (:data:`POINTS`) for every configuration.
 
+        All samples at once, in numpy, from the model's own joint and frame placements: the
+        planar model's joints are prismatic along x or z or revolute about y with unrotated
+        placements, so each body's pose is an angle and an (x, z) position composed down the
+        tree (``R_y(a)`` maps (x, z) to (x cos a + z sin a, -x sin a + z cos a)). Tested against
+        ``pin.framesForwardKinematics`` to 1e-12 m.
+
         Args:
             q: (n, 11) configurations from :meth:`configuration`.
 
         Returns:
             (n, 10, 2) positions [x, z] in [m], one row per point of :data:`POINTS`.
         """
-        data = self.model.createData()
-        ids = self.frame_ids
-        out = np.empty((q.shape[0], len(ids), 3))
-        fk = pin.framesForwardKinematics
-        frames = data.oMf
+        q = np.asarray(q, dtype=float)
         model = self.model
-        # The per-sample read-out dominates: one tolist() and C-level getters are several
-        # times cheaper than indexing oMf frame by frame from Python.
-        pick = operator.itemgetter(*ids)
-        translation = operator.attrgetter("translation")
-        for i, qi in enumerate(np.ascontiguousarray(q, dtype=float)):
-            fk(model, data, qi)
-            out[i] = list(map(translation, pick(frames.tolist())))
-        return out[:, :, (0, 2)]
+        n = q.shape[0]
+        angle = np.zeros((model.njoints, n))
+        pos = np.zeros((model.njoints, n, 2))
+        for j in range(1, model.njoints):
+            parent, kind = model.parents[j], model.joints[j].shortname()
+            offset = np.array(model.jointPlacements[j].translation)[[0, 2]]
+            local = np.broadcast_to(offset, (n, 2)).copy()
+            qj = q[:, model.joints[j].idx_q]
+            if kind == "JointModelPX":
+                local[:, 0] += qj
+            elif kind == "JointModelPZ":
+                local[:, 1] += qj
+            pos[j] = pos[parent] + _turn(local, angle[parent])
+            angle[j] = angle[parent] + (qj if kind == "JointModelRY" else 0.0)
+        out = np.empty((n, len(self.frame_ids), 2))
+        for k, fid in enumerate(self.frame_ids):
+            frame = model.frames[fid]
+            j = frame.parentJoint
+            local = np.broadcast_to(np.array(frame.placement.translation)[[0, 2]], (n, 2))
+            out[:, k] = pos[j] + _turn(local, angle[j])
+        return out
+
+
+def _turn(xz: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """(n, 2) vectors in the x-z plane turned by ``R_y(angle)`` (n,)."""
+    c, s = np.cos(angle), np.sin(angle)
+    return np.stack([xz[:, 0] * c + xz[:, 1] * s, -xz[:, 0] * s + xz[:, 1] * c], axis=1)
+
+
+def _check_planar(model: pin.Model) -> None:
+    """The model :meth:`BipedModel.points` can compose: PX, PZ and RY joints, unrotated
+    joint and frame placements, translations in the x-z plane."""
+    for j in range(1, model.njoints):
+        kind = model.joints[j].shortname()
+        placement = model.jointPlacements[j]
+        if kind not in ("JointModelPX", "JointModelPZ", "JointModelRY") or not np.allclose(
+            placement.rotation, np.eye(3)
+        ):
+            raise ValueError(f"joint {model.names[j]!r} ({kind}) is not a planar x-z joint with an unrotated placement")
+        if abs(placement.translation[1]) > 0.0:
+            raise ValueError(f"joint {model.names[j]!r} is placed off the sagittal plane")
+    for f in model.frames:
+        if not np.allclose(f.placement.rotation, np.eye(3)) or abs(f.placement.translation[1]) > 0.0:
+            raise ValueError(f"frame {f.name!r} is rotated or placed off the sagittal plane")

@@ -116,3 +116,17 @@ def test_bad_link_length_names_the_parameter() -> None:
     assert str(err.value) == "l3: must be in (0, 2] m, got 0.0"
     with pytest.raises(InvalidParameter, match=r"^m2: "):
         BipedParameters(m2=float("nan"))
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.lists(lengths, min_size=9, max_size=9), st.integers(0, 2**32 - 1))
+def test_batched_points_equal_pinocchio_frame_by_frame(ls: list[float], seed: int) -> None:
+    """All samples at once in numpy, against Pinocchio's own framesForwardKinematics per sample."""
+    model = BipedModel.build(BipedParameters(**{f"l{i + 1}": v for i, v in enumerate(ls)}))
+    q = np.random.default_rng(seed).uniform(-4.0, 4.0, (50, model.model.nq))
+    batched = model.points(q)
+    data = model.model.createData()
+    for i in range(q.shape[0]):
+        pin.framesForwardKinematics(model.model, data, q[i])
+        for k, fid in enumerate(model.frame_ids):
+            np.testing.assert_allclose(batched[i, k], data.oMf[fid].translation[[0, 2]], atol=1e-12)
