@@ -97,7 +97,8 @@ class TimingSpec(_Strict):
 
 
 class FootSpec(_Strict):
-    """Foot angles in [rad] (Table III); theta_c0 null derives it from the stairs."""
+    """Foot angles in [rad] (Table III); theta_c0 null derives it from the stairs. theta_c0 is the
+    swing fit's starting point: kept where the foot clears the stairs by 1 cm, else adapted."""
 
     theta_a: Angle = _DEFAULT_FOOT.theta_a
     theta_b: Angle = _DEFAULT_FOOT.theta_b

@@ -45,7 +45,8 @@ def add_request_flags(p: argparse.ArgumentParser) -> None:
         "--theta-c0",
         dest="theta_c0",
         help="cycloid start parameter [rad] in [pi, 2 pi), or 'derive' to compute it from the stairs "
-        "(default pi + 0.01, Table III)",
+        "(default pi + 0.01, Table III); the swing's fit keeps it where the foot clears the stairs by 1 cm, "
+        "else adapts it (the result's swings say so)",
     )
     p.add_argument("--json", type=Path, dest="json_path", help="write the result JSON here")
     p.add_argument("--rrd", type=Path, help="write a rerun recording (.rrd) here")
