@@ -55,7 +55,8 @@ def leg_measures(
     if not corners:
         raise InvalidRobotModel(
             f"legs.{side}.joints",
-            f"the foot joint {leg.joints[-1]!r} carries no box, cylinder, sphere or mesh geometry",
+            f"the foot joint {leg.joints[-1]!r} carries no geometry (a box, cylinder or sphere; a "
+            "request's URDF has its meshes left out)",
         )
     pts = np.array(corners)
     sole_z = float(pts[:, 2].min())

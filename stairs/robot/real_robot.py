@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
-from stairs.exceptions import InvalidRobotModel
+from stairs.exceptions import InvalidParameter, InvalidRobotModel
 from stairs.robot.catalogue import REAL_ROBOTS
 from stairs.robot.leg_measures import flexion_signs, leg_measures, segment_masses
 from stairs.robot.parameters import BipedParameters, LegGeometry
@@ -30,7 +30,7 @@ __all__ = ["RealRobot"]
 _TOE_SHARE = 0.3
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # compared and hashed by identity: it holds models and arrays
 class RealRobot(Robot):
     """A real biped: its Pinocchio models, the legs' indices and the derived geometry.
 
@@ -95,8 +95,15 @@ class RealRobot(Robot):
         """Measure the robot: its legs checked against the model, its sagittal geometry by FK
         at the neutral pose."""
         description.check(model)
-        return cls(description, model, collision, visual, urdf_path=urdf_path, source=source, **_measure(
+        robot = cls(description, model, collision, visual, urdf_path=urdf_path, source=source, **_measure(
             model, collision, visual, description))  # fmt: skip
+        try:
+            robot.parameters  # noqa: B018  # measured now, so that a robot that makes no biped is refused here
+        except InvalidParameter as err:
+            raise InvalidRobotModel(
+                "urdf", f"the planar biped measured from it has {err.parameter} = {err.value!r}: {err.reason}"
+            ) from None
+        return robot
 
     @property
     def name(self) -> str:

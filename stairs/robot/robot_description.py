@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
 import pinocchio as pin
 
 from stairs.exceptions import InvalidRobotModel
@@ -52,26 +53,54 @@ class RobotDescription:
 
     def check(self, model: pin.Model) -> None:
         """Raise InvalidRobotModel (``legs.<side>.<what>``, with the valid names) unless every
-        name exists in ``model`` and each leg is one chain of 1-DoF joints."""
+        name exists in ``model``, each leg is one chain of revolute 1-DoF joints with finite
+        limits, hip before knee before ankle, its sole a frame on its foot (its last joint), and
+        the two legs share no joint."""
         joints = tuple(model.names[j] for j in range(2, model.njoints))  # after the universe and the base
         frames = tuple(f.name for f in model.frames)
         for side, leg in enumerate(self.legs):
             for i, name in enumerate(leg.joints):
+                where = f"legs.{side}.joints.{i}"
                 if not model.existJointName(name):
-                    raise InvalidRobotModel(f"legs.{side}.joints.{i}", f"the model has no joint {name!r}", joints)
-                if model.joints[model.getJointId(name)].nq != 1:
-                    raise InvalidRobotModel(f"legs.{side}.joints.{i}", f"joint {name!r} is not a 1-DoF joint")
+                    raise InvalidRobotModel(where, f"the model has no joint {name!r}", joints)
+                joint = model.joints[model.getJointId(name)]
+                if joint.nq != 1 or not joint.shortname().startswith("JointModelR"):
+                    raise InvalidRobotModel(
+                        where, f"joint {name!r} is not a revolute 1-DoF joint ({joint.shortname()})"
+                    )
+                lo, hi = model.lowerPositionLimit[joint.idx_q], model.upperPositionLimit[joint.idx_q]
+                if not (np.isfinite(lo) and np.isfinite(hi) and -10.0 <= lo < hi <= 10.0):
+                    raise InvalidRobotModel(
+                        where, f"joint {name!r} needs finite limits within 10 rad, got [{lo}, {hi}]"
+                    )
             ids = [model.getJointId(name) for name in leg.joints]
             for i in range(1, len(ids)):
                 if model.parents[ids[i]] != ids[i - 1]:
                     raise InvalidRobotModel(
                         f"legs.{side}.joints.{i}", f"joint {leg.joints[i]!r} is not a child of {leg.joints[i - 1]!r}"
                     )
+            order = []
             for role in ("hip", "knee", "ankle"):
                 name = getattr(leg, role)
                 if name not in leg.joints:
                     raise InvalidRobotModel(
                         f"legs.{side}.{role}", f"{name!r} is not one of the leg's joints", leg.joints
                     )
-            if not model.existFrame(leg.sole):
+                order.append(leg.joints.index(name))
+            if not order[0] < order[1] < order[2]:
+                raise InvalidRobotModel(f"legs.{side}", "the hip, knee and ankle must follow each other down the leg")
+            matches = [f for f in model.frames if f.name == leg.sole]
+            if not matches:
                 raise InvalidRobotModel(f"legs.{side}.sole", f"the model has no frame {leg.sole!r}", frames)
+            if len(matches) > 1:
+                raise InvalidRobotModel(
+                    f"legs.{side}.sole", f"{leg.sole!r} names {len(matches)} frames (a link and a joint)"
+                )
+            if matches[0].parentJoint != ids[-1]:
+                raise InvalidRobotModel(
+                    f"legs.{side}.sole",
+                    f"frame {leg.sole!r} is not on the foot (the leg's last joint {leg.joints[-1]!r})",
+                )
+        shared = set(self.legs[0].joints) & set(self.legs[1].joints)
+        if shared:
+            raise InvalidRobotModel("legs.1.joints", f"the legs share joints: {', '.join(sorted(shared))}")

@@ -18,8 +18,8 @@ class SagittalGeometry:
         foot_front: ankle to the foremost point of the foot, along x, in [m].
         foot_back: ankle to the hindmost point of the foot (the heel), in [m].
         hip_height_max: hip above the soles standing with straight legs, in [m].
-        hip_height_min: hip above the soles with the knee bent by ``min(pi/2, knee limit)``
-            and the shank vertical, in [m].
+        hip_height_min: hip above the soles with the knee bent by ``min(pi/2, knee limit)``:
+            the ankle height plus the hip-to-ankle distance at that bend, in [m].
         hip_offset: (x, z) of the hip point relative to the base frame, in [m].
         leg_y: lateral position of each sole relative to the base, in [m].
         knee_limit: largest knee bend the joint limits allow, in [rad].

@@ -57,7 +57,8 @@ def _entity(plan: Plan) -> str:
     support), else the robot's name (its meshes)."""
     if plan.robot.urdf_text is None:
         return plan.robot.name
-    return ET.fromstring(plan.robot.urdf_text).get("name", plan.robot.name)
+    # rerun escapes the name in the entity path (a slash or a space in it).
+    return rr.escape_entity_path_part(ET.fromstring(plan.robot.urdf_text).get("name", plan.robot.name))
 
 
 def _blueprint(strategies: list[str], robot_name: str) -> rrb.Blueprint:
@@ -128,21 +129,25 @@ def _log_urdf(
     else:
         rec.log(root, rr.Transform3D(translation=[0.0, 0.0, 0.0], parent_frame="tf#/", child_frame=child), static=True)
     for j in range(2 if floating else 1, model.njoints):
-        joint_name, idx = model.names[j], model.joints[j].idx_q
-        if model.joints[j].nq != 1:
+        joint_name, idx, nq = model.names[j], model.joints[j].idx_q, model.joints[j].nq
+        if nq == 1:
+            values = q[:, idx]
+        elif nq == 2:  # a continuous joint: (cos, sin) of its angle
+            values = np.arctan2(q[:, idx + 1], q[:, idx])
+        else:
             continue
         joint = tree.get_joint_by_name(joint_name)
         if joint is None:
             raise KeyError(f"URDF has no joint {joint_name!r}")
-        if np.ptp(q[:, idx]) == 0.0:  # a joint that never moves (the torso) is logged once
+        if np.ptp(values) == 0.0:  # a joint that never moves (the torso) is logged once
             rec.log(
-                f"/{name}/urdf_joints/{joint_name}", joint.compute_transform(float(q[0, idx]), clamp=False), static=True
+                f"/{name}/urdf_joints/{joint_name}", joint.compute_transform(float(values[0]), clamp=False), static=True
             )
             continue
         rr.send_columns(
             f"/{name}/urdf_joints/{joint_name}",
             indexes=anim,
-            columns=joint.compute_transform_columns(q[:, idx].tolist(), clamp=False),
+            columns=joint.compute_transform_columns(values.tolist(), clamp=False),
             recording=rec,
         )
 

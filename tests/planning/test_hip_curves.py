@@ -99,6 +99,8 @@ def test_the_two_brachistochrones_meet_at_the_ratio_pi_over_two() -> None:
     assert steep.steep
     assert not paper.steep
     np.testing.assert_allclose(steep.height(x), paper.height(x), atol=1e-5)
+    # theta_b is the angle from the cusp on both branches: they agree too.
+    np.testing.assert_allclose(steep.angle(x[1:]), paper.angle(x[1:]), atol=2e-2)
     assert steep.theta_end == pytest.approx(math.pi, abs=1e-2)
 
 

@@ -150,7 +150,8 @@ def test_a_foot_with_only_mesh_geometry_is_refused_by_name() -> None:
     with pytest.raises(InvalidRobotModel) as err:
         RealRobot.from_urdf(text, _box_description())
     assert str(err.value) == (
-        "legs.0.joints: the foot joint 'left_ankle_roll' carries no box, cylinder, sphere or mesh geometry"
+        "legs.0.joints: the foot joint 'left_ankle_roll' carries no geometry (a box, cylinder or sphere; a "
+        "request's URDF has its meshes left out)"
     )
 
 
@@ -160,3 +161,50 @@ def test_pinocchio_refusing_the_urdf_is_a_urdf_error() -> None:
         RealRobot.from_urdf(text, _box_description())
     assert err.value.part == "urdf"
     assert err.value.reason.startswith("Pinocchio cannot read it")
+
+
+def _with_left(**change: object) -> RobotDescription:
+    d = _box_description()
+    left = d.legs[0]
+    fields = {"joints": left.joints, "hip": left.hip, "knee": left.knee, "ankle": left.ankle, "sole": left.sole}
+    fields.update(change)
+    return RobotDescription(d.name, d.summary, (LegChain(**fields), d.legs[1]), d.toe_off)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("description", "part", "reason"),
+    [
+        (lambda: _with_left(hip="left_ankle_pitch", ankle="left_hip_pitch"), "legs.0",
+         "the hip, knee and ankle must follow each other down the leg"),
+        (lambda: _with_left(sole="right_sole"), "legs.0.sole", "frame 'right_sole' is not on the foot"),
+        (lambda: _with_left(sole="pelvis"), "legs.0.sole", "frame 'pelvis' is not on the foot"),
+        (lambda: RobotDescription("urdf", "", (_box_description().legs[0],) * 2, 0.5), "legs.1.joints",
+         "the legs share joints"),
+    ],
+)  # fmt: skip
+def test_legs_that_make_no_biped_are_refused(description: object, part: str, reason: str) -> None:
+    with pytest.raises(InvalidRobotModel) as err:
+        RealRobot.from_urdf((EXAMPLES / "box_biped.urdf").read_text(), description())  # type: ignore[operator]
+    assert err.value.part == part
+    assert err.value.reason.startswith(reason)
+
+
+def test_a_prismatic_knee_unbounded_joint_or_bad_mass_is_refused_by_part() -> None:
+    text = (EXAMPLES / "box_biped.urdf").read_text()
+    prismatic = text.replace('<joint name="left_knee" type="revolute">', '<joint name="left_knee" type="prismatic">')
+    with pytest.raises(InvalidRobotModel) as err:
+        RealRobot.from_urdf(prismatic, _box_description())
+    assert (err.value.part, err.value.reason) == (
+        "legs.0.joints.3",
+        "joint 'left_knee' is not a revolute 1-DoF joint (JointModelPY)",
+    )
+    unbounded = text.replace('<limit lower="0" upper="2.4"', '<limit lower="0" upper="1e308"', 1)
+    with pytest.raises(InvalidRobotModel) as err:
+        RealRobot.from_urdf(unbounded, _box_description())
+    assert err.value.part == "legs.0.joints.3"
+    assert "needs finite limits within 10 rad" in err.value.reason
+    massless = text.replace('<mass value="16"/>', '<mass value="-5"/>')
+    with pytest.raises(InvalidRobotModel) as err:
+        RealRobot.from_urdf(massless, _box_description())
+    assert err.value.part == "urdf"
+    assert err.value.reason.startswith("the planar biped measured from it has m5 = ")

@@ -71,3 +71,17 @@ def test_size_and_counts_are_bounded() -> None:
 )
 def test_what_is_not_a_urdf_says_why(text: str, reason: str) -> None:
     assert _refused(text) == reason
+
+
+def test_geometry_count_depth_and_mimic_are_bounded() -> None:
+    spheres = "".join('<visual><geometry><sphere radius="0.01"/></geometry></visual>' for _ in range(401))
+    many = BOX.replace('<link name="pelvis">', f'<link name="pelvis">{spheres}', 1)
+    own = BOX.count("<visual>") + BOX.count("<collision>")
+    assert _refused(many) == f"has {401 + own} visual and collision elements, over the limit of 400"
+    deep = BOX.replace("</robot>", "<x>" * 2000 + "</x>" * 2000 + "</robot>")
+    assert _refused(deep) == "nests elements 2001 deep, over the limit of 32"
+    mimic = BOX.replace(
+        '<joint name="right_knee" type="revolute">',
+        '<joint name="right_knee" type="revolute"><mimic joint="left_knee"/>',
+    )
+    assert _refused(mimic) == "joint 'right_knee' mimics another: mimic joints are not supported"

@@ -139,7 +139,7 @@ class Brachistochrone(HipCurve):
     def angle(self, x: np.ndarray) -> np.ndarray:
         """theta_b for each hip x [m], in [rad], from one batched CasADi solve."""
         if self.steep:
-            return math.pi - self._cusp_angle(x)  # the same cycloid angle, measured as theta_b
+            return self._cusp_angle(x)  # theta_b is the angle from the cusp on both branches
         x = self._clip(x)
         flat = x.ravel()
         u = (self.end[0] - flat) / self.radius
