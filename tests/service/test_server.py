@@ -168,6 +168,16 @@ def test_overload_is_immediate_and_the_client_backs_off_until_a_slot_frees() -> 
         assert json.loads(got[-1].ok.payload.to_bytes())["final"] is True
 
 
+def _alpha_busy(s: zenoh.Session) -> bool:
+    """Whether replica alpha has a request in flight, by its own stairs/info."""
+    for reply in s.get("stairs/info", consolidation=zenoh.ConsolidationMode.NONE, timeout=5):
+        if reply.ok is not None:
+            info = json.loads(reply.ok.payload.to_bytes())
+            if info.get("replica") == "alpha" and info.get("in_flight", 0) > 0:
+                return True
+    return False
+
+
 def test_two_replicas_share_the_load_and_survive_a_kill() -> None:
     port = free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
@@ -189,11 +199,16 @@ def test_two_replicas_share_the_load_and_survive_a_kill() -> None:
         assert by_replica["alpha"] + by_replica["beta"] == 40
         assert min(by_replica.values()) >= 10
 
-        # Kill alpha while requests are in flight: every request still completes.
+        # Kill alpha while requests are in flight: every request still completes. Each request
+        # has its own id (identical bytes would be one job), and alpha dies only once its own
+        # info says it is planning one.
         heavier = {"stairs": {"steps": 2}, "rate_hz": 400}
         with ThreadPoolExecutor(4) as pool:
-            futures = [pool.submit(client.plan, heavier) for _ in range(12)]
+            futures = [pool.submit(client.plan, {**heavier, "id": f"heavy-{k}"}) for k in range(12)]
             wait(futures, timeout=120, return_when=FIRST_COMPLETED)
+            deadline = time.monotonic() + 60
+            while time.monotonic() < deadline and not _alpha_busy(s):
+                time.sleep(0.01)
             a.process.send_signal(signal.SIGKILL)
             done = [f.result(timeout=180) for f in futures]
         assert len(done) == 12
