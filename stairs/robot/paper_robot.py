@@ -64,9 +64,9 @@ class PaperRobot(Robot):
     def toe_off(self) -> float:
         return _DEFAULT_TOE_OFF
 
-    @property
+    @functools.cached_property
     def urdf_text(self) -> str:
-        return to_urdf(self.parameters)
+        return to_urdf(self.parameters, name=PAPER_ROBOT)
 
     @property
     def reports_configuration(self) -> bool:

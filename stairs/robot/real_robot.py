@@ -141,6 +141,10 @@ class RealRobot(Robot):
     def urdf_text(self) -> str | None:
         return self.source.text if self.source is not None else None
 
+    @property
+    def urdf_name(self) -> str:
+        return self.source.name if self.source is not None else self.name
+
     def neutral(self) -> np.ndarray:
         """The neutral configuration (base at the origin, upright), shape (nq,)."""
         return pin.neutral(self.model)

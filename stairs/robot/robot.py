@@ -82,6 +82,11 @@ class Robot(ABC):
         rerun's URDF support; None where the robot is shown with its package's meshes."""
         return None
 
+    @property
+    def urdf_name(self) -> str:
+        """The ``<robot name>`` of :attr:`urdf_text` (the robot's name where it has none)."""
+        return self.name
+
     @functools.cached_property
     def planar(self) -> BipedModel:
         """The planar biped's Pinocchio model (built once per robot)."""

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import tempfile
 from pathlib import Path
-from xml.etree import ElementTree as ET
 
 import numpy as np
 import pinocchio as pin
@@ -55,10 +54,8 @@ def _xyz(xz: np.ndarray) -> np.ndarray:
 def _entity(plan: Plan) -> str:
     """The entity-path part of the robot's geometry: its URDF's robot name (rerun's URDF
     support), else the robot's name (its meshes)."""
-    if plan.robot.urdf_text is None:
-        return plan.robot.name
     # rerun escapes the name in the entity path (a slash or a space in it).
-    return rr.escape_entity_path_part(ET.fromstring(plan.robot.urdf_text).get("name", plan.robot.name))
+    return rr.escape_entity_path_part(plan.robot.urdf_name) if plan.robot.urdf_text is not None else plan.robot.name
 
 
 def _blueprint(strategies: list[str], robot_name: str) -> rrb.Blueprint:
