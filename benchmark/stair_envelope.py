@@ -6,9 +6,10 @@ Each stair is planned with the default request (paper robot, 3 steps) at 100 Hz,
 at a time. A stair "plans" when every check holds and the whole swinging foot stays 1 cm from
 the stairs; "close" when it plans with less clearance; else the refusal's field is counted.
 The building-code envelope (rise 0.10-0.22 m, tread 0.22-0.36 m, 2 rise + tread 0.55-0.70 m)
-is outlined. To draw the same figure for an earlier commit, run this file against a worktree of
-it: ``git worktree add /tmp/before REV && PYTHONPATH=/tmp/before .venv/bin/python
-benchmark/stair_envelope.py --out before.png``.
+is outlined. ``--scale 0.8`` plans for the paper robot with every link scaled (all three
+strategies in one request, so a stair counts once). To draw the same figure for an earlier
+commit, run this file against a worktree of it: ``git worktree add /tmp/before REV &&
+PYTHONPATH=/tmp/before .venv/bin/python benchmark/stair_envelope.py --out before.png``.
 """
 
 from __future__ import annotations
@@ -22,6 +23,8 @@ from machine import cpu_name
 
 from stairs.exceptions import StairsError
 from stairs.planning.planner import PlannerConfig, plan
+from stairs.robot.paper_robot import PaperRobot
+from stairs.robot.parameters import BipedParameters
 
 STRATEGIES = ("brachistochrone", "circular", "virtual_slope")
 RISES = np.round(np.arange(0.08, 0.2401, 0.02), 2)
@@ -44,10 +47,36 @@ def status(rise: float, tread: float, strategy: str) -> str:
     return "plans" if result.plans[strategy].metrics.min_foot_clearance >= 0.01 - 1e-6 else "close"
 
 
+def scaled_status(rise: float, tread: float, robot: PaperRobot) -> str:
+    try:
+        result = plan(PlannerConfig(robot=robot, rise=float(rise), tread=float(tread), rate_hz=100.0))
+    except StairsError as err:
+        return f"refused: {err.field}: {err.reason}"
+    clear = all(sp.metrics.min_foot_clearance >= 0.01 - 1e-6 for sp in result.plans.values())
+    return "plans" if clear else "close"
+
+
+def scaled(factor: float) -> None:
+    base = BipedParameters()
+    robot = PaperRobot(BipedParameters(**{f"l{i}": factor * getattr(base, f"l{i}") for i in range(1, 10)}))
+    envelope = [(r, t) for r in RISES for t in TREADS if in_envelope(r, t)]
+    states = {(r, t): scaled_status(r, t, robot) for r, t in envelope}
+    print(f"machine: {cpu_name()}; paper robot, every link x{factor}, all three strategies per request")
+    counts = collections.Counter(v.split(":")[0] for v in states.values())
+    print(f"envelope stairs: {counts['plans']} of {len(envelope)} plan 1 cm clear, {counts['close']} nearer")
+    for (r, t), v in sorted(states.items()):
+        if v != "plans":
+            print(f"  {r:.2f} x {t:.2f}: {v}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, help="write the figure here (PNG)")
+    parser.add_argument("--scale", type=float, help="the paper robot with every link scaled by this factor")
     args = parser.parse_args()
+    if args.scale is not None:
+        scaled(args.scale)
+        return
     grid = {(r, t, s): status(r, t, s) for r in RISES for t in TREADS for s in STRATEGIES}
     print(f"machine: {cpu_name()}")
     print("| strategy | envelope stairs that plan (1 cm clear) | close | refused (by field) |")

@@ -30,6 +30,9 @@ setback behind the nosing at lift-off, kept over the whole swing."""
 _SAMPLES = 48  # per piece (bridge, cycloid) in the NLP; the exact check samples 2001 points
 _GRID_SAMPLES = np.linspace(0.0, 1.0, 301)  # the starting grid's quicker look
 _TOLERANCE = 1e-6  # [m] the exact check may fall short of the margin by this (the NLP's own tolerance)
+_REFINE_ROUNDS = 6  # splits of the intervals the clearance bound leaves open
+_SPLIT = 8  # sub-intervals per split
+_BOUND_GAP = 1e-6  # [m] how far the bound may stay below the least sampled clearance (or the need)
 _RADIUS_MAX = 8.0  # times the paper's drop / 2: a short steep tread needs a nearly vertical drop
 
 
@@ -55,18 +58,52 @@ class SwingShape:
 
 def swing_clearance(
     path: SwingPath, leg: LegGeometry, angles: tuple[float, float], stairs: Stairs, ignore: np.ndarray,
-    s: np.ndarray | None = None,
+    s: np.ndarray | None = None, need: float = math.inf,
 ) -> float:  # fmt: skip
-    """Least signed clearance [m] of the foot (sole and toe links at ``angles`` [rad]) along the
-    swing, at path parameters ``s`` (2001 over [0, 1] by default), by the planner's own planar
-    check; ``ignore`` marks the outline segments it may touch."""
-    ankle = path.ankle(np.linspace(0.0, 1.0, 2001) if s is None else s)
+    """Least signed clearance [m] of the foot (sole and toe links at ``angles`` [rad]) over the
+    whole swing, not only at samples: the planner's planar check at path parameters ``s``
+    (2001 over [0, 1] by default), then a bound between them. The foot translates rigidly in
+    the swing, so its distance from the stairs changes no faster than the ankle moves: between
+    samples ``d_i``, ``d_j`` a chord ``L`` apart it is at least ``(d_i + d_j - L) / 2``. Where
+    that bound falls below the least sampled value the interval is split, a few rounds, and
+    what remains of the bound is returned (a sparse grid let an ankle cut a nosing between two
+    samples). ``ignore`` marks the outline segments it may touch. With ``need`` [m] the answer
+    is exact only below it: intervals bound to stay above ``need`` are not split (a yes/no
+    question costs less); the value returned is a lower bound of the clearance either way."""
+    s = np.linspace(0.0, 1.0, 2001) if s is None else np.asarray(s, dtype=float)
+    ankle, d = _clearance_at(path, leg, angles, stairs, ignore, s)
+    ends = np.stack([s[:-1], s[1:]], axis=1)  # open intervals, (k, 2) path parameters
+    da, db = d[:-1], d[1:]
+    chord = np.hypot(*(ankle[1:] - ankle[:-1]).T)
+    least = float(d.min())
+    for _ in range(_REFINE_ROUNDS):
+        bound = 0.5 * (da + db - chord)
+        split = bound < min(least, need) - _BOUND_GAP
+        if not split.any():
+            return min(least, float(bound.min()))
+        ends, bound = ends[split], bound[split]
+        sub = ends[:, :1] + (ends[:, 1:] - ends[:, :1]) * np.linspace(0.0, 1.0, _SPLIT + 1)  # (k, _SPLIT + 1)
+        ankle, d = _clearance_at(path, leg, angles, stairs, ignore, sub.ravel())
+        ankle, d = ankle.reshape(*sub.shape, 2), d.reshape(sub.shape)
+        least = min(least, float(d.min()))
+        ends = np.stack([sub[:, :-1], sub[:, 1:]], axis=-1).reshape(-1, 2)
+        da, db = d[:, :-1].ravel(), d[:, 1:].ravel()
+        chord = np.hypot(*(ankle[:, 1:] - ankle[:, :-1]).reshape(-1, 2).T)
+    return min(least, float((0.5 * (da + db - chord)).min()))
+
+
+def _clearance_at(
+    path: SwingPath, leg: LegGeometry, angles: tuple[float, float], stairs: Stairs, ignore: np.ndarray,
+    s: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Ankle positions (n, 2) [m] and the foot's signed clearance (n,) [m] at path parameters ``s``."""
+    ankle = path.ankle(s)
     sole, toe = angles
-    s = ankle + leg.sole * np.array([math.cos(sole), -math.sin(sole)])
-    t = s + leg.toe * np.array([math.cos(toe), -math.sin(toe)])
-    foot = np.stack([ankle, s, t], axis=1)
+    heel_to_sole = leg.sole * np.array([math.cos(sole), -math.sin(sole)])
+    sole_to_toe = leg.toe * np.array([math.cos(toe), -math.sin(toe)])
+    foot = np.stack([ankle, ankle + heel_to_sole, ankle + heel_to_sole + sole_to_toe], axis=1)
     mask = np.broadcast_to(ignore, (foot.shape[0], ignore.size))
-    return float(foot_clearance(foot, stairs.profile(), stairs.surface(foot[..., 0]), mask).min())
+    return ankle, foot_clearance(foot, stairs.profile(), stairs.surface(foot[..., 0]), mask)
 
 
 def fit_swing(
@@ -113,7 +150,7 @@ def _fit_swing(
     reference = None
     try:
         path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0_ref), timing)
-        reference = swing_clearance(path, leg, angles, stairs, ignore)
+        reference = swing_clearance(path, leg, angles, stairs, ignore, need=CLEARANCE_MARGIN)
     except InfeasiblePlan:  # Table III's theta_c0 leaves no room for the bridge here
         pass
     if reference is not None and reference >= CLEARANCE_MARGIN - _TOLERANCE:
@@ -127,7 +164,7 @@ def _fit_swing(
     for _ in range(4):
         c0, r = nlp.solve(guess, ask)
         path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0), timing, radius=r)
-        clearance = swing_clearance(path, leg, angles, stairs, ignore)
+        clearance = swing_clearance(path, leg, angles, stairs, ignore, need=CLEARANCE_MARGIN)
         if clearance >= CLEARANCE_MARGIN - _TOLERANCE:
             break
         ask += CLEARANCE_MARGIN - clearance + 2e-4
@@ -136,7 +173,7 @@ def _fit_swing(
         # it clears at the full check, is the answer (not the nearest, but clear).
         c0, r = guess
         path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0), timing, radius=r)
-        clearance = swing_clearance(path, leg, angles, stairs, ignore)
+        clearance = swing_clearance(path, leg, angles, stairs, ignore, need=CLEARANCE_MARGIN)
         if clearance < CLEARANCE_MARGIN - _TOLERANCE:
             raise InfeasiblePlan(
                 "stairs",
@@ -178,7 +215,7 @@ def _scan(
                 if r * (TWO_PI - c0 + math.sin(c0)) > reach:
                     continue
                 path = SwingPath.between(start, end, leg, replace(foot, theta_c0=float(c0)), timing, radius=float(r))
-                clearance = swing_clearance(path, leg, angles, stairs, ignore, _GRID_SAMPLES)
+                clearance = swing_clearance(path, leg, angles, stairs, ignore, _GRID_SAMPLES, CLEARANCE_MARGIN)
                 cost = (c0 - c0_ref) ** 2 + ((r - r_ref) / r_ref) ** 2
                 if clearance > best[0]:
                     best = (clearance, (float(c0), float(r)))

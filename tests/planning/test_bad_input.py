@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -124,15 +125,18 @@ def test_a_rise_the_arc_cannot_descend_is_refused_with_the_numbers() -> None:
 
 
 def test_stairs_where_no_swing_clears_the_nosing() -> None:
-    # A 0.22 m tread under a 0.20 m rise: no theta_c0 and cycloid radius keep the paper's foot
-    # (0.17 m, toe down at theta_b) 1 cm from the nosing it leaves and the riser below it.
-    err = _fail({"stairs": {"rise": 0.20, "tread": 0.22}, "strategies": ["circular"], "rate_hz": 100})
+    # A 0.20 m tread under a 0.24 m rise (outside the building-code envelope): no theta_c0 and
+    # cycloid radius keep the paper's foot (0.17 m, toe down at theta_b) 1 cm from the nosing it
+    # leaves and the riser below it; the refusal gives the best shape and what it leaves.
+    err = _fail({"stairs": {"rise": 0.24, "tread": 0.20}, "strategies": ["circular"], "rate_hz": 100})
     assert err.field == "stairs"
     assert err.reason.startswith(
-        "the swing of leg 1 from tread 0 to 1: no swing of theta_c0 in [pi, 2 pi) and cycloid radius up to 0.8000 m "
-        "keeps the foot"
+        "the swing of leg 1 from tread 0 to 1: no swing of theta_c0 in [pi, 2 pi) and cycloid radius up to 0.9600 m "
+        "keeps the foot 0.01 m from the stairs: the best found, theta_c0 = "
     )
-    assert "leaves -0.0075 m" in err.reason
+    left = re.fullmatch(r".* rad and radius (\d\.\d{4}) m, leaves (-?\d\.\d{4}) m", err.reason)
+    assert left is not None, err.reason
+    assert float(left[1]) <= 0.96 and float(left[2]) < 0.01
 
 
 def test_duplicate_strategy() -> None:

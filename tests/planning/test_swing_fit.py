@@ -10,9 +10,10 @@ import pytest
 
 from stairs.exceptions import InfeasiblePlan, StairsError
 from stairs.planning.feet import AIRBORNE
+from stairs.planning.planar_clearance import foot_clearance
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.planning.stairs import Stairs
-from stairs.planning.swing import SwingPath, lift_off
+from stairs.planning.swing import SwingPath, foot_points, lift_off
 from stairs.planning.swing_fit import CLEARANCE_MARGIN, fit_swing, swing_clearance
 from stairs.robot.paper_robot import PaperRobot
 from stairs.robot.parameters import BipedParameters
@@ -26,12 +27,34 @@ def _fit(rise: float, tread: float, treads: tuple[int, int]):
     return fit_swing(stairs.ankle(treads[0]), stairs.ankle(treads[1]), LEG, CONFIG.foot, CONFIG.timing, stairs, treads)
 
 
+def _angles() -> tuple[float, float]:
+    """The foot's link angles [rad] through the swing (those it lifts off with)."""
+    _, sole, toe = lift_off(np.array([CONFIG.timing.t2]), LEG, CONFIG.foot, CONFIG.timing)
+    return float(sole[0]), float(toe[0])
+
+
+def _first_swing_touches(stairs: Stairs) -> np.ndarray:
+    """The outline segments the first swing (tread 0 to 1) touches by design."""
+    ignore = np.zeros(stairs.profile().shape[0] - 1, dtype=bool)
+    ignore[[0, 2]] = True
+    return ignore
+
+
 def test_table_three_is_kept_where_it_clears() -> None:
     shape = _fit(0.10, 0.36, (0, 1))
     assert shape.adapted == ()
     assert (shape.theta_c0, shape.radius) == (CONFIG.foot.theta_c0, 0.05)
     assert shape.clearance == shape.reference_clearance
-    assert shape.clearance >= CLEARANCE_MARGIN - 1e-9
+    # The clearance bounds the whole swing to within 1 um (the bound's gap); its samples, the
+    # swing at rest 1 cm behind the nosing, to rounding.
+    assert shape.clearance >= CLEARANCE_MARGIN - 1e-6
+    stairs = Stairs(0.10, 0.36, 3, LEG.foot)
+    path = SwingPath.between(stairs.ankle(0), stairs.ankle(1), LEG, CONFIG.foot, CONFIG.timing)
+    s = np.linspace(0.0, 1.0, 2001)
+    sole, toe = _angles()
+    feet = foot_points(path.ankle(s), np.full(s.size, sole), np.full(s.size, toe), LEG)
+    mask = np.broadcast_to(_first_swing_touches(stairs), (s.size, stairs.profile().shape[0] - 1))
+    assert foot_clearance(feet, stairs.profile(), stairs.surface(feet[..., 0]), mask).min() >= CLEARANCE_MARGIN - 1e-9
 
 
 @pytest.mark.parametrize(("rise", "tread"), [(0.17, 0.29), (0.19, 0.26), (0.16, 0.26), (0.20, 0.30)])
@@ -45,10 +68,7 @@ def test_an_adapted_swing_is_the_nearest_one_that_clears(rise: float, tread: flo
     # slack between its samples is 0.5 mm) is nearer Table III's.
     c0_ref, r_ref = CONFIG.foot.theta_c0, 0.5 * rise
     stairs = Stairs(rise, tread, 3, LEG.foot)
-    _, sole, toe = lift_off(np.array([CONFIG.timing.t2]), LEG, CONFIG.foot, CONFIG.timing)
-    angles = (float(sole[0]), float(toe[0]))
-    ignore = np.zeros(stairs.profile().shape[0] - 1, dtype=bool)
-    ignore[[0, 2]] = True
+    angles, ignore = _angles(), _first_swing_touches(stairs)
     cost = (shape.theta_c0 - c0_ref) ** 2 + ((shape.radius - r_ref) / r_ref) ** 2
     for c0 in np.linspace(math.pi, 2 * math.pi - 0.05, 20):
         for r in r_ref * np.linspace(0.5, 3.0, 20):
@@ -68,9 +88,45 @@ def _clear_inside(path: SwingPath, angles: tuple[float, float], stairs: Stairs, 
     return swing_clearance(path, LEG, angles, stairs, ignore, s)
 
 
+def test_the_clearance_bounds_the_whole_swing_not_only_its_samples() -> None:
+    """A shape on a refused steep stair whose 301 samples all keep 1 cm while its ankle cuts the
+    nosing between two of them: the bound sees it. Over a spread of shapes the clearance from
+    301 samples, where positive, is a lower bound of a 40,001-sample look, and within 10 um of it
+    where the foot is clear."""
+    stairs = Stairs(0.20, 0.22, 3, LEG.foot)
+    angles, ignore = _angles(), _first_swing_touches(stairs)
+    coarse, dense = np.linspace(0.0, 1.0, 301), np.linspace(0.0, 1.0, 40001)
+
+    def sampled(path: SwingPath, s: np.ndarray) -> float:
+        ankle = path.ankle(s)
+        feet = foot_points(ankle, np.full(s.size, angles[0]), np.full(s.size, angles[1]), LEG)
+        mask = np.broadcast_to(ignore, (s.size, ignore.size))
+        return float(foot_clearance(feet, stairs.profile(), stairs.surface(feet[..., 0]), mask).min())
+
+    cutting = SwingPath.between(stairs.ankle(0), stairs.ankle(1), LEG, replace(CONFIG.foot, theta_c0=6.2332),
+                                CONFIG.timing, radius=0.15)  # fmt: skip
+    assert sampled(cutting, coarse) >= CLEARANCE_MARGIN - 1e-9  # what the samples alone said
+    assert sampled(cutting, dense) < 0.0
+    assert swing_clearance(cutting, LEG, angles, stairs, ignore, coarse) < 0.0
+    for c0 in np.linspace(4.0, 6.2, 6):
+        for r in (0.1, 0.2, 0.3, 0.45):
+            if r * (2 * math.pi - c0 + math.sin(c0)) > 0.19:
+                continue  # the cycloid alone would be longer than the swing
+            path = SwingPath.between(stairs.ankle(0), stairs.ankle(1), LEG, replace(CONFIG.foot, theta_c0=float(c0)),
+                                     CONFIG.timing, radius=r)  # fmt: skip
+            bound, look = swing_clearance(path, LEG, angles, stairs, ignore, coarse), sampled(path, dense)
+            if bound > 0.0:  # clear: by no more than the foot is (inside, both are negative depths)
+                assert bound <= look + 1e-12, (c0, r)
+            if look > 0.0:
+                assert bound >= look - 1e-5, (c0, r)
+
+
 # A sample of the envelope (rise 0.10-0.22 m, tread 0.22-0.36 m, 2 rise + tread 0.55-0.70 m);
 # benchmark/stair_envelope.py sweeps it all.
-ENVELOPE_SAMPLE = [(0.10, 0.36), (0.14, 0.30), (0.17, 0.29), (0.18, 0.28), (0.19, 0.26), (0.20, 0.26), (0.22, 0.26)]
+ENVELOPE_SAMPLE = [
+    (0.10, 0.36), (0.14, 0.30), (0.17, 0.29), (0.18, 0.28), (0.19, 0.26), (0.20, 0.26), (0.20, 0.22), (0.22, 0.26),
+    (0.22, 0.22),
+]  # fmt: skip
 
 
 @pytest.mark.parametrize(("rise", "tread"), ENVELOPE_SAMPLE)
@@ -103,8 +159,8 @@ def test_a_taller_robot_plans_where_its_feet_fit_and_is_told_why_elsewhere() -> 
     tall = PaperRobot(BipedParameters(**{f"l{i}": 1.25 * getattr(BipedParameters(), f"l{i}") for i in range(1, 10)}))
     result = plan(PlannerConfig(robot=tall, rise=0.17, tread=0.29, rate_hz=100.0))
     assert all(sp.metrics.min_foot_clearance >= CLEARANCE_MARGIN - 1e-6 for sp in result.plans.values())
-    with pytest.raises(InfeasiblePlan) as err:  # its 0.2125 m foot on a 0.24 m tread under a 0.20 m rise
-        plan(PlannerConfig(robot=tall, rise=0.20, tread=0.24, rate_hz=100.0, strategies=("circular",)))
+    with pytest.raises(InfeasiblePlan) as err:  # its 0.2125 m foot on a 0.23 m tread under a 0.24 m rise
+        plan(PlannerConfig(robot=tall, rise=0.24, tread=0.23, rate_hz=100.0, strategies=("circular",)))
     assert err.value.field == "stairs"
     assert err.value.reason.startswith("the swing of leg 1 from tread 0 to 1: no swing of theta_c0")
     with pytest.raises(StairsError) as short_tread:

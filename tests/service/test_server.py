@@ -115,7 +115,7 @@ def test_large_recording_and_default_consolidation(tmp_path: Path) -> None:
         (b"{not json", "not_json", None, "request is not valid JSON: Expecting property name enclosed in double quotes: line 1 column 2 (char 1)"),
         ({"stairs": {"rise": -0.1}}, "schema", "stairs.rise", "Input should be greater than 0 (got -0.1)"),
         ({"strategies": ["spline"]}, "schema", "strategies.0", "Input should be 'brachistochrone', 'circular' or 'virtual_slope' (got 'spline')"),
-        ({"stairs": {"rise": 0.20, "tread": 0.22}, "strategies": ["circular"], "rate_hz": 50}, "infeasible", "stairs", None),
+        ({"stairs": {"rise": 0.24, "tread": 0.20}, "strategies": ["circular"], "rate_hz": 50}, "infeasible", "stairs", None),
         ({"stairs": {"steps": 20}, "rate_hz": 2000}, "limits", "rate_hz", None),
         ({"ik": "neural-paper"}, "limits", "ik", "46503 samples over all strategies with ik 'neural-paper' would take about 656 s to plan, over this service's limit of 60 s per request (4255 samples at most); use 'neural' (the same networks, batched) or lower rate_hz"),
         ({"robot": {"name": "talos_legs"}, "stairs": {"steps": 12}, "rate_hz": 2000}, "limits", "rate_hz", "282003 samples over all strategies with talos_legs with ik 'analytic' would take about 62 s to plan, over this service's limit of 60 s per request (272727 samples at most); lower rate_hz or plan fewer strategies or steps"),
