@@ -192,16 +192,17 @@ class RealRobot(Robot):
         return self.solve_whole_body(points, t).q
 
     def solve_whole_body(self, points: dict[str, np.ndarray], t: np.ndarray) -> WholeBodySolution:
-        """Joint trajectories that put the hips on H and the soles on the planned feet
-        (:class:`~stairs.robot.whole_body_ik.WholeBodyIK`), with the solver's errors and iterations."""
-        from stairs.robot.whole_body_ik import WholeBodyIK
+        """Joint trajectories that put the hips on H and the soles on the planned feet, every
+        sample at once (:class:`~stairs.robot.batched_whole_body_ik.BatchedWholeBodyIK`), with
+        the solver's errors and iterations."""
+        from stairs.robot.batched_whole_body_ik import BatchedWholeBodyIK
 
         hip = points["H"]
         base = np.zeros((hip.shape[0], 3))
         base[:, 0] = hip[:, 0] - self.geometry.hip_offset[0]
         base[:, 2] = hip[:, 1] - self.geometry.hip_offset[1]
         targets = sole_targets(points, self.geometry.leg_y, self.sole_offsets)
-        return WholeBodyIK(self).solve(base, targets, t)
+        return BatchedWholeBodyIK(self).solve(base, targets, t)
 
     def notes(self, theta_b: float) -> list[str]:
         notes = super().notes(theta_b)

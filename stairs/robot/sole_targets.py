@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pinocchio as pin
 
@@ -22,8 +20,9 @@ def foot_pitch(points: dict[str, np.ndarray], leg: int) -> np.ndarray:
 
 def sole_targets(
     points: dict[str, np.ndarray], leg_y: tuple[float, float], offsets: tuple[pin.SE3, pin.SE3]
-) -> tuple[list[pin.SE3], list[pin.SE3]]:
-    """World poses of each sole frame: the planar foot (A, pitch) carried to the robot's foot.
+) -> tuple[np.ndarray, np.ndarray]:
+    """World poses (n, 4, 4) of each sole frame: the planar foot (A, pitch) carried to the
+    robot's foot.
 
     The planar ankle A is the point of the sole under the real ankle; a pitch ``p`` turns the
     foot about the world y axis so that its forward axis points ``p`` above the horizontal.
@@ -32,17 +31,15 @@ def sole_targets(
         leg_y: each sole's lateral position [m]. offsets: each sole frame relative to the foot
             point (under the ankle, on the sole, level).
     """
-    targets: list[list[pin.SE3]] = []
+    targets = []
     for leg in (1, 2):
         a = points[f"A{leg}"]
         pitch = foot_pitch(points, leg)
-        y = leg_y[leg - 1]
-        offset = offsets[leg - 1]
-        poses = []
-        for (x, z), p in zip(a, pitch, strict=True):
-            c, s = math.cos(p), math.sin(p)
-            # R_y(-p): forward axis (1, 0, 0) -> (cos p, 0, sin p).
-            rotation = np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
-            poses.append(pin.SE3(rotation, np.array([x, y, z])) * offset)
-        targets.append(poses)
+        c, s = np.cos(pitch), np.sin(pitch)
+        foot = np.zeros((a.shape[0], 4, 4))
+        # R_y(-p): forward axis (1, 0, 0) -> (cos p, 0, sin p).
+        foot[:, 0, 0], foot[:, 0, 2], foot[:, 2, 0], foot[:, 2, 2] = c, -s, s, c
+        foot[:, 1, 1] = foot[:, 3, 3] = 1.0
+        foot[:, 0, 3], foot[:, 1, 3], foot[:, 2, 3] = a[:, 0], leg_y[leg - 1], a[:, 1]
+        targets.append(foot @ offsets[leg - 1].homogeneous)
     return targets[0], targets[1]

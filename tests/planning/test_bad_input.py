@@ -136,7 +136,8 @@ def test_stairs_where_no_swing_clears_the_nosing() -> None:
     )
     left = re.fullmatch(r".* rad and radius (\d\.\d{4}) m, leaves (-?\d\.\d{4}) m", err.reason)
     assert left is not None, err.reason
-    assert float(left[1]) <= 0.96 and float(left[2]) < 0.01
+    assert float(left[1]) <= 0.96
+    assert float(left[2]) < 0.01
 
 
 def test_duplicate_strategy() -> None:
