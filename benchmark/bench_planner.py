@@ -3,9 +3,12 @@
 Run: .venv/bin/python benchmark/bench_planner.py [--repeat 20]
 
 Plans one strategy (brachistochrone), three steps, 1 kHz, analytic IK, after warm-up runs,
-and prints per stage the median and best wall time over the repeats, plus the JSON and
-recording output of that plan. Pinocchio's forward kinematics is set beside the same
-points from the closed-form planar formulas (numpy, vectorised) as a ratio.
+and prints per stage the median and best wall time over the repeats, plus the outputs of that
+plan: the JSON as the writer makes it (orjson from numpy), the same with the standard
+library from Python lists (the old writer, side by side), the Arrow series. Then the default
+request end to end in-process (three strategies, every check, Arrow series, no recording),
+with sizes. Pinocchio's forward kinematics is set beside the same points from the
+closed-form planar formulas (numpy, vectorised) as a ratio.
 """
 
 from __future__ import annotations
@@ -21,8 +24,20 @@ from machine import cpu_name
 
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.planning.request import parse_request
-from stairs.planning.result_document import result_document
+from stairs.planning.result_document import encode_document, result_document
 from stairs.service.recording import build_recording
+from stairs.service.writers import ArrowWriter, JsonWriter, render
+
+
+def _plain(value: object) -> object:
+    """The document as the old writer built it: Python lists of floats."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    return value
 
 
 def _closed_form_points(hip: np.ndarray, th: np.ndarray, lengths: tuple[float, ...]) -> np.ndarray:
@@ -41,6 +56,7 @@ def main() -> None:
 
     request = parse_request({"strategies": ["brachistochrone"], "stairs": {"steps": 3}, "rate_hz": 1000})
     config: PlannerConfig = request.to_config()
+    arrow_request = parse_request({**request.model_dump(mode="json"), "outputs": {"format": "arrow"}})
     for _ in range(3):
         result = plan(config)
     stages: dict[str, list[float]] = {}
@@ -49,8 +65,14 @@ def main() -> None:
         for k, v in result.timing.items():
             stages.setdefault(k, []).append(v)
         start = time.perf_counter()
-        json.dumps(result_document(request, result))
+        encode_document(result_document(request, result))
         stages.setdefault("json", []).append(time.perf_counter() - start)
+        start = time.perf_counter()
+        json.dumps(_plain(result_document(request, result))).encode()
+        stages.setdefault("json (stdlib, lists)", []).append(time.perf_counter() - start)
+        start = time.perf_counter()
+        ArrowWriter().render(arrow_request, result, {})
+        stages.setdefault("arrow", []).append(time.perf_counter() - start)
         start = time.perf_counter()
         build_recording(result, "bench")
         stages.setdefault("recording", []).append(time.perf_counter() - start)
@@ -73,7 +95,24 @@ def main() -> None:
         med = statistics.median(v)
         print(f"| {k} | {med * 1e3:.2f} | {min(v) * 1e3:.2f} | {med / n * 1e6:.2f} |")
     core = [sum(x) for x in zip(stages["curves"], stages["sampling"], stages["ik"], strict=True)]
+
     print(f"| curves + sampling + ik | {statistics.median(core) * 1e3:.2f} | {min(core) * 1e3:.2f} | |")
+    # The default request end to end, in-process: plan, then the JSON and Arrow outputs.
+    full = parse_request({"outputs": {"format": "arrow"}})
+    full_config = full.to_config()
+    ends, sizes = [], {}
+    for _ in range(5):
+        start = time.perf_counter()
+        outputs, _ = render([JsonWriter(final=True), ArrowWriter()], full, plan(full_config))
+        ends.append(time.perf_counter() - start)
+        sizes = {name: len(files[""]) for name, files in outputs.items()}
+    plain_json = len(JsonWriter().render(parse_request({}), default, {})[""])
+    print(
+        f"\ndefault request end to end in-process (3 strategies, 3 steps, 1 kHz, every check, arrow, no "
+        f"recording): {statistics.median(ends) * 1e3:.0f} ms (median of 5, best {min(ends) * 1e3:.0f} ms); "
+        f"arrow {sizes['arrow'] / 1e6:.2f} MB + json {sizes['json'] / 1e3:.1f} kB "
+        f"(format json: {plain_json / 1e6:.1f} MB)"
+    )
     print(
         f"\ndefault recording (3 strategies, 3 steps, 1 kHz): {size / 1e6:.2f} MB, built in "
         f"{statistics.median(record_times) * 1e3:.0f} ms (median of 5, best {min(record_times) * 1e3:.0f} ms)"

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from pydantic import (
     AfterValidator,
@@ -117,6 +117,10 @@ class OutputsSpec(_Strict):
     """Per-sample solver iterations and residuals [m] of both legs."""
     configuration: bool = False
     """A real robot's Pinocchio configurations per sample (base pose, then its joints in [rad])."""
+    format: Literal["json", "arrow"] = "json"
+    """Where the per-sample series go: the JSON document (``json``), or an Apache Arrow IPC
+    stream beside it (``arrow``: ``plan.arrow``, the service's reply of encoding
+    ``application/vnd.apache.arrow.stream``), the document then holding the rest."""
 
 
 class PlanRequest(_Strict):

@@ -12,7 +12,7 @@ from stairs.planning.stairs import TOE_SETBACK
 from stairs.planning.swing_fit import SwingShape
 from stairs.robot.model import POINTS
 
-__all__ = ["PAPER_TABLE_IV", "result_document"]
+__all__ = ["PAPER_TABLE_IV", "encode_document", "result_document"]
 
 PAPER_TABLE_IV = {
     "brachistochrone": {"initial_hip_height": 0.73, "max_abs_joint_acc": 32.0, "max_abs_joint_jerk": 2000.0},
@@ -23,24 +23,30 @@ PAPER_TABLE_IV = {
 "Max z_Ci" row is the initial hip height of the adaptive policy (``initial_hip_height``)."""
 
 
-def _xz(a: np.ndarray) -> list[list[float]]:
-    return np.asarray(a, dtype=float).tolist()
+def _xz(a: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=float)
+
+
+def _series(a: np.ndarray) -> np.ndarray:
+    # orjson writes C-contiguous arrays straight from their buffer; a column view is not one.
+    return np.ascontiguousarray(a)
 
 
 def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
     wanted = request.outputs
     out: dict[str, Any] = {}
-    if wanted.joints or wanted.points or wanted.targets or wanted.zmp:
-        out["t"] = sp.t.tolist()
-    if wanted.joints:
-        out["joints"] = {f"theta{i + 1}": sp.joints[:, i].tolist() for i in range(9)}
-    if wanted.points:
-        out["points"] = {name: _xz(sp.points[name]) for name in POINTS}
-    if wanted.targets:
-        out["targets"] = {name: _xz(value) for name, value in sp.targets.items()}
-    if wanted.zmp:
-        out["zmp_x"] = sp.zmp_x.tolist()
-        out["support_x"] = {"min": sp.support[0].tolist(), "max": sp.support[1].tolist()}
+    if wanted.format == "json":
+        if wanted.joints or wanted.points or wanted.targets or wanted.zmp:
+            out["t"] = _series(sp.t)
+        if wanted.joints:
+            out["joints"] = {f"theta{i + 1}": _series(sp.joints[:, i]) for i in range(9)}
+        if wanted.points:
+            out["points"] = {name: _xz(sp.points[name]) for name in POINTS}
+        if wanted.targets:
+            out["targets"] = {name: _xz(value) for name, value in sp.targets.items()}
+        if wanted.zmp:
+            out["zmp_x"] = _series(sp.zmp_x)
+            out["support_x"] = {"min": _series(sp.support[0]), "max": _series(sp.support[1])}
     out["metrics"] = sp.metrics.as_dict()
     out["foot_distance"] = {
         f"leg{k + 1}": {"min_distance": d.minimum, "time": float(sp.t[d.index])} for k, d in enumerate(sp.foot_distance)
@@ -52,11 +58,12 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
         "mean_iterations": float(sp.ik_iterations.mean()) if sp.ik_iterations.size else 0.0,
         "max_residual": float(sp.ik_residual.max(initial=0.0)),
     }
-    if wanted.configuration and sp.configuration is not None:
-        out["configuration"] = sp.configuration.tolist()
-    if wanted.ik:
-        out["ik"]["iterations"] = {f"leg{k + 1}": sp.ik_iterations[k].tolist() for k in range(2)}
-        out["ik"]["residual"] = {f"leg{k + 1}": sp.ik_residual[k].tolist() for k in range(2)}
+    if wanted.format == "json":
+        if wanted.configuration and sp.configuration is not None:
+            out["configuration"] = _series(sp.configuration)
+        if wanted.ik:
+            out["ik"]["iterations"] = {f"leg{k + 1}": _series(sp.ik_iterations[k]) for k in range(2)}
+            out["ik"]["residual"] = {f"leg{k + 1}": _series(sp.ik_residual[k]) for k in range(2)}
     out["hip"] = {
         "rest_height": sp.pose.height,
         "rest_forward": sp.pose.forward,
@@ -77,7 +84,9 @@ def _swing(step: int, shape: SwingShape) -> dict[str, Any]:
 
 
 def result_document(request: PlanRequest, plan: Plan, timing: dict[str, float] | None = None) -> dict[str, Any]:
-    """The result as a JSON-ready dict: the normalised request, what was used, the plans.
+    """The result as a dict: the normalised request, what was used, the plans; its series are
+    numpy arrays (:func:`encode_document` writes it). With ``outputs.format`` ``arrow`` the
+    series are left out and ``series`` says where they are (the Arrow result).
 
     Args:
         timing: stage timings [s] to report; defaults to the plan's own.
@@ -101,4 +110,13 @@ def result_document(request: PlanRequest, plan: Plan, timing: dict[str, float] |
         "swings": [_swing(k + 1, shape) for k, shape in enumerate(plan.feet.shapes)],
         "timing": dict(timing if timing is not None else plan.timing),
         "warnings": list(plan.warnings),
+        "series": {"format": request.outputs.format},
     }
+
+
+def encode_document(document: dict[str, Any]) -> bytes:
+    """The document as JSON bytes (orjson: numpy arrays from their buffers, no Python float per
+    value; NaN and infinities, which JSON has not, as null)."""
+    import orjson
+
+    return orjson.dumps(document, option=orjson.OPT_SERIALIZE_NUMPY)

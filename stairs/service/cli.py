@@ -45,7 +45,11 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("plan", help="plan a descent in-process and print the comparison table")
     add_request_flags(p)
     p.add_argument("--plots", type=Path, help="write the paper's figures (PNG) into this folder")
-    p.add_argument("--out", type=Path, help="shorthand: plan.json, plan.rrd and plots/ in this folder")
+    p.add_argument(
+        "--out",
+        type=Path,
+        help="shorthand: plan.json, plan.rrd, plots/ (and plan.arrow with --format arrow) in this folder",
+    )
 
     s = sub.add_parser("serve", help="run a planning service replica on zenoh until SIGINT or SIGTERM")
     s.add_argument("--listen", action="append", default=[], help="zenoh endpoint to listen on (repeatable)")
@@ -87,7 +91,9 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--prefix", default="stairs", help="key-expression prefix (default stairs)")
     r.add_argument("--timeout", type=float, default=120.0, help="seconds to wait for the final reply")
     r.add_argument("--wait", type=float, default=30.0, help="seconds to wait for a replica to come up (default 30)")
-    r.add_argument("--out", type=Path, help="shorthand: plan.json and plan.rrd in this folder")
+    r.add_argument(
+        "--out", type=Path, help="shorthand: plan.json and plan.rrd (and plan.arrow with --format arrow) in this folder"
+    )
     return parser
 
 

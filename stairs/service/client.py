@@ -9,10 +9,11 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import zenoh
 
 from stairs.exceptions import StairsError
-from stairs.service.server import RRD_ENCODING
+from stairs.service.server import ARROW_ENCODING, RRD_ENCODING
 
 __all__ = ["RETRY_ELSEWHERE", "NoFinalReply", "PlanClient", "ServiceError", "ServiceResult"]
 
@@ -49,12 +50,23 @@ class ServiceResult:
         recording: the .rrd bytes when the request asked for them.
         replica: the replica that answered.
         attempts: how many queries were sent (each replica answering overload counts too).
+        arrow: the Arrow IPC stream of the series when the request asked for ``outputs.format``
+            ``arrow`` (the document then leaves them out).
     """
 
     result: dict[str, Any]
     recording: bytes | None
     replica: str
     attempts: int
+    arrow: bytes | None = None
+
+    def series(self) -> dict[str, dict[str, np.ndarray]]:
+        """Every strategy's per-sample series as numpy arrays by column name (``t``,
+        ``joints.theta1``, ``points.A1.x``, ``zmp_x``, ``configuration`` (n, nq), ...), from
+        the Arrow reply or the JSON document alike."""
+        from stairs.planning.plan_series import read_series, series_from_document
+
+        return read_series(self.arrow) if self.arrow is not None else series_from_document(self.result)
 
 
 class PlanClient:
@@ -174,19 +186,20 @@ class PlanClient:
                 raise
             queries += 1
             if isinstance(outcome, tuple):
-                result, recording = outcome
-                return ServiceResult(result, recording, replica, len(tried))
+                result, recording, arrow = outcome
+                return ServiceResult(result, recording, replica, len(tried), arrow)
             if outcome == "timeout":
                 again = replica
         if last_error is not None:
             raise last_error
         raise NoFinalReply(None, f"no final reply after trying replicas {tried or 'none (none alive)'}")
 
-    def _ask(self, replica: str, payload: bytes) -> tuple[dict[str, Any], bytes | None] | str:
-        """The final result and recording, or why there is none: "timeout" (zenoh's own error
-        reply: this client gave up waiting) or "ended" (the stream closed without a final reply)."""
+    def _ask(self, replica: str, payload: bytes) -> tuple[dict[str, Any], bytes | None, bytes | None] | str:
+        """The final result, recording and Arrow series, or why there is none: "timeout" (zenoh's
+        own error reply: this client gave up waiting) or "ended" (the stream closed without a
+        final reply)."""
         key = f"{self.prefix}/replica/{replica}/plan"
-        recording = None
+        recording = arrow = None
         replies = self.session.get(
             key,
             payload=payload,
@@ -211,7 +224,10 @@ class PlanClient:
             if str(sample.encoding) == RRD_ENCODING:
                 recording = sample.payload.to_bytes()
                 continue
+            if str(sample.encoding) == ARROW_ENCODING:
+                arrow = sample.payload.to_bytes()
+                continue
             body = json.loads(sample.payload.to_bytes())
             if body.get("final") is True:
-                return body, recording
+                return body, recording, arrow
         return "ended"  # the replica died or withdrew mid-request

@@ -17,13 +17,15 @@ def plan_command(args: argparse.Namespace) -> int:
     from stairs.service.table import comparison_table
     from stairs.service.writers import WRITERS, render
 
-    targets: dict[str, Path] = {}
-    for name, given in (("json", args.json_path), ("recording", args.rrd), ("plots", args.plots)):
-        if given is not None:
-            targets[name] = given
-        elif args.out is not None:
-            targets[name] = args.out / WRITERS[name].default_path
     request = parse_request(request_data(args))
+    targets: dict[str, Path] = {}
+    arrow = args.arrow_path if request.outputs.format == "arrow" else None
+    given = (("json", args.json_path), ("arrow", arrow), ("recording", args.rrd), ("plots", args.plots))
+    for name, path in given:
+        if path is not None:
+            targets[name] = path
+        elif args.out is not None and (name != "arrow" or request.outputs.format == "arrow"):
+            targets[name] = args.out / WRITERS[name].default_path
     result = plan(request.to_config())
     # Everything is rendered before anything is written: an error leaves no half output.
     outputs, timing = render([WRITERS[name]() for name in targets], request, result)

@@ -18,11 +18,14 @@ def request_command(args: argparse.Namespace) -> int:
     from stairs.service.table import comparison_table
     from stairs.service.zenoh_config import client_topology
 
-    json_path, rrd_path = args.json_path, args.rrd
+    json_path, rrd_path, arrow_path = args.json_path, args.rrd, args.arrow_path
+    data = request_data(args)
+    arrow_wanted = section(data, "outputs").get("format") == "arrow"
     if args.out is not None:
         json_path = json_path or args.out / "plan.json"
         rrd_path = rrd_path or args.out / "plan.rrd"
-    data = request_data(args)
+        if arrow_wanted:
+            arrow_path = arrow_path or args.out / "plan.arrow"
     if rrd_path is not None:
         data["outputs"] = {**section(data, "outputs"), "recording": True}
     try:
@@ -43,12 +46,19 @@ def request_command(args: argparse.Namespace) -> int:
     if rrd_path is not None and answer.recording is not None:
         rrd_path.parent.mkdir(parents=True, exist_ok=True)
         rrd_path.write_bytes(answer.recording)
+    if arrow_path is not None and answer.arrow is not None:
+        arrow_path.parent.mkdir(parents=True, exist_ok=True)
+        arrow_path.write_bytes(answer.arrow)
     if not args.quiet:
         print(comparison_table({name: p["metrics"] for name, p in answer.result["plans"].items()}))
         for warning in answer.result.get("warnings", []):
             print(f"warning: {warning}")
         print(f"answered by replica {answer.replica} (attempt {answer.attempts})")
-        written = (("json", json_path), ("recording", rrd_path if answer.recording is not None else None))
+        written = (
+            ("json", json_path),
+            ("recording", rrd_path if answer.recording is not None else None),
+            ("arrow", arrow_path if answer.arrow is not None else None),
+        )
         for label, target in written:
             if target is not None:
                 print(f"wrote {label}: {target}")

@@ -48,7 +48,14 @@ def add_request_flags(p: argparse.ArgumentParser) -> None:
         "(default pi + 0.01, Table III); the swing's fit keeps it where the foot clears the stairs by 1 cm, "
         "else adapts it (the result's swings say so)",
     )
+    p.add_argument(
+        "--format",
+        choices=("json", "arrow"),
+        dest="series_format",
+        help="where the per-sample series go: the JSON (default), or an Arrow IPC stream beside it (plan.arrow)",
+    )
     p.add_argument("--json", type=Path, dest="json_path", help="write the result JSON here")
+    p.add_argument("--arrow", type=Path, dest="arrow_path", help="write the Arrow series here (implies --format arrow)")
     p.add_argument("--rrd", type=Path, help="write a rerun recording (.rrd) here")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
@@ -114,4 +121,7 @@ def request_data(args: argparse.Namespace) -> dict[str, Any]:
         value = getattr(args, key)
         if value is not None:
             data[key] = value
+    chosen = "arrow" if args.arrow_path is not None else args.series_format
+    if chosen is not None:
+        data["outputs"] = {**section(data, "outputs"), "format": chosen}
     return data

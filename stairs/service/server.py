@@ -21,8 +21,9 @@ from stairs.planning.request import load_json, parse_request
 from stairs.robot.catalogue import REAL_ROBOTS, ROBOT_NAMES
 from stairs.service.dispatcher import Dispatcher, Job, WorkerDied
 from stairs.service.limits import LimitExceeded, ServiceLimits
+from stairs.service.writers.arrow_writer import ARROW_ENCODING
 
-__all__ = ["RRD_ENCODING", "PlanningServer", "default_replica_id"]
+__all__ = ["ARROW_ENCODING", "RRD_ENCODING", "PlanningServer", "default_replica_id"]
 
 RRD_ENCODING = "application/vnd.rerun.rrd"
 """Encoding of the recording reply."""
@@ -240,7 +241,7 @@ class PlanningServer:
             failure = _error_payload("internal", f"planning failed: {error}", None)
         elif error is not None:
             failure = _error_payload("internal", f"planning failed: {type(error).__name__}: {error}", None)
-        result, recording = (None, None) if failure is not None else future.result()
+        result, recording, series = (None, None, None) if failure is not None else future.result()
         for query in queries:
             try:
                 with query:
@@ -249,6 +250,8 @@ class PlanningServer:
                         continue
                     if recording is not None:
                         query.reply(query.key_expr, recording, encoding=zenoh.Encoding(RRD_ENCODING))
+                    if series is not None:
+                        query.reply(query.key_expr, series, encoding=zenoh.Encoding(ARROW_ENCODING))
                     query.reply(query.key_expr, result, encoding=_JSON)
             except zenoh.ZError:
                 continue  # that client is gone (timed out); the others still get the answer

@@ -35,11 +35,12 @@ def warm_up() -> None:
     plan(PlannerConfig(strategies=("virtual_slope",), steps=1, rate_hz=50.0))
 
 
-def plan_request(data: dict[str, Any]) -> tuple[bytes, bytes | None]:
+def plan_request(data: dict[str, Any]) -> tuple[bytes, bytes | None, bytes | None]:
     """Plan one validated request.
 
     Returns:
-        (result JSON bytes with ``"final": true``, recording bytes or None).
+        (result JSON bytes with ``"final": true``, recording bytes or None, the Arrow series
+        or None).
 
     Raises:
         StairsError: the request cannot be planned (it pickles with its code, field and data,
@@ -47,13 +48,16 @@ def plan_request(data: dict[str, Any]) -> tuple[bytes, bytes | None]:
     """
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request
-    from stairs.service.writers import JsonWriter, RerunWriter, Writer, render
+    from stairs.service.writers import ArrowWriter, JsonWriter, RerunWriter, Writer, render
 
     request = parse_request(data)
     result = plan(request.to_config())
     writers: list[Writer] = [JsonWriter(final=True)]
     if request.outputs.recording:
         writers.append(RerunWriter())
+    if request.outputs.format == "arrow":
+        writers.append(ArrowWriter())
     outputs, _ = render(writers, request, result)
     recording = outputs["recording"][""] if "recording" in outputs else None
-    return outputs["json"][""], recording
+    series = outputs["arrow"][""] if "arrow" in outputs else None
+    return outputs["json"][""], recording, series

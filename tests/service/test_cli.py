@@ -18,6 +18,24 @@ from stairs.service.cli import main
 FAST = ["--steps", "1", "--rate", "100"]
 
 
+def test_plan_with_format_arrow_writes_the_series_beside_the_json(tmp_path: Path) -> None:
+    from stairs.planning.plan_series import read_series
+
+    assert main(["plan", *FAST, "--format", "arrow", "--out", str(tmp_path), "--quiet"]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["plan.arrow", "plan.json", "plan.rrd", "plots"]
+    doc = json.loads((tmp_path / "plan.json").read_text())
+    assert doc["request"]["outputs"]["format"] == "arrow"
+    assert "t" not in doc["plans"]["circular"]
+    series = read_series((tmp_path / "plan.arrow").read_bytes())
+    ref = plan(PlannerConfig(steps=1, rate_hz=100.0))
+    for name, sp in ref.plans.items():
+        np.testing.assert_array_equal(series[name]["joints.theta3"], sp.joints[:, 2])
+        np.testing.assert_array_equal(series[name]["points.T2.z"], sp.points["T2"][:, 1])
+    # --arrow alone asks for the format and names the file; no --out, nothing else written.
+    assert main(["plan", *FAST, "--arrow", str(tmp_path / "only" / "s.arrow"), "--quiet"]) == 0
+    assert [p.name for p in (tmp_path / "only").iterdir()] == ["s.arrow"]
+
+
 def test_plan_writes_json_recording_and_plots(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["plan", *FAST, "--out", str(tmp_path)]) == 0
     printed = capsys.readouterr().out

@@ -18,7 +18,7 @@ import zenoh
 
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.service.client import NoFinalReply, PlanClient, ServiceError
-from stairs.service.server import RRD_ENCODING, PlanningServer
+from stairs.service.server import ARROW_ENCODING, RRD_ENCODING, PlanningServer
 from stairs.service.zenoh_config import Topology
 from tests.service.zenoh_helpers import (
     accepted_slow_request,
@@ -73,6 +73,41 @@ def test_service_equals_in_process_and_streams_in_order(tmp_path: Path) -> None:
             np.testing.assert_array_equal(np.array(got["points"]["T2"]), sp.points["T2"])
             assert got["metrics"] == sp.metrics.as_dict()
         _verify_rrd(recording.payload.to_bytes(), tmp_path)
+
+
+def test_an_arrow_request_streams_its_series_as_their_own_reply(tmp_path: Path) -> None:
+    from stairs.planning.plan_series import read_series
+    from stairs.service.cli import main
+
+    port = free_port()
+    request = {"id": "arrow-1", "stairs": {"steps": 1}, "rate_hz": 200, "outputs": {"format": "arrow"}}
+    with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "arr", "--workers", "1"), client_session(port) as s:
+        replies = ask(s, "stairs/plan", request)
+        assert [r.err is None for r in replies] == [True, True, True]
+        _, series, final = (r.ok for r in replies)
+        assert str(series.encoding) == ARROW_ENCODING
+        doc = json.loads(final.payload.to_bytes())
+        assert doc["final"] is True
+        assert doc["series"] == {"format": "arrow"}
+        with PlanClient(s) as client:
+            answer = client.plan({**request, "id": "arrow-2"})
+            plain = client.plan({"id": "json-1", "stairs": {"steps": 1}, "rate_hz": 200})
+        # `stairs request --format arrow --out DIR` writes the series beside the document (and
+        # the recording, as --out always asks).
+        argv = ["request", "--connect", f"tcp/127.0.0.1:{port}", "--steps", "1", "--rate", "200", "--quiet"]
+        assert main([*argv, "--format", "arrow", "--out", str(tmp_path)]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["plan.arrow", "plan.json", "plan.rrd"]
+    assert read_series((tmp_path / "plan.arrow").read_bytes()).keys() == answer.series().keys()
+    assert answer.arrow is not None
+    assert plain.arrow is None
+    ref = plan(PlannerConfig(steps=1, rate_hz=200.0))
+    # The client's numpy arrays are the plan's, from either format.
+    for got in (answer.series(), plain.series()):
+        for name, sp in ref.plans.items():
+            np.testing.assert_array_equal(got[name]["t"], sp.t)
+            np.testing.assert_array_equal(got[name]["joints.theta5"], sp.joints[:, 4])
+            np.testing.assert_array_equal(got[name]["zmp_x"], sp.zmp_x)
+            np.testing.assert_array_equal(got[name]["support_x.max"], sp.support[1])
 
 
 def test_neural_ik_in_the_service_equals_in_process() -> None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import time
 from typing import TYPE_CHECKING
 
+from stairs.service.writers.arrow_writer import ARROW_ENCODING, ArrowWriter
 from stairs.service.writers.json_writer import JsonWriter
 from stairs.service.writers.plots_writer import PlotsWriter
 from stairs.service.writers.rerun_writer import RerunWriter
@@ -18,7 +19,7 @@ if TYPE_CHECKING:
     from stairs.planning.plan_result import Plan
     from stairs.planning.request import PlanRequest
 
-WRITERS: dict[str, type[Writer]] = {cls.name: cls for cls in (JsonWriter, RerunWriter, PlotsWriter)}
+WRITERS: dict[str, type[Writer]] = {cls.name: cls for cls in (JsonWriter, ArrowWriter, RerunWriter, PlotsWriter)}
 """Writer name -> class."""
 
 
@@ -38,4 +39,4 @@ def render(
     return outputs, timing
 
 
-__all__ = ["WRITERS", "JsonWriter", "PlotsWriter", "RerunWriter", "Writer", "render"]
+__all__ = ["ARROW_ENCODING", "WRITERS", "ArrowWriter", "JsonWriter", "PlotsWriter", "RerunWriter", "Writer", "render"]

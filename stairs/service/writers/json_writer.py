@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from typing import TYPE_CHECKING
 
 from stairs.service.writers.writer import Writer
@@ -28,9 +27,9 @@ class JsonWriter(Writer):
         self.final = final
 
     def render(self, request: PlanRequest, plan: Plan, timing: dict[str, float]) -> dict[str, bytes]:
-        from stairs.planning.result_document import result_document
+        from stairs.planning.result_document import encode_document, result_document
 
         document = result_document(request, plan, timing)
         if self.final:
             document["final"] = True
-        return {"": json.dumps(document).encode()}
+        return {"": encode_document(document)}
