@@ -4,9 +4,10 @@ Run: .venv/bin/python benchmark/bench_service.py [--repeat 10]
 
 Starts replicas of `stairs serve` on 127.0.0.1 (each with 2 worker processes), then measures
 - `stairs/info` round trip, p50 and p99;
-- the default plan without recording, full result and metrics-only result: the service round
-  trip (until the final reply's bytes are in the client) against the same plan, result
-  document and JSON encoding in-process; p50, p99, the overhead and the ratio;
+- the default plan without recording: full JSON result, Arrow series with the JSON rest
+  (`outputs.format` arrow), metrics-only result: the service round trip (until the final
+  reply's bytes are in the client) against the same plan and the same writers in-process;
+  p50, p99, the overhead and the ratio;
 - throughput (requests/s, 4 concurrent clients) of a small plan with one and two replicas.
 """
 
@@ -26,8 +27,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from stairs.planning.planner import plan
 from stairs.planning.request import parse_request
-from stairs.planning.result_document import result_document
 from stairs.service.client import PlanClient
+from stairs.service.writers import ArrowWriter, JsonWriter, Writer, render
 from tests.service.zenoh_helpers import client_session, free_port, replica, router_session, wait_for_replicas
 
 
@@ -40,20 +41,27 @@ def _row(label: str, values: list[float]) -> str:
     return f"| {label} | {_pct(values, 0.5) * 1e3:.2f} | {_pct(values, 0.99) * 1e3:.2f} |"
 
 
-def _in_process(data: dict) -> bytes:
+def _in_process(data: dict) -> int:
+    """The bytes a worker would send for ``data``: planned and rendered by the same writers."""
     request = parse_request(data)
-    document = result_document(request, plan(request.to_config()))
-    document["final"] = True
-    return json.dumps(document).encode()
+    writers: list[Writer] = [JsonWriter(final=True)]
+    if request.outputs.format == "arrow":
+        writers.append(ArrowWriter())
+    outputs, _ = render(writers, request, plan(request.to_config()))
+    return sum(len(files[""]) for files in outputs.values())
 
 
-def _service(session: zenoh.Session, data: dict) -> bytes:
+def _service(session: zenoh.Session, data: dict) -> int:
+    """Bytes received for ``data`` up to and with the final reply (the Arrow series before it)."""
+    received = 0
     for reply in session.get(
         "stairs/plan", payload=json.dumps(data).encode(), consolidation=zenoh.ConsolidationMode.NONE, timeout=120
     ):
         body = reply.ok.payload.to_bytes()
         if body.startswith(b'{"request"'):
-            return body
+            return received + len(body)
+        if str(reply.ok.encoding) == ArrowWriter.encoding:
+            received += len(body)
     raise RuntimeError("no final reply")
 
 
@@ -76,12 +84,13 @@ def main() -> None:
         print(_row("stairs/info round trip", info))
         for label, data in (
             ("default plan, full result", {}),
+            ("default plan, arrow series", {"outputs": {"format": "arrow"}}),
             ("default plan, metrics only", metrics_only),
         ):
             local, remote, size = [], [], 0
             for _ in range(args.repeat):
                 start = time.perf_counter()
-                size = len(_in_process(data))
+                size = _in_process(data)
                 local.append(time.perf_counter() - start)
                 start = time.perf_counter()
                 _service(s, data)

@@ -122,20 +122,34 @@ class StairsCollision:
         n = q.shape[0]
         out = np.full((2, n), np.inf)
         depth = np.zeros((2, n))
-        for i in np.flatnonzero(check.any(axis=0)):
+        rows = np.flatnonzero(check.any(axis=0))
+        # coal fills its results in place: bound once, each sample's distances are read in one
+        # pass (reading them through gdata.distanceResults per sample and pair cost more than
+        # coal's own GJK), and the per-leg minima are taken over all samples at once.
+        results = list(gdata.distanceResults)
+        raw = np.full((rows.size, len(results)), np.nan)  # NaN: a pair of a leg not checked there
+        per_leg = [[k for (gid, _), k in self.pairs.items() if (leg, gid) in self.links] for leg in (1, 2)]
+        for j, i in enumerate(rows):
             pin.updateGeometryPlacements(self.model, data, self.geometry, gdata, q[i])
-            pin.computeDistances(self.geometry, gdata)
-            results = gdata.distanceResults
-            for leg, gid in self.links:
-                if not check[leg - 1, i]:
-                    continue
-                for k in range(self.segments):
-                    if not ignore[leg - 1, i, k]:
-                        d = max(results[self.pairs[(gid, k)]].min_distance + self.padding, 0.0)
-                        out[leg - 1, i] = min(out[leg - 1, i], d)
-                for k in self.solids:
-                    d = results[self.pairs[(gid, k)]].min_distance + self.padding
-                    depth[leg - 1, i] = max(depth[leg - 1, i], -d)
+            legs = np.flatnonzero(check[:, i])
+            if legs.size == 2:
+                pin.computeDistances(self.geometry, gdata)
+                raw[j] = np.fromiter((r.min_distance for r in results), float, len(results))
+                continue
+            pairs = per_leg[int(legs[0])]  # the usual case: only the swinging foot, half the pairs
+            for k in pairs:
+                pin.computeDistance(self.geometry, gdata, k)
+            raw[j, pairs] = np.fromiter((results[k].min_distance for k in pairs), float, len(pairs))
+        raw += self.padding
+        for leg, gid in self.links:
+            wanted = check[leg - 1, rows]
+            segments = [self.pairs[(gid, k)] for k in range(self.segments)]
+            solids = [self.pairs[(gid, k)] for k in self.solids]
+            surface = np.where(ignore[leg - 1][rows], np.inf, np.maximum(raw[:, segments], 0.0)).min(axis=1)
+            inside = np.maximum((-raw[:, solids]).max(axis=1, initial=0.0), 0.0)
+            at = rows[wanted]
+            out[leg - 1, at] = np.minimum(out[leg - 1, at], surface[wanted])
+            depth[leg - 1, at] = np.maximum(depth[leg - 1, at], inside[wanted])
         feet = []
         for leg in (0, 1):
             index = int(np.argmin(out[leg]))

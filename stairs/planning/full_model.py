@@ -34,16 +34,11 @@ def centroidal_zmp(
     """
     data = model.createData()
     n = q.shape[0]
-    v = np.zeros((n, model.nv))
-    for i in range(n):
-        a, b = max(i - 1, 0), min(i + 1, n - 1)
-        if b > a:
-            v[i] = pin.difference(model, q[a], q[b]) / (t[b] - t[a])
+    v = _velocities(model, q, t)
     com = np.empty((n, 3))
     momentum = np.empty((n, 6))
     for i in range(n):
-        h = pin.computeCentroidalMomentum(model, data, q[i], v[i])
-        momentum[i, :3], momentum[i, 3:] = h.linear, h.angular
+        momentum[i] = pin.computeCentroidalMomentum(model, data, q[i], v[i]).vector
         com[i] = data.com[0]
     rate = np.asarray(np.gradient(momentum, t, axis=0)) if n > 1 else np.zeros_like(momentum)
     mass = float(pin.computeTotalMass(model))
@@ -54,3 +49,33 @@ def centroidal_zmp(
     fz = rate[:, 2] + mass * GRAVITY
     zmp = com[:, 0] - ((com[:, 2] - z0) * rate[:, 0] + rate[:, 4]) / fz
     return com, zmp
+
+
+def _velocities(model: pin.Model, q: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """(n, nv) central differences of ``q`` (one-sided at the ends) by ``pin.difference``; in
+    numpy for all samples at once where that is what ``pin.difference`` computes: every joint
+    a vector space (revolute, prismatic), or a free flyer first whose orientation never changes
+    (the planner keeps the base upright), whose velocity is then ``R^T`` times the position's
+    difference and zero rotation."""
+    n = q.shape[0]
+    a, b = np.maximum(np.arange(n) - 1, 0), np.minimum(np.arange(n) + 1, n - 1)
+    dt = np.where(b > a, t[b] - t[a], 1.0)[:, None]
+    free = model.njoints > 1 and model.joints[1].shortname() == "JointModelFreeFlyer"
+    if model.nq == model.nv and all(model.joints[j].nq == 1 for j in range(1, model.njoints)):
+        return np.where((b > a)[:, None], (q[b] - q[a]) / dt, 0.0)
+    if (
+        free
+        and model.nq == model.nv + 1
+        and np.all(q[:, 3:7] == q[0, 3:7])
+        and all(model.joints[j].nq == 1 for j in range(2, model.njoints))
+    ):
+        rotation = pin.Quaternion(q[0, 6], *q[0, 3:6]).toRotationMatrix()
+        v = np.zeros((n, model.nv))
+        v[:, :3] = (q[b, :3] - q[a, :3]) @ rotation / dt
+        v[:, 6:] = (q[b, 7:] - q[a, 7:]) / dt
+        return np.where((b > a)[:, None], v, 0.0)
+    v = np.zeros((n, model.nv))
+    for i in range(n):
+        if b[i] > a[i]:
+            v[i] = pin.difference(model, q[a[i]], q[b[i]]) / (t[b[i]] - t[a[i]])
+    return v

@@ -119,3 +119,43 @@ def test_a_real_foot_is_its_lowest_hull_point_above_the_landing(lift: float) -> 
     else:
         assert foot.minimum == 0.0
         assert foot.depth[0] == pytest.approx(-lowest, abs=2 * SLAB)
+
+
+def test_the_batched_read_out_equals_one_pair_at_a_time() -> None:
+    # The planner's distances (one leg's pairs where one leg swings, results read in one pass,
+    # minima over all samples at once) against a plain loop: every pair, every sample, coal's
+    # own computeDistance, each pair's distance taken where its leg is checked.
+    import pinocchio as pin
+
+    from stairs.robot.real_robot import RealRobot
+
+    robot = RealRobot.load("talos_legs")
+    stairs = Stairs(0.17, 0.29, 2, robot.geometry.foot_front)
+    collision = StairsCollision.for_robot(robot, stairs)
+    rng = np.random.default_rng(3)
+    n = 40
+    q = np.tile(robot.neutral(), (n, 1))
+    q[:, 0] = rng.uniform(-0.1, 0.4, n)  # over the landing, the nosing and the first tread
+    q[:, 2] = robot.geometry.hip_height_max - robot.geometry.hip_offset[1] + rng.uniform(-0.2, 0.1, n)
+    check = rng.random((2, n)) < 0.6
+    ignore = rng.random((2, n, collision.segments)) < 0.3
+    got = collision.distances(q, check, ignore)
+    data, gdata = robot.model.createData(), collision.geometry.createData()
+    want = np.full((2, n), np.inf)
+    depth = np.zeros((2, n))
+    for i in range(n):
+        pin.updateGeometryPlacements(robot.model, data, collision.geometry, gdata, q[i])
+        for (gid, k), pair in collision.pairs.items():
+            leg = next(leg for leg, g in collision.links if g == gid)
+            if not check[leg - 1, i]:
+                continue
+            d = pin.computeDistance(collision.geometry, gdata, pair).min_distance + collision.padding
+            if k in collision.solids:
+                depth[leg - 1, i] = max(depth[leg - 1, i], -d)
+            elif not ignore[leg - 1, i, k]:
+                want[leg - 1, i] = min(want[leg - 1, i], max(d, 0.0))
+    assert np.isfinite(want).sum() > n // 2
+    for leg in (0, 1):
+        np.testing.assert_allclose(got[leg].distance, want[leg], rtol=0.0, atol=1e-15)
+        np.testing.assert_allclose(got[leg].depth, depth[leg], rtol=0.0, atol=1e-15)
+        assert got[leg].minimum == pytest.approx(float(want[leg].min()), abs=1e-15)

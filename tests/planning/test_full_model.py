@@ -257,3 +257,27 @@ def test_a_toe_off_too_large_for_talos_is_refused_at_its_plantar_flexion_limit()
     assert str(err.value).endswith(
         "(its plantar-flexion limit: the foot points down too far; a smaller foot.theta_b keeps it flatter)"
     )
+
+
+@pytest.mark.parametrize("case", ["paper", "upright", "turned", "turning"])
+def test_velocities_are_pinocchio_differences(case: str) -> None:
+    from stairs.planning.full_model import _velocities
+    from stairs.robot.paper_robot import PaperRobot
+
+    model = PaperRobot().full_model if case == "paper" else RealRobot.load("talos_legs").model
+    rng = np.random.default_rng(11)
+    n = 30
+    pin.seed(11)
+    q = np.array([pin.randomConfiguration(model) for _ in range(n)])
+    t = np.cumsum(rng.uniform(0.001, 0.002, n))
+    if case != "paper":
+        q[:, :3] = rng.uniform(-1.0, 1.0, (n, 3))
+        turn = pin.Quaternion(pin.rpy.rpyToMatrix(0.3, -0.2, 0.5)).coeffs()  # x, y, z, w
+        q[:, 3:7] = {"upright": [0.0, 0.0, 0.0, 1.0], "turned": turn}.get(case, turn)
+        if case == "turning":  # the base's orientation changes: Pinocchio's own difference
+            for i in range(n):
+                q[i, 3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(0.01 * i, 0.0, 0.0)).coeffs()
+    v = _velocities(model, q, t)
+    for i in range(n):
+        a, b = max(i - 1, 0), min(i + 1, n - 1)
+        np.testing.assert_allclose(v[i], pin.difference(model, q[a], q[b]) / (t[b] - t[a]), rtol=1e-12, atol=1e-12)
