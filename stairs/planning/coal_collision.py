@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import coal
 import numpy as np
@@ -123,30 +124,15 @@ class StairsCollision:
         out = np.full((2, n), np.inf)
         depth = np.zeros((2, n))
         rows = np.flatnonzero(check.any(axis=0))
-        # coal fills its results in place: bound once, each sample's distances are read in one
-        # pass (reading them through gdata.distanceResults per sample and pair cost more than
-        # coal's own GJK), and the per-leg minima are taken over all samples at once.
-        results = list(gdata.distanceResults)
-        raw = np.full((rows.size, len(results)), np.nan)  # NaN: a pair of a leg not checked there
-        per_leg = [[k for (gid, _), k in self.pairs.items() if (leg, gid) in self.links] for leg in (1, 2)]
-        for j, i in enumerate(rows):
-            pin.updateGeometryPlacements(self.model, data, self.geometry, gdata, q[i])
-            legs = np.flatnonzero(check[:, i])
-            if legs.size == 2:
-                pin.computeDistances(self.geometry, gdata)
-                raw[j] = np.fromiter((r.min_distance for r in results), float, len(results))
-                continue
-            pairs = per_leg[int(legs[0])]  # the usual case: only the swinging foot, half the pairs
-            for k in pairs:
-                pin.computeDistance(self.geometry, gdata, k)
-            raw[j, pairs] = np.fromiter((results[k].min_distance for k in pairs), float, len(pairs))
+        raw = self._measure(q, check, ignore, rows, data, gdata)
         raw += self.padding
         for leg, gid in self.links:
             wanted = check[leg - 1, rows]
             segments = [self.pairs[(gid, k)] for k in range(self.segments)]
             solids = [self.pairs[(gid, k)] for k in self.solids]
-            surface = np.where(ignore[leg - 1][rows], np.inf, np.maximum(raw[:, segments], 0.0)).min(axis=1)
-            inside = np.maximum((-raw[:, solids]).max(axis=1, initial=0.0), 0.0)
+            seg = raw[:, segments]
+            surface = np.where(ignore[leg - 1][rows] | np.isnan(seg), np.inf, np.maximum(seg, 0.0)).min(axis=1)
+            inside = np.nan_to_num(-raw[:, solids], nan=0.0).max(axis=1, initial=0.0)
             at = rows[wanted]
             out[leg - 1, at] = np.minimum(out[leg - 1, at], surface[wanted])
             depth[leg - 1, at] = np.maximum(depth[leg - 1, at], inside[wanted])
@@ -155,3 +141,91 @@ class StairsCollision:
             index = int(np.argmin(out[leg]))
             feet.append(FootDistance(out[leg], float(out[leg, index]), index, depth[leg]))
         return feet[0], feet[1]
+
+    def _measure(
+        self, q: np.ndarray, check: np.ndarray, ignore: np.ndarray, rows: np.ndarray, data: pin.Data,
+        gdata: pin.GeometryData,
+    ) -> np.ndarray:  # fmt: skip
+        """coal's distance (padded) of every pair that can matter at the checked samples
+        ``rows``, (rows, pairs) [m]; NaN for the others.
+
+        A stair box can be no nearer a foot object than the gap between their x extents (the
+        object's: its local AABB about its placement), and a flight's boxes are mostly far from
+        the foot. So, per run of samples with the same legs checked (a swing), only the pairs
+        that can matter are active in ``computeDistances`` (which stays one C++ call per
+        sample): first the boxes the foot's x range over the run meets, then those whose gap
+        is under the largest least distance that found; solid steps only where the x ranges
+        meet (elsewhere they are apart). Every pair at every sample costs three times as much
+        per sample for 10 steps as for 3; this keeps it flat, and equal to it within coal's GJK
+        tolerance (tested)."""
+        results = list(gdata.distanceResults)  # coal fills them in place: bound once
+        raw = np.full((rows.size, len(results)), np.nan)
+        objects = self.geometry.geometryObjects
+        extent = np.array([[objects[k].placement.translation[0], objects[k].geometry.halfSide[0]]
+                           for k in [*range(self.segments), *self.solids]])  # fmt: skip
+        box_lo, box_hi = extent[:, 0] - extent[:, 1], extent[:, 0] + extent[:, 1]
+        reach = []
+        for _, gid in self.links:
+            geometry = objects[gid].geometry
+            geometry.computeLocalAABB()
+            box = geometry.aabb_local
+            corners = np.array(np.meshgrid(*zip(box.min_, box.max_, strict=True))).T.reshape(-1, 3)
+            reach.append(float(np.linalg.norm(corners, axis=1).max()))
+        along = np.empty((len(self.links), rows.size))  # each foot object's x at each sample
+        for j, i in enumerate(rows):
+            pin.updateGeometryPlacements(self.model, data, self.geometry, gdata, q[i])
+            for m, (_, gid) in enumerate(self.links):
+                along[m, j] = gdata.oMg[gid].translation[0]
+        legs = check[:, rows]
+        cut = np.flatnonzero((np.diff(rows) != 1) | np.any(legs[:, 1:] != legs[:, :-1], axis=0)) + 1
+        for run in np.split(np.arange(rows.size), cut):
+            if run.size == 0:
+                continue
+            gaps: list[np.ndarray | None] = []
+            for m, (leg, _) in enumerate(self.links):
+                if not legs[leg - 1, run[0]]:
+                    gaps.append(None)
+                    continue
+                lo, hi = along[m, run].min() - reach[m], along[m, run].max() + reach[m]
+                gaps.append(np.maximum(np.maximum(box_lo - hi, lo - box_hi), 0.0))
+            solid = np.arange(self.segments + len(self.solids)) >= self.segments
+            first = self._pairs([None if gap is None else gap <= 0.0 for gap in gaps])
+            self._run(q, rows, run, first, raw, data, gdata, results)
+            # Then the boxes nearer than the largest least distance found, per object.
+            masks: list[np.ndarray | None] = []
+            for (leg, gid), gap in zip(self.links, gaps, strict=True):
+                if gap is None:
+                    masks.append(None)
+                    continue
+                columns = np.array([self.pairs[(gid, k)] for k in range(self.segments)])
+                seg = raw[np.ix_(run, columns)] + self.padding
+                skip = ignore[leg - 1][rows[run]] | np.isnan(seg)
+                bound = float(np.where(skip, np.inf, np.maximum(seg, 0.0)).min(axis=1).max())
+                masks.append((gap < bound) & (gap > 0.0) & ~solid)
+            more = self._pairs(masks)
+            if more:
+                self._run(q, rows, run, more, raw, data, gdata, results)
+        return raw
+
+    def _pairs(self, masks: list[np.ndarray | None]) -> list[int]:
+        """The pair ids of each object's boxes (segments, then solids) where its mask is True."""
+        boxes = [*range(self.segments), *self.solids]
+        return [
+            self.pairs[(gid, boxes[b])]
+            for (_, gid), mask in zip(self.links, masks, strict=True)
+            if mask is not None
+            for b in np.flatnonzero(mask)
+        ]
+
+    def _run(
+        self, q: np.ndarray, rows: np.ndarray, run: np.ndarray, pairs: list[int], raw: np.ndarray, data: pin.Data,
+        gdata: pin.GeometryData, results: list[Any],
+    ) -> None:  # fmt: skip
+        """coal's distances of ``pairs`` only, at the samples ``rows[run]``, into ``raw``."""
+        gdata.deactivateAllCollisionPairs()
+        for k in pairs:
+            gdata.activateCollisionPair(k)
+        for j in run:
+            pin.updateGeometryPlacements(self.model, data, self.geometry, gdata, q[rows[j]])
+            pin.computeDistances(self.geometry, gdata)
+            raw[j, pairs] = np.fromiter((results[k].min_distance for k in pairs), float, len(pairs))

@@ -121,23 +121,25 @@ def test_a_real_foot_is_its_lowest_hull_point_above_the_landing(lift: float) -> 
         assert foot.depth[0] == pytest.approx(-lowest, abs=2 * SLAB)
 
 
-def test_the_batched_read_out_equals_one_pair_at_a_time() -> None:
-    # The planner's distances (one leg's pairs where one leg swings, results read in one pass,
-    # minima over all samples at once) against a plain loop: every pair, every sample, coal's
-    # own computeDistance, each pair's distance taken where its leg is checked.
+def test_the_pruned_search_equals_every_pair_at_every_sample() -> None:
+    # The planner's distances (per run of samples only the pairs whose x gap can matter, read
+    # in one pass, minima over all samples at once) against a plain loop: every pair, every
+    # sample, each pair's distance taken where its leg is checked. Five steps, so that most
+    # boxes are far from the foot.
     import pinocchio as pin
 
     from stairs.robot.real_robot import RealRobot
 
     robot = RealRobot.load("talos_legs")
-    stairs = Stairs(0.17, 0.29, 2, robot.geometry.foot_front)
+    stairs = Stairs(0.17, 0.29, 5, robot.geometry.foot_front)
     collision = StairsCollision.for_robot(robot, stairs)
     rng = np.random.default_rng(3)
-    n = 40
+    n = 60
     q = np.tile(robot.neutral(), (n, 1))
-    q[:, 0] = rng.uniform(-0.1, 0.4, n)  # over the landing, the nosing and the first tread
-    q[:, 2] = robot.geometry.hip_height_max - robot.geometry.hip_offset[1] + rng.uniform(-0.2, 0.1, n)
-    check = rng.random((2, n)) < 0.6
+    # Runs of samples moving down the flight (the pruning works per run), some far apart.
+    q[:, 0] = np.sort(rng.uniform(-0.1, 1.0, n))
+    q[:, 2] = robot.geometry.hip_height_max - robot.geometry.hip_offset[1] - 0.5 * q[:, 0] + rng.uniform(-0.1, 0.1, n)
+    check = np.repeat(rng.random((2, n // 6)) < 0.7, 6, axis=1)
     ignore = rng.random((2, n, collision.segments)) < 0.3
     got = collision.distances(q, check, ignore)
     data, gdata = robot.model.createData(), collision.geometry.createData()
@@ -155,7 +157,12 @@ def test_the_batched_read_out_equals_one_pair_at_a_time() -> None:
             elif not ignore[leg - 1, i, k]:
                 want[leg - 1, i] = min(want[leg - 1, i], max(d, 0.0))
     assert np.isfinite(want).sum() > n // 2
+    # coal's GJK answers to its own tolerance (gjk_tolerance) and starts from the support of
+    # its previous query on the pair, so the same pair measured after other queries than here
+    # differs within it; a pruned box that mattered would be off by centimetres.
+    tolerance = gdata.distanceRequests[0].gjk_tolerance
+    assert tolerance <= 1e-6
     for leg in (0, 1):
-        np.testing.assert_allclose(got[leg].distance, want[leg], rtol=0.0, atol=1e-15)
-        np.testing.assert_allclose(got[leg].depth, depth[leg], rtol=0.0, atol=1e-15)
-        assert got[leg].minimum == pytest.approx(float(want[leg].min()), abs=1e-15)
+        np.testing.assert_allclose(got[leg].distance, want[leg], rtol=0.0, atol=tolerance)
+        np.testing.assert_allclose(got[leg].depth, depth[leg], rtol=0.0, atol=tolerance)
+        assert got[leg].minimum == pytest.approx(float(want[leg].min()), abs=tolerance)

@@ -12,7 +12,7 @@ from stairs.robot.leg_chain import LegChain
 from stairs.robot.real_robot import RealRobot
 from stairs.robot.sole_targets import sole_targets
 from stairs.robot.whole_body_ik import WholeBodyIK
-from tests.robot.test_whole_body_ik import _trajectory
+from tests.robot.test_whole_body_ik import _trajectory, assert_reaches
 
 ROBOTS = ["talos_legs", "g1", "human", "romeo"]
 
@@ -51,15 +51,7 @@ def test_reaches_sole_poses_like_the_sequential_solver(name: str) -> None:
     t = np.arange(n) * 0.005
     targets = tuple(np.array([m.homogeneous for m in soles[leg]]) for leg in (0, 1))
     sol = BatchedWholeBodyIK(robot, stride=16).solve(base, targets, t)
-    model, data = robot.model, robot.model.createData()
-    for k, q in enumerate(sol.q):
-        pin.framesForwardKinematics(model, data, q)
-        for leg in (0, 1):
-            reached = data.oMf[robot.sole_ids[leg]]
-            np.testing.assert_allclose(reached.translation, soles[leg][k].translation, atol=1e-12)
-            np.testing.assert_allclose(reached.rotation, soles[leg][k].rotation, atol=1e-12)
-    assert np.all(sol.q >= model.lowerPositionLimit - 1e-12)
-    assert np.all(sol.q <= model.upperPositionLimit + 1e-12)
+    assert_reaches(robot, sol.q, soles, 1e-12)
     assert float(sol.position_error.max()) < 1.8e-12  # each component under 1e-12
     sequential = WholeBodyIK(robot).solve(base, soles, t)
     np.testing.assert_allclose(sol.q, sequential.q, atol=1e-8)

@@ -32,20 +32,26 @@ def _trajectory(robot: RealRobot, n: int) -> tuple[np.ndarray, np.ndarray, tuple
     return np.array(qs), np.array([q[:3] for q in qs]), soles
 
 
+def assert_reaches(robot: RealRobot, q: np.ndarray, soles: tuple[list[pin.SE3], list[pin.SE3]], atol: float) -> None:
+    """Pinocchio's FK of every configuration puts both sole frames on their targets, within
+    ``atol`` [m] (and in rotation), and every joint is within its limits."""
+    model, data = robot.model, robot.model.createData()
+    for k, qk in enumerate(q):
+        pin.framesForwardKinematics(model, data, qk)
+        for leg in (0, 1):
+            reached = data.oMf[robot.sole_ids[leg]]
+            np.testing.assert_allclose(reached.translation, soles[leg][k].translation, atol=atol)
+            np.testing.assert_allclose(reached.rotation, soles[leg][k].rotation, atol=atol)
+    assert np.all(q >= model.lowerPositionLimit - 1e-12)
+    assert np.all(q <= model.upperPositionLimit + 1e-12)
+
+
 @pytest.mark.parametrize("name", ["talos_legs", "g1"])
 def test_reaches_sole_poses_exactly_within_the_joint_limits(name: str) -> None:
     robot = RealRobot.load(name)
     _, base, soles = _trajectory(robot, 40)
     sol = WholeBodyIK(robot).solve(base, soles, np.arange(40) * 0.01)
-    model, data = robot.model, robot.model.createData()
-    for k, q in enumerate(sol.q):
-        pin.framesForwardKinematics(model, data, q)
-        for leg in (0, 1):
-            reached = data.oMf[robot.sole_ids[leg]]
-            np.testing.assert_allclose(reached.translation, soles[leg][k].translation, atol=1e-9)
-            np.testing.assert_allclose(reached.rotation, soles[leg][k].rotation, atol=1e-9)
-    assert np.all(sol.q >= model.lowerPositionLimit - 1e-12)
-    assert np.all(sol.q <= model.upperPositionLimit + 1e-12)
+    assert_reaches(robot, sol.q, soles, 1e-9)
     assert float(sol.position_error.max()) < 1e-9
     assert int(sol.iterations[1:].max()) <= 5  # warm starts
 
