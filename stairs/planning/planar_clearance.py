@@ -45,22 +45,57 @@ def foot_clearance(
     penetration = _penetration_depth(foot, profile, surface_z)
     out = np.zeros(n)
     selected = np.arange(n) if rows is None else np.asarray(rows)
-    if selected.size:
-        f = foot[selected]
-        seg_a, seg_b = profile[:-1], profile[1:]
-        # Foot vertices against profile segments: (k, 3, m-1); corners against links: (k, m, 2).
-        d_vertex = point_segment_distance(f[:, :, None, :], seg_a[None, None], seg_b[None, None])
-        d_corner = point_segment_distance(profile[None, :, None, :], f[:, None, :-1, :], f[:, None, 1:, :])
-        if ignore is not None:
-            skip = ignore[selected]
-            d_vertex = np.where(skip[:, None, :], np.inf, d_vertex)
-            # A corner counts unless both segments that meet at it are ignored.
-            corner_skip = np.ones((selected.size, profile.shape[0]), dtype=bool)
+    # Runs of consecutive samples (the swings), each against only the outline parts that can
+    # be nearest it: a segment or corner is no nearer a foot point than the gap between its x
+    # extent and the run's. First those the run's x range meets, then those whose gap is under
+    # the largest least distance that found; the rest cannot lower any sample's minimum, so
+    # the answer is the same as against the whole outline (a flight of 10 steps has 21).
+    seg_x = np.sort(np.stack([profile[:-1, 0], profile[1:, 0]], axis=1), axis=1)
+    for run in np.split(selected, np.flatnonzero(np.diff(selected) != 1) + 1):
+        if run.size == 0:
+            continue
+        f = foot[run]
+        lo, hi = float(f[..., 0].min()), float(f[..., 0].max())
+        seg_gap = np.maximum(np.maximum(seg_x[:, 0] - hi, lo - seg_x[:, 1]), 0.0)
+        corner_gap = np.maximum(np.maximum(profile[:, 0] - hi, lo - profile[:, 0]), 0.0)
+        skip = None if ignore is None else ignore[run]
+        least = _distance(f, profile, skip, seg_gap <= 0.0, corner_gap <= 0.0)
+        bound = float(least.max())
+        more_seg, more_corner = (seg_gap > 0.0) & (seg_gap < bound), (corner_gap > 0.0) & (corner_gap < bound)
+        if more_seg.any() or more_corner.any():
+            least = np.minimum(least, _distance(f, profile, skip, more_seg, more_corner))
+        out[run] = least
+    return np.where(penetration > 0.0, -penetration, out)
+
+
+def _distance(
+    f: np.ndarray, profile: np.ndarray, skip: np.ndarray | None, segments: np.ndarray, corners: np.ndarray
+) -> np.ndarray:
+    """Least distance (k,) [m] of feet ``f`` (k, 3, 2) from the chosen ``segments`` (m - 1,) and
+    ``corners`` (m,) of the outline (inf where none counts); ``skip`` (k, m - 1) marks the
+    segments left out per sample (a corner counts unless both its segments are)."""
+    k = f.shape[0]
+    least = np.full(k, np.inf)
+    chosen = np.flatnonzero(segments)
+    if chosen.size:
+        # Foot vertices against profile segments: (k, 3, s).
+        d_vertex = point_segment_distance(
+            f[:, :, None, :], profile[chosen][None, None], profile[chosen + 1][None, None]
+        )
+        if skip is not None:
+            d_vertex = np.where(skip[:, None, chosen], np.inf, d_vertex)
+        least = np.minimum(least, d_vertex.min(axis=(1, 2)))
+    chosen = np.flatnonzero(corners)
+    if chosen.size:
+        # Corners against the foot links: (k, c, 2).
+        d_corner = point_segment_distance(profile[chosen][None, :, None, :], f[:, None, :-1, :], f[:, None, 1:, :])
+        if skip is not None:
+            corner_skip = np.ones((k, profile.shape[0]), dtype=bool)
             corner_skip[:, 1:] &= skip
             corner_skip[:, :-1] &= skip
-            d_corner = np.where(corner_skip[:, :, None], np.inf, d_corner)
-        out[selected] = np.minimum(d_vertex.min(axis=(1, 2)), d_corner.min(axis=(1, 2)))
-    return np.where(penetration > 0.0, -penetration, out)
+            d_corner = np.where(corner_skip[:, chosen, None], np.inf, d_corner)
+        least = np.minimum(least, d_corner.min(axis=(1, 2)))
+    return least
 
 
 def _penetration_depth(foot: np.ndarray, profile: np.ndarray, surface_z: np.ndarray) -> np.ndarray:

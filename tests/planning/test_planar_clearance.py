@@ -52,3 +52,36 @@ def test_profile_runs_landing_to_floor() -> None:
     assert p[-1, 1] == pytest.approx(-0.51)
     np.testing.assert_allclose(p[1:-1:2, 0], p[2:-1:2, 0])  # risers are vertical
     np.testing.assert_allclose(np.diff(p[1:-1:2, 0]), 0.29)  # nosings one tread apart
+
+
+def test_runs_measured_against_the_nearby_outline_equal_the_whole_outline() -> None:
+    # foot_clearance measures each run of consecutive samples against only the outline parts
+    # that can be nearest; here every foot against every segment and corner of a 10-step flight
+    # by hand, with random ignore masks: the same numbers, exactly.
+    from stairs.planning.planar_clearance import point_segment_distance
+
+    stairs = Stairs(rise=0.17, tread=0.29, steps=10, foot=0.17)
+    profile = stairs.profile()
+    rng = np.random.default_rng(5)
+    n = 400
+    x = np.sort(rng.uniform(-0.3, 3.2, n))
+    heel = np.stack([x, stairs.surface(x) + rng.uniform(0.005, 0.4, n)], axis=1)
+    angle = rng.uniform(-0.6, 0.6, n)
+    sole = heel + 0.12 * np.stack([np.cos(angle), np.sin(angle)], axis=1)
+    toe = sole + 0.05 * np.stack([np.cos(angle - 0.3), np.sin(angle - 0.3)], axis=1)
+    feet = np.stack([heel, sole, toe], axis=1)
+    ignore = rng.random((n, profile.shape[0] - 1)) < 0.2
+    rows = np.flatnonzero(rng.random(n) < 0.7)  # runs with gaps between them
+    got = foot_clearance(feet, profile, stairs.surface(feet[..., 0]), ignore, rows)
+    f = feet[rows]
+    d_vertex = point_segment_distance(f[:, :, None, :], profile[:-1][None, None], profile[1:][None, None])
+    d_vertex = np.where(ignore[rows][:, None, :], np.inf, d_vertex).min(axis=(1, 2))
+    d_corner = point_segment_distance(profile[None, :, None, :], f[:, None, :-1, :], f[:, None, 1:, :])
+    both = np.ones((rows.size, profile.shape[0]), dtype=bool)
+    both[:, 1:] &= ignore[rows]
+    both[:, :-1] &= ignore[rows]
+    d_corner = np.where(both[:, :, None], np.inf, d_corner).min(axis=(1, 2))
+    want = np.minimum(d_vertex, d_corner)
+    inside = got[rows] < 0.0
+    assert not inside.all()
+    np.testing.assert_array_equal(got[rows][~inside], want[~inside])
