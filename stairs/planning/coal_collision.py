@@ -103,6 +103,19 @@ class StairsCollision:
             for k in [*range(self.segments), *self.solids]:
                 self.geometry.addCollisionPair(pin.CollisionPair(gid, k))
                 self.pairs[(gid, k)] = len(self.pairs)
+        # For the pruning in distances(): each stair box's x extent (segments, then solids), and
+        # how far each foot object reaches from its placement (its local AABB's farthest corner).
+        objects = self.geometry.geometryObjects
+        boxes = [objects[k] for k in [*range(self.segments), *self.solids]]
+        self.box_x = np.array([[o.placement.translation[0] + sign * o.geometry.halfSide[0] for sign in (-1.0, 1.0)]
+                               for o in boxes])  # fmt: skip
+        self.reach: list[float] = []
+        for _, gid in self.links:
+            geometry = objects[gid].geometry
+            geometry.computeLocalAABB()
+            box = geometry.aabb_local
+            corners = np.array(np.meshgrid(*zip(box.min_, box.max_, strict=True))).T.reshape(-1, 3)
+            self.reach.append(float(np.linalg.norm(corners, axis=1).max()))
 
     @classmethod
     def for_robot(cls, robot: Robot, stairs: Stairs) -> StairsCollision:
@@ -160,23 +173,13 @@ class StairsCollision:
         tolerance (tested)."""
         results = list(gdata.distanceResults)  # coal fills them in place: bound once
         raw = np.full((rows.size, len(results)), np.nan)
-        objects = self.geometry.geometryObjects
-        extent = np.array([[objects[k].placement.translation[0], objects[k].geometry.halfSide[0]]
-                           for k in [*range(self.segments), *self.solids]])  # fmt: skip
-        box_lo, box_hi = extent[:, 0] - extent[:, 1], extent[:, 0] + extent[:, 1]
-        reach = []
-        for _, gid in self.links:
-            geometry = objects[gid].geometry
-            geometry.computeLocalAABB()
-            box = geometry.aabb_local
-            corners = np.array(np.meshgrid(*zip(box.min_, box.max_, strict=True))).T.reshape(-1, 3)
-            reach.append(float(np.linalg.norm(corners, axis=1).max()))
         along = np.empty((len(self.links), rows.size))  # each foot object's x at each sample
         for j, i in enumerate(rows):
             pin.updateGeometryPlacements(self.model, data, self.geometry, gdata, q[i])
             for m, (_, gid) in enumerate(self.links):
                 along[m, j] = gdata.oMg[gid].translation[0]
         legs = check[:, rows]
+        solid = np.arange(self.segments + len(self.solids)) >= self.segments
         cut = np.flatnonzero((np.diff(rows) != 1) | np.any(legs[:, 1:] != legs[:, :-1], axis=0)) + 1
         for run in np.split(np.arange(rows.size), cut):
             if run.size == 0:
@@ -186,9 +189,8 @@ class StairsCollision:
                 if not legs[leg - 1, run[0]]:
                     gaps.append(None)
                     continue
-                lo, hi = along[m, run].min() - reach[m], along[m, run].max() + reach[m]
-                gaps.append(np.maximum(np.maximum(box_lo - hi, lo - box_hi), 0.0))
-            solid = np.arange(self.segments + len(self.solids)) >= self.segments
+                lo, hi = along[m, run].min() - self.reach[m], along[m, run].max() + self.reach[m]
+                gaps.append(np.maximum(np.maximum(self.box_x[:, 0] - hi, lo - self.box_x[:, 1]), 0.0))
             first = self._pairs([None if gap is None else gap <= 0.0 for gap in gaps])
             self._run(q, rows, run, first, raw, data, gdata, results)
             # Then the boxes nearer than the largest least distance found, per object.

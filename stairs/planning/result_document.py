@@ -23,10 +23,6 @@ PAPER_TABLE_IV = {
 "Max z_Ci" row is the initial hip height of the adaptive policy (``initial_hip_height``)."""
 
 
-def _xz(a: np.ndarray) -> np.ndarray:
-    return np.ascontiguousarray(a, dtype=float)
-
-
 def _series(a: np.ndarray) -> np.ndarray:
     # orjson writes C-contiguous arrays straight from their buffer; a column view is not one.
     return np.ascontiguousarray(a)
@@ -41,9 +37,9 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
         if wanted.joints:
             out["joints"] = {f"theta{i + 1}": _series(sp.joints[:, i]) for i in range(9)}
         if wanted.points:
-            out["points"] = {name: _xz(sp.points[name]) for name in POINTS}
+            out["points"] = {name: _series(sp.points[name]) for name in POINTS}
         if wanted.targets:
-            out["targets"] = {name: _xz(value) for name, value in sp.targets.items()}
+            out["targets"] = {name: _series(value) for name, value in sp.targets.items()}
         if wanted.zmp:
             out["zmp_x"] = _series(sp.zmp_x)
             out["support_x"] = {"min": _series(sp.support[0]), "max": _series(sp.support[1])}
@@ -102,7 +98,7 @@ def result_document(request: PlanRequest, plan: Plan, timing: dict[str, float] |
             "tread": stairs.tread,
             "steps": stairs.steps,
             "toe_setback": TOE_SETBACK,
-            "profile": _xz(stairs.profile()),
+            "profile": _series(stairs.profile()),
         },
         "plans": {name: _strategy(sp, request) for name, sp in plan.plans.items()},
         "paper_table_iv": {k: PAPER_TABLE_IV[k] for k in plan.plans if k in PAPER_TABLE_IV},

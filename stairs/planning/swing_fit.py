@@ -15,7 +15,16 @@ from stairs.planning.gait import Step
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.planar_clearance import foot_clearance
 from stairs.planning.stairs import Stairs
-from stairs.planning.swing import DEGREE, MIN_BRIDGE, TWO_PI, SwingPath, bridge_control, derive_theta_c0, lift_off
+from stairs.planning.swing import (
+    DEGREE,
+    MIN_BRIDGE,
+    TWO_PI,
+    SwingPath,
+    bridge_control,
+    derive_theta_c0,
+    foot_points,
+    lift_off,
+)  # fmt: skip
 from stairs.robot.parameters import LegGeometry
 
 if TYPE_CHECKING:  # feet.py builds on this module
@@ -98,10 +107,7 @@ def _clearance_at(
 ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
     """Ankle positions (n, 2) [m] and the foot's signed clearance (n,) [m] at path parameters ``s``."""
     ankle = path.ankle(s)
-    sole, toe = angles
-    heel_to_sole = leg.sole * np.array([math.cos(sole), -math.sin(sole)])
-    sole_to_toe = leg.toe * np.array([math.cos(toe), -math.sin(toe)])
-    foot = np.stack([ankle, ankle + heel_to_sole, ankle + heel_to_sole + sole_to_toe], axis=1)
+    foot = foot_points(ankle, np.full(s.size, angles[0]), np.full(s.size, angles[1]), leg)
     mask = np.broadcast_to(ignore, (foot.shape[0], ignore.size))
     return ankle, foot_clearance(foot, stairs.profile(), stairs.surface(foot[..., 0]), mask)
 

@@ -116,12 +116,7 @@ def _rotate(cols: np.ndarray, axis: np.ndarray, angle: np.ndarray) -> np.ndarray
         out[j] = c * cols[j] + s * cols[k]
         out[k] = c * cols[k] - s * cols[j]
         return out
-    skew = _skew(axis)
+    skew = pin.skew(axis)
     once = np.tensordot(skew.T, cols, axes=1)  # columns of R K
     twice = np.tensordot((skew @ skew).T, cols, axes=1)
     return cols + s[None] * once + (1.0 - c)[None] * twice
-
-
-def _skew(v: np.ndarray) -> np.ndarray:
-    """The cross-product matrix of ``v``."""
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
