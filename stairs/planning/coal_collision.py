@@ -42,6 +42,14 @@ class FootDistance:
     index: int
     depth: np.ndarray
 
+    @classmethod
+    def from_clearance(cls, clearance: np.ndarray, check: np.ndarray) -> FootDistance:
+        """The same figures from one leg's signed planar clearance (n,) [m] at the samples
+        ``check`` (n,): for feet that are segments, what coal would measure (tested to 2 SLAB)."""
+        distance = np.where(check, np.maximum(clearance, 0.0), np.inf)
+        index = int(np.argmin(distance))
+        return cls(distance, float(distance[index]), index, np.where(check, np.maximum(-clearance, 0.0), 0.0))
+
 
 class StairsCollision:
     """The stairs as one coal box per outline segment (tread or riser), and the feet.

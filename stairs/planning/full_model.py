@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import threading
+
 import numpy as np
 import pinocchio as pin
 
 from stairs.planning.feet import AIRBORNE
+from stairs.robot.base_wrench import BaseWrench
 
-__all__ = ["GRAVITY", "centroidal_zmp", "real_ankles"]
+__all__ = ["GRAVITY", "multibody_zmp", "real_ankles"]
 
 GRAVITY = 9.81
 """In [m/s^2], as in the planner's pendulum."""
@@ -20,35 +23,60 @@ def real_ankles(ankle: np.ndarray, sole_angle: np.ndarray, height: float) -> np.
     return ankle + height * normal
 
 
-def centroidal_zmp(
-    model: pin.Model, q: np.ndarray, t: np.ndarray, points: dict[str, np.ndarray], contact: np.ndarray
+def multibody_zmp(
+    model: pin.Model,
+    q: np.ndarray,
+    t: np.ndarray,
+    points: dict[str, np.ndarray],
+    contact: np.ndarray,
+    com: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """True centre of mass (n, 3) in [m] and multibody ZMP x (n,) in [m].
 
-    From the centroidal momentum ``h = (p, L)`` (``pin.computeCentroidalMomentum``, velocities by
-    finite differences of ``q``) and its rate by central differences: with ``f = dp/dt + M g e_z``
-    the ground reaction, zero horizontal moment about the ZMP on the ground plane ``z0`` gives
-    ``x_zmp = c_x - ((c_z - z0) dp_x/dt + dL_y/dt) / f_z``. The ground plane is the lowest point
-    (A, S or T) of the feet in contact at that sample. A static pose gives the CoM projection,
-    a point mass the one-mass ZMP.
+    From the contact wrench (``f``, moment ``n`` about the world origin) that RNEA needs for the
+    sampled motion (:class:`~stairs.robot.base_wrench.BaseWrench`, every sample in one parallel
+    C++ call), with velocities and accelerations as central differences of ``q`` (one-sided at
+    the ends): zero horizontal moment about the ZMP on the ground plane ``z0`` gives
+    ``x_zmp = (z0 f_x - n_y) / f_z``. The ground plane is the lowest point (A, S or T) of the
+    feet in contact at that sample. A static pose gives the CoM projection, a point mass the
+    one-mass ZMP. This equals the rate of centroidal momentum differenced instead (the former
+    method) to O(dt^2): 4e-7 m on the default plans.
+
+    Args:
+        com: the centre of mass when the caller has it cheaper (the paper robot's, from its
+            points); else ``pin.centerOfMass`` per sample.
     """
-    data = model.createData()
     n = q.shape[0]
+    if com is None:
+        data = model.createData()
+        com = np.array([pin.centerOfMass(model, data, qi) for qi in q]).reshape(n, 3)
     v = _velocities(model, q, t)
-    com = np.empty((n, 3))
-    momentum = np.empty((n, 6))
-    for i in range(n):
-        momentum[i] = pin.computeCentroidalMomentum(model, data, q[i], v[i]).vector
-        com[i] = data.com[0]
-    rate = np.asarray(np.gradient(momentum, t, axis=0)) if n > 1 else np.zeros_like(momentum)
-    mass = float(pin.computeTotalMass(model))
+    a = np.asarray(np.gradient(v, t, axis=0)) if n > 1 else np.zeros_like(v)
+    wrench = _dynamics(model).wrench(q, v, a)
     # The lowest point of each foot in contact (A when flat; S or T when it turns about them).
     lowest = [np.min([points[f"{p}{k + 1}"][:, 1] for p in "AST" if f"{p}{k + 1}" in points], axis=0) for k in (0, 1)]
     heights = np.stack([np.where(contact[k] == AIRBORNE, np.inf, lowest[k]) for k in (0, 1)])
     z0 = heights.min(axis=0)
-    fz = rate[:, 2] + mass * GRAVITY
-    zmp = com[:, 0] - ((com[:, 2] - z0) * rate[:, 0] + rate[:, 4]) / fz
+    zmp = (z0 * wrench[:, 0] - wrench[:, 4]) / wrench[:, 2]
     return com, zmp
+
+
+def _dynamics(model: pin.Model) -> BaseWrench:
+    """One :class:`BaseWrench` per model (building its pool costs more than a short plan)."""
+    key = id(model)
+    with _CACHE_LOCK:
+        found = _CACHE.get(key)
+        if found is None or found.model is not model:
+            found = BaseWrench.build(model)
+            _CACHE[key] = found
+            while len(_CACHE) > _CACHE_SIZE:
+                _CACHE.pop(next(iter(_CACHE)))
+        return found
+
+
+_CACHE: dict[int, BaseWrench] = {}  # holds each model, so its id is not reused meanwhile
+_CACHE_SIZE = 8
+_CACHE_LOCK = threading.Lock()
 
 
 def _velocities(model: pin.Model, q: np.ndarray, t: np.ndarray) -> np.ndarray:

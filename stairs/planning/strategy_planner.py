@@ -9,7 +9,7 @@ import numpy as np
 from stairs.exceptions import CollisionError, InfeasiblePlan, NoSolutionFound, RobotCannotFollow, TargetOutOfReach
 from stairs.planning.adaptive_height import KNEE_LIMIT, check_height, hip_ceiling
 from stairs.planning.feet import AIRBORNE
-from stairs.planning.full_model import centroidal_zmp, real_ankles
+from stairs.planning.full_model import multibody_zmp, real_ankles
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.hip_motion import HipMotion, HipPose
 from stairs.planning.metrics import Metrics, joint_derivatives, support_interval
@@ -26,8 +26,9 @@ _MAX_LOWERING_PASSES = 6
 COAL_BROAD_PHASE = 0.05
 """Coal measures a swinging foot's distance only where the planar clearance is under this, in
 [m] (plus the foot's ``foot_reach`` for a real robot): the least distance and any penetration
-are always there. It saves most coal queries for the paper's robot; for a real robot the margin
-is wide enough to keep every swinging sample on the default stairs."""
+are always there. For a real robot the margin is wide enough to keep every swinging sample on
+the default stairs. (The paper robot's feet are segments: the planar clearance is exact for
+them, and its distances are taken from it over the same samples, see Robot.segment_feet.)"""
 
 
 def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
@@ -46,7 +47,9 @@ def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
         raise RobotCannotFollow(err.solver, err.leg, err.index, f"{name}: {err.problem}", err.time) from None
     configuration = q_full if ctx.robot.reports_configuration else None
     ctx.clock.lap("whole_body")
-    com, zmp_multibody = centroidal_zmp(ctx.robot.full_model, q_full, ctx.t, points, ctx.feet.contact)
+    com, zmp_multibody = multibody_zmp(
+        ctx.robot.full_model, q_full, ctx.t, points, ctx.feet.contact, ctx.robot.centre_of_mass(points)
+    )
     clearance, distances = _swing_checks(ctx, points, q_full, residual)
     targets = {"A1": ctx.feet.ankle[0], "A2": ctx.feet.ankle[1]}
     if pose.height < ctx.initial.height - 1e-9:
@@ -139,7 +142,7 @@ def _swing_checks(
     ctx: PlanningContext, points: dict[str, np.ndarray], q_full: np.ndarray, residual: np.ndarray
 ) -> tuple[np.ndarray, tuple]:
     """Planar clearance per leg and sample, and coal's distances; raises CollisionError."""
-    from stairs.planning.coal_collision import StairsCollision
+    from stairs.planning.coal_collision import FootDistance, StairsCollision
 
     feet, t, stairs = ctx.feet, ctx.t, ctx.stairs
     ignore = ignore_masks(feet, ctx.steps, t, ctx.config.timing.t3, stairs.profile().shape[0] - 1)
@@ -147,6 +150,9 @@ def _swing_checks(
     # Broad phase: coal looks only where the planar check finds a foot near the stairs; a real
     # foot reaches at most foot_reach beyond the planar one.
     near = (feet.contact == AIRBORNE) & (clearance < COAL_BROAD_PHASE + ctx.robot.foot_reach)
+    if ctx.robot.segment_feet:  # the planar clearance is exact for them: coal would repeat it
+        leg1, leg2 = (FootDistance.from_clearance(clearance[k], near[k]) for k in (0, 1))
+        return clearance, (leg1, leg2)
     distances = StairsCollision.for_robot(ctx.robot, stairs).distances(q_full, near, ignore)
     for leg, d in enumerate(distances, start=1):
         inside = d.depth - np.minimum(residual[leg - 1], IK_ALLOWANCE)

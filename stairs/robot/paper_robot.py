@@ -64,6 +64,10 @@ class PaperRobot(Robot):
     def toe_off(self) -> float:
         return _DEFAULT_TOE_OFF
 
+    @property
+    def segment_feet(self) -> bool:
+        return True
+
     @functools.cached_property
     def urdf_text(self) -> str:
         return to_urdf(self.parameters, name=PAPER_ROBOT)
@@ -88,3 +92,12 @@ class PaperRobot(Robot):
 
     def whole_body(self, points: dict[str, np.ndarray], t: np.ndarray, q_planar: np.ndarray) -> np.ndarray:
         return q_planar
+
+    def centre_of_mass(self, points: dict[str, np.ndarray]) -> np.ndarray:
+        """The mass-weighted midpoints of the nine links (each link's mass sits at its middle in
+        the URDF; tested equal to Pinocchio's), (n, 3) with y = 0."""
+        p = self.parameters
+        links = (("H", "K1", p.m1), ("K1", "A1", p.m2), ("H", "K2", p.m3), ("K2", "A2", p.m4), ("H", "U", p.m5),
+                 ("A1", "S1", p.m6), ("S1", "T1", p.m7), ("A2", "S2", p.m8), ("S2", "T2", p.m9))  # fmt: skip
+        xz = sum(0.5 * m * (points[a] + points[b]) for a, b, m in links) / p.total_mass
+        return np.column_stack([xz[:, 0], np.zeros(xz.shape[0]), xz[:, 1]])

@@ -72,6 +72,12 @@ class Robot(ABC):
         return 0.0
 
     @property
+    def segment_feet(self) -> bool:
+        """Whether the feet are the planar segments A-S-T themselves, with no volume: then the
+        planar clearance measures them exactly and coal's 3D check would measure the same."""
+        return False
+
+    @property
     def foot_reach(self) -> float:
         """Farthest a foot's geometry comes from the planar foot segment, in [m]."""
         return 0.0
@@ -102,6 +108,11 @@ class Robot(ABC):
         """Configurations (n, full_model.nq) that carry the planned points (``H`` and both feet,
         (n, 2) each in [m]) at times ``t`` [s] to the full model; ``q_planar`` are the planar
         model's. Raises RobotCannotFollow where the robot's joints cannot."""
+
+    def centre_of_mass(self, points: dict[str, np.ndarray]) -> np.ndarray | None:
+        """The full model's centre of mass (n, 3) in [m] at the planned ``points`` where this
+        robot has it cheaper than Pinocchio per sample; None (the default): it has not."""
+        return None
 
     @property
     def reports_configuration(self) -> bool:

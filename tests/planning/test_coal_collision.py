@@ -10,6 +10,7 @@ import pytest
 from stairs.planning.coal_collision import SLAB, FootDistance, StairsCollision
 from stairs.planning.feet import AIRBORNE
 from stairs.planning.plan_result import Plan
+from stairs.planning.planner_config import PlannerConfig
 from stairs.planning.stairs import Stairs
 from stairs.planning.strategy_planner import COAL_BROAD_PHASE
 from stairs.robot.paper_robot import PaperRobot
@@ -76,17 +77,31 @@ def test_a_toe_down_foot_is_nearest_by_its_toe_tip() -> None:
     assert _distance(_pose((-0.3, z), foot_angle=angle)) == pytest.approx(toe_height, abs=2 * SLAB)
 
 
-def test_coal_agrees_with_the_planar_clearance_wherever_a_swinging_foot_is_near(default_plan: Plan) -> None:
+def test_coal_agrees_with_the_planar_clearance_wherever_a_swinging_foot_is_near(
+    default_plan: Plan, default_config: PlannerConfig
+) -> None:
+    # The paper robot's feet are segments, so the planner takes their distances from the exact
+    # planar clearance; coal, measuring the same configurations on its own, must agree.
+    from stairs.planning.gait import step_sequence
+    from stairs.planning.swing_checks import ignore_masks
+
     airborne = default_plan.feet.contact == AIRBORNE
+    collision = StairsCollision.for_robot(ROBOT, default_plan.stairs)
     for sp in default_plan.plans.values():
+        steps = step_sequence(default_config.steps)
+        ignore = ignore_masks(default_plan.feet, steps, sp.t, default_config.timing.t3, collision.segments)
+        near = airborne & (sp.clearance < COAL_BROAD_PHASE)
+        measured = collision.distances(MODEL.configuration(sp.points["H"], sp.joints), near, ignore)
         for leg in (0, 1):
-            near = airborne[leg] & (sp.clearance[leg] < COAL_BROAD_PHASE)
             checked = np.isfinite(sp.foot_distance[leg].distance)
-            np.testing.assert_array_equal(checked, near)  # the broad phase, no more, no less
-            assert near.sum() > 1000
-            np.testing.assert_allclose(sp.foot_distance[leg].distance[near], sp.clearance[leg][near], atol=2 * SLAB)
+            np.testing.assert_array_equal(checked, near[leg])  # the broad phase, no more, no less
+            assert near[leg].sum() > 1000
+            np.testing.assert_allclose(measured[leg].distance[near[leg]], sp.clearance[leg][near[leg]], atol=2 * SLAB)
+            np.testing.assert_allclose(sp.foot_distance[leg].distance, measured[leg].distance, atol=2 * SLAB)
+            np.testing.assert_allclose(sp.foot_distance[leg].depth, measured[leg].depth, atol=2 * SLAB)
             planar = sp.clearance[leg][airborne[leg]]
             assert sp.foot_distance[leg].minimum == pytest.approx(float(planar.min()), abs=2 * SLAB)
+            assert sp.foot_distance[leg].minimum == pytest.approx(measured[leg].minimum, abs=2 * SLAB)
             assert airborne[leg, sp.foot_distance[leg].index]
 
 

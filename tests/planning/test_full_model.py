@@ -9,7 +9,7 @@ import pinocchio as pin
 import pytest
 
 from stairs.planning.feet import AIRBORNE, FLAT
-from stairs.planning.full_model import GRAVITY, centroidal_zmp
+from stairs.planning.full_model import GRAVITY, multibody_zmp
 from stairs.planning.plan_result import Plan
 from stairs.robot.model import BipedModel
 from stairs.robot.real_robot import RealRobot
@@ -26,7 +26,7 @@ def test_static_pose_zmp_is_the_com_projection(default_plan: Plan) -> None:
     q = np.tile(model.configuration(sp.points["H"][1000:1001], sp.joints[1000:1001])[0], (7, 1))
     t = np.arange(7) * 0.01
     points, contact = _ground(7)
-    com, zmp = centroidal_zmp(model.model, q, t, points, contact)
+    com, zmp = multibody_zmp(model.model, q, t, points, contact)
     np.testing.assert_allclose(zmp, com[:, 0], atol=1e-12)
     np.testing.assert_allclose(com, np.tile(com[0], (7, 1)), atol=1e-15)
 
@@ -41,7 +41,7 @@ def test_a_point_mass_gives_the_cart_table_zmp() -> None:
     x, z = 0.2 * np.sin(3.0 * t), 0.8 + 0.05 * np.cos(5.0 * t)
     xdd, zdd = -1.8 * np.sin(3.0 * t), -1.25 * np.cos(5.0 * t)
     points, contact = _ground(t.size, z=0.1)
-    com, zmp = centroidal_zmp(model, np.stack([x, z], axis=1), t, points, contact)
+    com, zmp = multibody_zmp(model, np.stack([x, z], axis=1), t, points, contact)
     np.testing.assert_allclose(com[:, [0, 2]], np.stack([x, z], axis=1), atol=1e-15)
     expected = x - (z - 0.1) * xdd / (zdd + GRAVITY)
     inner = slice(2, -2)  # the end samples use one-sided differences
@@ -57,21 +57,21 @@ def test_spinning_up_about_the_com_moves_the_zmp_by_the_angular_momentum_rate() 
     t = np.arange(0.0, 0.5, 1e-3)
     q = (0.5 * 3.0 * t**2)[:, None]
     points, contact = _ground(t.size)
-    com, zmp = centroidal_zmp(model, q, t, points, contact)
+    com, zmp = multibody_zmp(model, q, t, points, contact)
     np.testing.assert_allclose(com, np.tile([0.1, 0.0, 0.9], (t.size, 1)), atol=1e-15)
     inner = slice(2, -2)
     np.testing.assert_allclose(zmp[inner], 0.1 - 0.05 * 3.0 / (2.0 * GRAVITY), atol=1e-9)
 
 
-def test_true_com_of_the_paper_robot_is_the_mass_weighted_link_midpoints(default_plan: Plan) -> None:
-    p = default_plan.robot.parameters
-    links = [("H", "K1", p.m1), ("K1", "A1", p.m2), ("H", "K2", p.m3), ("K2", "A2", p.m4), ("H", "U", p.m5),
-             ("A1", "S1", p.m6), ("S1", "T1", p.m7), ("A2", "S2", p.m8), ("S2", "T2", p.m9)]  # fmt: skip
+def test_true_com_of_the_paper_robot_is_pinocchios(default_plan: Plan) -> None:
+    model = BipedModel.build()
+    data = model.model.createData()
     for sp in default_plan.plans.values():
+        q = model.configuration(sp.points["H"], sp.joints)
+        for i in range(0, sp.t.size, 97):
+            np.testing.assert_allclose(sp.com[i], pin.centerOfMass(model.model, data, q[i]), atol=1e-12)
         pts = sp.points
-        com = sum(m * 0.5 * (pts[a] + pts[b]) for a, b, m in links) / p.total_mass
-        np.testing.assert_allclose(sp.com[:, [0, 2]], com, atol=1e-12)
-        distance = np.linalg.norm(com - pts["H"], axis=1).max()
+        distance = np.linalg.norm(sp.com[:, [0, 2]] - pts["H"], axis=1).max()
         assert sp.metrics.max_com_hip_distance == pytest.approx(distance, abs=1e-12)
         assert sp.metrics.max_com_hip_distance > 0.01  # the one-mass model's assumption is off by cm
 
@@ -183,7 +183,7 @@ def test_static_real_pose_zmp_is_the_com_projection() -> None:
     robot = RealRobot.load("talos_legs")
     q = np.tile(WholeBodyIK(robot).crouch(), (5, 1))
     points, contact = _ground(5)
-    com, zmp = centroidal_zmp(robot.model, q, np.arange(5) * 0.01, points, contact)
+    com, zmp = multibody_zmp(robot.model, q, np.arange(5) * 0.01, points, contact)
     data = robot.model.createData()
     expected = pin.centerOfMass(robot.model, data, q[0])
     np.testing.assert_allclose(com, np.tile(expected, (5, 1)), atol=1e-12)
@@ -281,3 +281,34 @@ def test_velocities_are_pinocchio_differences(case: str) -> None:
     for i in range(n):
         a, b = max(i - 1, 0), min(i + 1, n - 1)
         np.testing.assert_allclose(v[i], pin.difference(model, q[a], q[b]) / (t[b] - t[a]), rtol=1e-12, atol=1e-12)
+
+
+def _momentum_rate_zmp(model: pin.Model, q: np.ndarray, t: np.ndarray, z0: np.ndarray) -> np.ndarray:
+    """The multibody ZMP the other way: Pinocchio's centroidal momentum per sample, its rate by
+    central differences (velocities by differences of q, as the planner takes them)."""
+    data = model.createData()
+    v = np.gradient(q, t, axis=0) if model.nq == model.nv else None
+    assert v is not None
+    h = np.array([pin.computeCentroidalMomentum(model, data, qi, vi).vector for qi, vi in zip(q, v, strict=True)])
+    com = np.array([pin.centerOfMass(model, data, qi) for qi in q])
+    rate = np.gradient(h, t, axis=0)
+    mass = pin.computeTotalMass(model)
+    return com[:, 0] - ((com[:, 2] - z0) * rate[:, 0] + rate[:, 4]) / (rate[:, 2] + mass * GRAVITY)
+
+
+def test_the_rnea_zmp_agrees_with_the_rate_of_centroidal_momentum(default_plan: Plan) -> None:
+    # Two discretisations of the same derivative: they agree to O(dt^2) inside the plan.
+    model = BipedModel.build()
+    sp = default_plan.plans["brachistochrone"]
+    window = slice(2000, 3500)
+    q = model.configuration(sp.points["H"], sp.joints)[window]
+    t = sp.t[window]
+    points = {k: v[window] for k, v in sp.points.items()}
+    contact = default_plan.feet.contact[:, window]
+    _, zmp = multibody_zmp(model.model, q, t, points, contact)
+    lowest = [np.min([points[f"{p}{k}"][:, 1] for p in "AST"], axis=0) for k in (1, 2)]
+    z0 = np.min([np.where(contact[k] == AIRBORNE, np.inf, lowest[k]) for k in (0, 1)], axis=0)
+    reference = _momentum_rate_zmp(model.model, q, t, z0)
+    inner = slice(2, -2)
+    np.testing.assert_allclose(zmp[inner], reference[inner], atol=2e-6)
+    np.testing.assert_allclose(zmp[inner], sp.zmp_x_multibody[window][inner], atol=1e-12)

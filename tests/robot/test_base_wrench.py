@@ -1,0 +1,44 @@
+"""The contact wrench from Pinocchio's parallel RNEA below a world free flyer."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from stairs.robot.base_wrench import BaseWrench
+from stairs.robot.model import BipedModel
+from stairs.robot.real_robot import RealRobot
+
+
+def test_a_static_pose_is_held_by_its_weight_under_the_com() -> None:
+    model = BipedModel.build().model
+    rng = np.random.default_rng(3)
+    q = rng.uniform(-1.0, 1.0, (9, model.nq))
+    wrench = BaseWrench.build(model).wrench(q, np.zeros((9, model.nv)), np.zeros((9, model.nv)))
+    data = model.createData()
+    weight = pin.computeTotalMass(model) * 9.81
+    for qi, w in zip(q, wrench, strict=True):
+        com = pin.centerOfMass(model, data, qi)
+        np.testing.assert_allclose(w[:3], [0.0, 0.0, weight], atol=1e-9)
+        np.testing.assert_allclose(w[3:], np.cross(com, [0.0, 0.0, weight]), atol=1e-9)
+
+
+def test_a_floating_robot_gets_its_own_base_wrench_moved_to_the_world() -> None:
+    # TALOS has a free flyer of its own: RNEA's torque on it is the same wrench, in the base
+    # frame about the base origin.
+    robot = RealRobot.load("talos_legs")
+    model = robot.model
+    rng = np.random.default_rng(4)
+    n = 6
+    q = np.array([pin.randomConfiguration(model) for _ in range(n)])
+    q[:, :3] = rng.uniform(-1.0, 1.0, (n, 3))
+    v, a = rng.normal(size=(n, model.nv)), rng.normal(size=(n, model.nv))
+    wrench = BaseWrench.build(model).wrench(q, v, a)
+    data = model.createData()
+    for i in range(n):
+        tau = pin.rnea(model, data, q[i], v[i], a[i])
+        base = pin.Force(tau[:3], tau[3:6])
+        pin.forwardKinematics(model, data, q[i])  # rnea leaves data.oMi as it was
+        world = data.oMi[1].act(base)  # to world axes, about the world origin
+        np.testing.assert_allclose(wrench[i, :3], world.linear, atol=1e-8)
+        np.testing.assert_allclose(wrench[i, 3:], world.angular, atol=1e-8)
