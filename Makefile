@@ -15,6 +15,7 @@ $(BIN)/stairs: pyproject.toml
 install: $(BIN)/stairs
 
 demo: install
+	$(BIN)/stairs warm
 	$(BIN)/stairs plan --out $(OUT)
 
 lint: install

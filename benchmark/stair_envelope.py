@@ -10,6 +10,8 @@ is outlined. ``--scale 0.8`` plans for the paper robot with every link scaled (a
 strategies in one request, so a stair counts once). To draw the same figure for an earlier
 commit, run this file against a worktree of it: ``git worktree add /tmp/before REV &&
 PYTHONPATH=/tmp/before .venv/bin/python benchmark/stair_envelope.py --out before.png``.
+``--ik-check`` plans every envelope stair at 1 kHz with the default solver (``neural-amortised``)
+and with the closed form, and prints the largest joint difference over all of them.
 """
 
 from __future__ import annotations
@@ -69,11 +71,34 @@ def scaled(factor: float) -> None:
             print(f"  {r:.2f} x {t:.2f}: {v}")
 
 
+def ik_check() -> None:
+    envelope = [(r, t) for r in RISES for t in TREADS if in_envelope(r, t)]
+    worst, where, samples = 0.0, None, 0
+    for r, t in envelope:
+        try:
+            default = plan(PlannerConfig(rise=float(r), tread=float(t)))
+        except StairsError as err:
+            print(f"  {r:.2f} x {t:.2f}: refused ({err.field})")
+            continue
+        closed = plan(PlannerConfig(rise=float(r), tread=float(t), ik="analytic"))
+        for name, sp in default.plans.items():
+            diff = float(np.abs(sp.joints - closed.plans[name].joints).max())
+            samples += sp.t.size
+            if diff > worst:
+                worst, where = diff, (r, t, name)
+    print(f"machine: {cpu_name()}; {len(envelope)} envelope stairs, 3 strategies, 1 kHz, {samples} samples")
+    print(f"neural-amortised (default) vs analytic: largest joint difference {worst:.2e} rad at {where}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, help="write the figure here (PNG)")
     parser.add_argument("--scale", type=float, help="the paper robot with every link scaled by this factor")
+    parser.add_argument("--ik-check", action="store_true", help="the default IK against the closed form, 1 kHz")
     args = parser.parse_args()
+    if args.ik_check:
+        ik_check()
+        return
     if args.scale is not None:
         scaled(args.scale)
         return

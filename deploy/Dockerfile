@@ -34,9 +34,9 @@ ENV PATH=/opt/stairs/venv/bin:$PATH \
     STAIRS_CACHE_DIR=/var/cache/stairs
 USER 10001:10001
 WORKDIR /tmp
-# Train the amortised IK network of the paper's robot now, so the first such request is fast;
-# it doubles as a smoke test of the installed planner.
-RUN stairs plan --ik neural-amortised --steps 1 --rate 100 --quiet
+# Train the default IK network of the paper's robot (neural-amortised) now, so the first request
+# is fast; the short plan doubles as a smoke test of the installed planner.
+RUN stairs warm && stairs plan --steps 1 --rate 100 --quiet
 EXPOSE 7447
 HEALTHCHECK --interval=30s --timeout=10s --start-period=60s --retries=3 CMD ["stairs", "health"]
 ENTRYPOINT ["/usr/bin/tini", "--"]

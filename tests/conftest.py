@@ -1,4 +1,4 @@
-"""Shared fixtures: the default plan (closed-form and neural IK), planned once per test session."""
+"""Shared fixtures: the default plan (amortised, closed-form and neural IK), planned once per test session."""
 
 from __future__ import annotations
 
@@ -19,7 +19,14 @@ def default_config() -> PlannerConfig:
 
 @pytest.fixture(scope="session")
 def default_plan(default_config: PlannerConfig) -> Plan:
+    """The default request's plan: the paper's robot, its IK from the amortised network."""
     return plan(default_config)
+
+
+@pytest.fixture(scope="session")
+def analytic_plan() -> Plan:
+    """The default plan with the closed-form IK."""
+    return plan(PlannerConfig(ik="analytic"))
 
 
 @pytest.fixture(scope="session")
@@ -28,10 +35,12 @@ def neural_plan() -> Plan:
     return plan(PlannerConfig(ik="neural"))
 
 
-@pytest.fixture(scope="session", params=["analytic", "neural"])
+@pytest.fixture(scope="session", params=["neural-amortised", "analytic", "neural"])
 def any_plan(request: pytest.FixtureRequest, default_plan: Plan) -> Plan:
-    """The default plan with each IK solver: the planner's properties must hold for both."""
-    return default_plan if request.param == "analytic" else request.getfixturevalue("neural_plan")
+    """The default plan with each IK solver: the planner's properties must hold for all."""
+    if request.param == "neural-amortised":
+        return default_plan
+    return request.getfixturevalue("analytic_plan" if request.param == "analytic" else "neural_plan")
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -40,7 +40,7 @@ def plan(config: PlannerConfig) -> Plan:
     clock.lap("curves")
     feet = FeetTrajectory.plan(t, steps, stairs, legs, config.foot, config.timing)
     clock.lap("sampling")
-    solver = make_solver(config.ik, config.ik_seed)
+    solver = make_solver(config.ik or config.robot.default_ik, config.ik_seed)
     clock.lap("ik")  # building a neural solver imports torch: count it as IK time
     warnings = robot.notes(config.foot.theta_b) + swing_notes(feet, steps)
     clock.lap("setup")

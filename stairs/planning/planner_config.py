@@ -37,7 +37,8 @@ class PlannerConfig:
         timing: step timing (Table III).
         foot: foot angles (Table III).
         rate_hz: sampling rate in [Hz].
-        ik: name of the inverse-kinematics solver.
+        ik: name of the inverse-kinematics solver; None (the default) takes the robot's
+            (:attr:`~stairs.robot.robot.Robot.default_ik`), and is replaced by it when built.
         ik_seed: seed of the neural solvers (same seed, same answers).
     """
 
@@ -49,7 +50,7 @@ class PlannerConfig:
     timing: Timing = field(default_factory=Timing)
     foot: FootParameters = field(default_factory=FootParameters)
     rate_hz: float = 1000.0
-    ik: str = "analytic"
+    ik: str | None = None
     ik_seed: int = 0
 
     def __post_init__(self) -> None:
@@ -70,8 +71,10 @@ class PlannerConfig:
                 )
         if len(set(self.strategies)) != len(self.strategies):
             raise RequestError("strategies", "lists a strategy twice")
+        if self.ik is None:
+            object.__setattr__(self, "ik", self.robot.default_ik)  # frozen: set once, here
         if self.ik not in SOLVERS:
-            make_solver(self.ik)  # raises the error that lists the valid names
+            make_solver(str(self.ik))  # raises the error that lists the valid names
         if not self.robot.toe_joint and not self.foot.rigid:
             raise RequestError(
                 "foot", f"{self.robot.name} has no toe joint: its foot must be rigid (FootParameters.rigid)"

@@ -133,14 +133,16 @@ class PlanRequest(_Strict):
     timing: TimingSpec = Field(default_factory=TimingSpec)
     foot: FootSpec = Field(default_factory=FootSpec)
     rate_hz: Annotated[float, Field(ge=LIMITS["rate_hz"][0], le=LIMITS["rate_hz"][1], allow_inf_nan=False)] = 1000.0
-    ik: str = "analytic"
+    ik: str | None = None
+    """The leg IK solver (:data:`~stairs.ik.SOLVERS`); unset, the robot's default:
+    ``neural-amortised`` for the paper's robot, ``analytic`` (the closed form) for the others."""
     ik_seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
     outputs: OutputsSpec = Field(default_factory=OutputsSpec)
 
     @field_validator("ik")
     @classmethod
-    def _known_solver(cls, value: str) -> str:
-        if value not in SOLVERS:
+    def _known_solver(cls, value: str | None) -> str | None:
+        if value is not None and value not in SOLVERS:
             raise ValueError(f"unknown solver {value!r}; valid choices: {', '.join(sorted(SOLVERS))}")
         return value
 
@@ -150,6 +152,18 @@ class PlanRequest(_Strict):
         if len(set(value)) != len(value):
             raise ValueError("lists a strategy twice")  # the planner's own words (PlannerConfig)
         return value
+
+    @model_validator(mode="after")
+    def _robot_default_solver(self) -> PlanRequest:
+        # As for the foot below: the normalised request names the solver actually used.
+        if self.ik is None:
+            object.__setattr__(self, "ik", self.robot.default_ik())
+        return self
+
+    @property
+    def solver(self) -> str:
+        """The IK solver's name: ``ik``, which validation fills in with the robot's default."""
+        return self.ik or self.robot.default_ik()
 
     @model_validator(mode="after")
     def _a_real_foot_is_rigid(self) -> PlanRequest:

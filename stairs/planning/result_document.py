@@ -48,7 +48,7 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
         f"leg{k + 1}": {"min_distance": d.minimum, "time": float(sp.t[d.index])} for k, d in enumerate(sp.foot_distance)
     }
     out["ik"] = {
-        "solver": request.ik,
+        "solver": request.solver,
         "seed": request.ik_seed,
         "max_iterations": int(sp.ik_iterations.max(initial=0)),
         "mean_iterations": float(sp.ik_iterations.mean()) if sp.ik_iterations.size else 0.0,

@@ -142,6 +142,12 @@ class RobotSpec(_Strict):
         """Whether this robot's feet bend at the toe (known without building the robot)."""
         return self.name == PAPER_ROBOT or (self.name in REAL_ROBOTS and REAL_ROBOTS[self.name].toe_joint)
 
+    def default_ik(self) -> str:
+        """The robot's default ``ik`` solver (known without building the robot)."""
+        from stairs.robot.paper_robot import DEFAULT_PAPER_IK
+
+        return DEFAULT_PAPER_IK if self.name == PAPER_ROBOT else "analytic"
+
     def default_toe_off(self) -> float:
         """The robot's default ``foot.theta_b``, in [rad] (known without building the robot)."""
         if self.name in REAL_ROBOTS:

@@ -15,7 +15,10 @@ from stairs.robot.parameters import BipedParameters
 from stairs.robot.robot import Robot
 from stairs.robot.urdf import to_urdf
 
-__all__ = ["FOOT_RADIUS", "PaperRobot"]
+__all__ = ["DEFAULT_PAPER_IK", "FOOT_RADIUS", "PaperRobot"]
+
+DEFAULT_PAPER_IK = "neural-amortised"
+"""The paper robot's default leg IK solver (:attr:`PaperRobot.default_ik`)."""
 
 FOOT_RADIUS = 1e-6
 """Radius of the capsule around each planar foot link, in [m]: the paper's feet are segments,
@@ -67,6 +70,14 @@ class PaperRobot(Robot):
     @property
     def segment_feet(self) -> bool:
         return True
+
+    @property
+    def default_ik(self) -> str:
+        """``neural-amortised``: the paper computes its IK with a neural network, and this one
+        (one network per leg geometry, then Gauss-Newton on the exact FK) agrees with the
+        closed form to 1e-9 rad over the stair envelope (tested), for a few ms more per plan
+        once its network is trained and cached (``stairs warm``)."""
+        return DEFAULT_PAPER_IK
 
     @functools.cached_property
     def urdf_text(self) -> str:

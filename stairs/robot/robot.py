@@ -72,6 +72,12 @@ class Robot(ABC):
         return 0.0
 
     @property
+    def default_ik(self) -> str:
+        """The planar leg IK solver a request gets when it names none: the closed form; the
+        neural solvers are there to be chosen (the paper's robot defaults to one of them)."""
+        return "analytic"
+
+    @property
     def segment_feet(self) -> bool:
         """Whether the feet are the planar segments A-S-T themselves, with no volume: then the
         planar clearance measures them exactly and coal's 3D check would measure the same."""

@@ -76,6 +76,8 @@ def _parser() -> argparse.ArgumentParser:
     h.add_argument("--timeout", type=float, default=5.0, help="seconds to wait for the answer")
 
     sub.add_parser("robots", help="list the robots and their derived sagittal geometry")
+    w = sub.add_parser("warm", help="train and cache the default IK network ahead of the first plan (images, demo)")
+    w.add_argument("--ik-seed", type=int, default=0, dest="ik_seed", help="seed of the network (default 0)")
     sub.add_parser("schema", help="print the JSON Schema of a request (stairs plan --config, the service)")
     v = sub.add_parser("view", help="open a recording in the rerun viewer of the installed rerun-sdk")
     v.add_argument("file", type=Path, help="a .rrd file written by stairs plan --rrd or stairs request --rrd")
@@ -137,6 +139,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             from stairs.service.health_command import health_command
 
             return health_command(args)
+        if args.command == "warm":
+            from stairs.service.warm_command import warm_command
+
+            return warm_command(args)
         if args.command == "robots":
             from stairs.service.robot_table import robot_table
 

@@ -70,10 +70,10 @@ class ServiceLimits:
 
     def estimate(self, request: PlanRequest) -> float:
         """Estimated planning time of ``request`` on this project's 2-core machine, in [s]."""
-        per_sample = SECONDS_PER_SAMPLE[request.ik]
+        per_sample = SECONDS_PER_SAMPLE[request.solver]
         if request.robot.whole_body:
             per_sample += REAL_ROBOT_SECONDS_PER_SAMPLE
-        return self.samples(request) * per_sample + FIXED_SECONDS.get(request.ik, 0.0)
+        return self.samples(request) * per_sample + FIXED_SECONDS.get(request.solver, 0.0)
 
     @staticmethod
     def duration(request: PlanRequest) -> float:
@@ -117,14 +117,14 @@ class ServiceLimits:
         estimate = self.estimate(request)
         if estimate > self.max_request_s:
             real = request.robot.whole_body
-            most = self.max_samples_for(request.ik, real)
-            if request.ik in ("neural-paper", "neural"):
+            most = self.max_samples_for(request.solver, real)
+            if request.solver in ("neural-paper", "neural"):
                 where, hint = "ik", "use 'neural-amortised' or 'analytic', or lower rate_hz"
-                if request.ik == "neural-paper":
+                if request.solver == "neural-paper":
                     hint = "use 'neural' (the same networks, batched) or lower rate_hz"
             else:
                 where, hint = "rate_hz", "lower rate_hz or plan fewer strategies or steps"
-            who = f"{request.robot.name} with ik '{request.ik}'" if real else f"ik '{request.ik}'"
+            who = f"{request.robot.name} with ik '{request.solver}'" if real else f"ik '{request.solver}'"
             raise LimitExceeded(
                 where,
                 f"{samples} samples over all strategies with {who} would take about {estimate:.0f} s to plan, over "

@@ -39,7 +39,11 @@ def add_request_flags(p: argparse.ArgumentParser) -> None:
         help=f"hip strategy: {', '.join(STRATEGIES)} (repeatable; default all)",
     )
     p.add_argument("--rate", type=float, dest="rate_hz", help="sampling rate [Hz] (default 1000)")
-    p.add_argument("--ik", help=f"inverse-kinematics solver: {', '.join(SOLVERS)} (default analytic)")
+    p.add_argument(
+        "--ik",
+        help=f"inverse-kinematics solver: {', '.join(SOLVERS)} "
+        "(default: neural-amortised for the paper's robot, analytic for the others)",
+    )
     p.add_argument("--ik-seed", type=int, dest="ik_seed", help="seed of the neural IK solvers (default 0)")
     p.add_argument(
         "--theta-c0",

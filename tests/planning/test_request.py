@@ -8,6 +8,7 @@ import pytest
 
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip import STRATEGIES
+from stairs.planning.planner_config import PlannerConfig
 from stairs.planning.request import PlanRequest, parse_request
 from stairs.robot.parameters import BipedParameters
 
@@ -21,7 +22,20 @@ def test_defaults_are_the_papers_tables() -> None:
     assert config.timing == Timing(t1=1.00, tp=1.25, t2=1.50, t_stop=3.00, t3=3.50)
     assert config.foot == FootParameters(theta_a=math.pi / 3, theta_b=math.pi / 3, theta_c0=math.pi + 0.01)
     assert config.strategies == ("brachistochrone", "circular", "virtual_slope")
-    assert (config.rise, config.tread, config.steps, config.rate_hz, config.ik) == (0.17, 0.29, 3, 1000.0, "analytic")
+    assert (config.rise, config.tread, config.steps, config.rate_hz) == (0.17, 0.29, 3, 1000.0)
+
+
+@pytest.mark.parametrize(
+    ("robot", "solver"), [("paper_toe_foot", "neural-amortised"), ("talos_legs", "analytic"), ("human", "analytic")]
+)
+def test_the_default_solver_is_the_robots_and_the_normalised_request_names_it(robot: str, solver: str) -> None:
+    request = parse_request({"robot": {"name": robot}})
+    assert request.ik == solver
+    assert request.model_dump(mode="json")["ik"] == solver
+    assert parse_request({"robot": {"name": robot}, "ik": "neural"}).ik == "neural"
+    config = request.to_config()
+    assert config.ik == solver
+    assert PlannerConfig(robot=config.robot, foot=config.foot).ik == solver
 
 
 def test_normalised_request_round_trips() -> None:

@@ -133,8 +133,11 @@ ENVELOPE_SAMPLE = [
 def test_envelope_stairs_plan_every_strategy_with_the_foot_a_centimetre_clear(rise: float, tread: float) -> None:
     result = plan(PlannerConfig(rise=rise, tread=tread, rate_hz=100.0))
     assert list(result.plans) == ["brachistochrone", "circular", "virtual_slope"]
+    # The default solver (the amortised network, then Gauss-Newton) is the closed form's answer.
+    closed = plan(PlannerConfig(rise=rise, tread=tread, rate_hz=100.0, ik="analytic"))
     stairs = result.stairs
-    for sp in result.plans.values():
+    for name, sp in result.plans.items():
+        np.testing.assert_allclose(sp.joints, closed.plans[name].joints, rtol=0.0, atol=1e-9)
         assert sp.metrics.min_foot_clearance >= CLEARANCE_MARGIN - 1e-6
         assert sp.metrics.max_ik_error < 1e-9
         # Independently of the planar check: every foot link, sampled every millimetre, stays

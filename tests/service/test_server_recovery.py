@@ -87,10 +87,10 @@ def test_the_client_moves_on_from_a_replica_that_is_shutting_down_busy_or_broken
 
 
 def test_a_retry_after_the_clients_timeout_joins_the_running_plan() -> None:
-    # The first request of a neural solver takes seconds (torch loads in the worker); a
-    # client that gives up after 1 s asks the same replica again and again, which plans once.
+    # The paper's per-instant networks take seconds for 4251 samples (0.9 ms each); a client
+    # that gives up after 1 s asks the same replica again and again, which plans once.
     port = free_port()
-    request = {"stairs": {"steps": 1}, "rate_hz": 200, "strategies": ["circular"], "ik": "neural", "id": "slow-nn"}
+    request = {"stairs": {"steps": 1}, "rate_hz": 500, "strategies": ["circular"], "ik": "neural", "id": "slow-nn"}
     with (
         replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "once", "--workers", "1"),
         client_session(port) as s,
