@@ -130,10 +130,10 @@ def main() -> None:
     def shipped_seed_error() -> np.ndarray:
         crouch = WholeBodyIK(robot).crouch()
         out = []
-        for chain in chains:
+        for leg, chain in enumerate(chains):
             bounds = (model.lowerPositionLimit[chain.q_index], model.upperPositionLimit[chain.q_index])
             start = np.tile(crouch[chain.q_index], (coarse.size, 1))
-            solved, _ = solver._coarse(chain, root[coarse], targets[chains.index(chain)][coarse], start, bounds)
+            solved, _ = solver._coarse(chain, root[coarse], targets[leg][coarse], start, bounds)
             out.append(np.abs(_hermite(coarse, solved, n) - reference.q[:, chain.q_index]).max(axis=1))
         return np.max(out, axis=0)
 

@@ -34,9 +34,10 @@ ENV PATH=/opt/stairs/venv/bin:$PATH \
     STAIRS_CACHE_DIR=/var/cache/stairs
 USER 10001:10001
 WORKDIR /tmp
-# Train the default IK network of the paper's robot (neural-amortised) now, so the first request
-# is fast; the short plan doubles as a smoke test of the installed planner.
-RUN stairs warm && stairs plan --steps 1 --rate 100 --quiet
+# Train the default IK network of the paper's robot (neural-amortised) and the leg seed networks
+# of the real robots that plan the default stairs now, so no first request pays for them; the
+# short plans double as a smoke test of the installed planner.
+RUN stairs warm --robot talos_legs --robot human && stairs plan --steps 1 --rate 100 --quiet
 EXPOSE 7447
 HEALTHCHECK --interval=30s --timeout=10s --start-period=60s --retries=3 CMD ["stairs", "health"]
 ENTRYPOINT ["/usr/bin/tini", "--"]

@@ -13,7 +13,10 @@ from stairs.robot.whole_body_ik import WholeBodyIK, WholeBodySolution
 if TYPE_CHECKING:  # the robot builds its solver: a run-time import would be circular
     from stairs.robot.real_robot import RealRobot
 
-__all__ = ["BatchedWholeBodyIK", "leg_error"]
+__all__ = ["SEEDS", "BatchedWholeBodyIK", "leg_error"]
+
+SEEDS = ("learned", "crouch")
+"""The first guesses of :class:`BatchedWholeBodyIK` for its coarse samples."""
 
 # The answers are polished this far below the tolerance: one more Newton step costs little
 # (quadratic convergence) and keeps the finite differences of q, hence the ZMP, reproducible.
@@ -23,8 +26,8 @@ _POLISH = 1e-3
 class BatchedWholeBodyIK:
     """Both legs of a real robot to 6-D sole targets, every sample at once.
 
-    Every ``stride``-th sample (and the last) is solved from the crouch, then every sample from
-    the joints interpolated in time between those: damped least-squares steps on the stacked
+    Every ``stride``-th sample (and the last) is solved from a first guess, then every sample
+    from the joints interpolated in time between those: damped least-squares steps on the stacked
     6 x 6 world Jacobians of each leg (:class:`~stairs.robot.leg_chain.LegChain`), joints
     clamped to their limits after each step, a sample iterated until its error is under
     ``tolerance`` x 1e-3 after at least one step. A sample that does not converge in
@@ -32,18 +35,28 @@ class BatchedWholeBodyIK:
     (:class:`~stairs.robot.whole_body_ik.WholeBodyIK`), which warm-starts from its neighbour in
     time and, where it too fails, names the leg, the instant and the joints at their limits.
 
+    The first guess (``seed``) is ``learned`` (the default): an amortised network per leg from
+    the sole pose in the root frame to the joints (:class:`~stairs.ik.leg_seed_network.LegSeedNetwork`,
+    trained once per robot and cached), 1.1-2x faster overall than ``crouch`` (the knees-bent
+    rest pose) in ``benchmark/bench_learned_seed.py``, since its guesses converge in fewer
+    steps; both give the same joints to 1e-9 rad (tested).
+
     Args:
         tolerance: accepted sole position error in [m] (rotation error in [rad] alike).
         damping: Levenberg-Marquardt damping of the least-squares step.
-        stride: samples between the ones solved from the crouch.
+        stride: samples between the ones solved from the first guess.
+        seed: ``learned`` or ``crouch``.
     """
 
     name = "whole-body"
 
     def __init__(
         self, robot: RealRobot, tolerance: float = 1e-9, damping: float = 1e-8, max_iterations: int = 50,
-        stride: int = 16,
+        stride: int = 16, seed: str = "learned",
     ) -> None:  # fmt: skip
+        if seed not in SEEDS:
+            raise ValueError(f"unknown seed {seed!r}; valid choices: {', '.join(SEEDS)}")
+        self.seed = seed
         self.robot = robot
         self.tolerance = tolerance
         self.damping = damping
@@ -72,6 +85,8 @@ class BatchedWholeBodyIK:
             chain = LegChain.build(model, robot.sole_ids[leg], robot.leg_q[leg])
             bounds = (model.lowerPositionLimit[chain.q_index], model.upperPositionLimit[chain.q_index])
             start = q[coarse][:, chain.q_index]
+            if self.seed == "learned":
+                start = self._learned(chain, leg, crouch, root[coarse], targets[leg][coarse], bounds)
             seeds, first = self._coarse(chain, root[coarse], targets[leg][coarse], start, bounds)
             seed = _hermite(coarse, seeds, n)
             q[:, chain.q_index], errors[leg], steps = self._newton(chain, root, targets[leg], seed, bounds)
@@ -85,6 +100,22 @@ class BatchedWholeBodyIK:
         position = np.linalg.norm(errors[..., :3], axis=-1)
         rotation = np.linalg.norm(errors[..., 3:], axis=-1)
         return WholeBodySolution(q, position, rotation, iterations)
+
+    def _learned(
+        self, chain: LegChain, leg: int, crouch: np.ndarray, root: np.ndarray, target: np.ndarray,
+        bounds: tuple[np.ndarray, np.ndarray],
+    ) -> np.ndarray:  # fmt: skip
+        """The leg network's guesses (m, k) [rad] for targets (m, 4, 4) at roots (m, 4, 4)."""
+        from stairs.ik.leg_seed_network import SAGITTAL_SPAN, LegSeedNetwork  # imports torch
+
+        model = self.robot.model
+        names = self.robot.description.legs[leg]
+        pitch = {model.joints[model.getJointId(j)].idx_q for j in (names.hip, names.knee, names.ankle)}
+        rest = crouch[chain.q_index]
+        span = np.array([SAGITTAL_SPAN if i in pitch else 0.0 for i in chain.q_index])
+        low, high = np.maximum(bounds[0], rest - span), np.minimum(bounds[1], rest + span)
+        net = LegSeedNetwork.for_chain(chain, low, high)
+        return np.clip(net.guess(np.linalg.inv(root) @ target), bounds[0], bounds[1])
 
     def _coarse(
         self, chain: LegChain, root: np.ndarray, target: np.ndarray, q: np.ndarray,

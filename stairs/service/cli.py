@@ -78,6 +78,13 @@ def _parser() -> argparse.ArgumentParser:
     sub.add_parser("robots", help="list the robots and their derived sagittal geometry")
     w = sub.add_parser("warm", help="train and cache the default IK network ahead of the first plan (images, demo)")
     w.add_argument("--ik-seed", type=int, default=0, dest="ik_seed", help="seed of the network (default 0)")
+    w.add_argument(
+        "--robot",
+        action="append",
+        default=[],
+        dest="robots",
+        help="also train this real robot's whole-body IK seed networks (repeatable)",
+    )
     sub.add_parser("schema", help="print the JSON Schema of a request (stairs plan --config, the service)")
     v = sub.add_parser("view", help="open a recording in the rerun viewer of the installed rerun-sdk")
     v.add_argument("file", type=Path, help="a .rrd file written by stairs plan --rrd or stairs request --rrd")

@@ -11,21 +11,35 @@ from stairs.ik.cache_limits import CacheLimits
 from stairs.planning.request import PlanRequest
 from stairs.robot.urdf_text import MAX_URDF_BYTES
 
-__all__ = ["FIXED_SECONDS", "REAL_ROBOT_SECONDS_PER_SAMPLE", "SECONDS_PER_SAMPLE", "LimitExceeded", "ServiceLimits"]
+__all__ = [
+    "FIXED_SECONDS",
+    "REAL_ROBOT_FIXED_SECONDS",
+    "REAL_ROBOT_SECONDS_PER_SAMPLE",
+    "SECONDS_PER_SAMPLE",
+    "LimitExceeded",
+    "ServiceLimits",
+]
 
 SECONDS_PER_SAMPLE = {
-    "analytic": 7e-5,
+    "analytic": 1.5e-5,
     "neural": 8.7e-4,
-    "neural-amortised": 7e-5,
+    "neural-amortised": 1.5e-5,
     "neural-paper": 1.41e-2,
 }
-"""Planning time per sample [s] of the paper robot by IK solver, measured on this project's
-2-core machine (2026-12-15): the whole request (curves, IK, full-model checks, result JSON,
-recording). ``neural-paper`` trains one network per leg and instant, one after another."""
+"""Planning time per sample [s] of the paper robot by IK solver on this project's 2-core
+machine: the whole request (curves, IK, full-model checks, result JSON, recording). Measured
+2026-12-15 (``analytic`` 7.7 us, ``neural-amortised`` 7.8 us on the default request, after the
+batched checks; set at twice that for a busy machine); ``neural`` and ``neural-paper`` (one
+network per leg and instant, one after another) are their IK's cost, measured before."""
 
-REAL_ROBOT_SECONDS_PER_SAMPLE = 1.5e-4
-"""What a real robot adds per sample [s]: its whole-body leg IK (0.13-0.18 ms per sample of the
-whole request measured, against 0.06 ms for the paper robot)."""
+REAL_ROBOT_SECONDS_PER_SAMPLE = 6e-5
+"""What a real robot adds per sample [s]: its batched whole-body leg IK and its feet's coal
+checks (measured 2026-12-15 on the default request: TALOS 27 us, the human 36 us per sample
+of the whole request, against 7.7 us for the paper robot; set at twice the human's 28 us)."""
+
+REAL_ROBOT_FIXED_SECONDS = 20.0
+"""Time [s] a real robot's request may pay once: its whole-body IK's leg seed networks train
+when not cached (14-17 s measured for TALOS and the human; ``stairs warm --robot``)."""
 
 FIXED_SECONDS = {"neural-amortised": 5.0}
 """Time [s] a request may pay once whatever its size: ``neural-amortised`` trains a network
@@ -71,9 +85,11 @@ class ServiceLimits:
     def estimate(self, request: PlanRequest) -> float:
         """Estimated planning time of ``request`` on this project's 2-core machine, in [s]."""
         per_sample = SECONDS_PER_SAMPLE[request.solver]
+        fixed = FIXED_SECONDS.get(request.solver, 0.0)
         if request.robot.whole_body:
             per_sample += REAL_ROBOT_SECONDS_PER_SAMPLE
-        return self.samples(request) * per_sample + FIXED_SECONDS.get(request.solver, 0.0)
+            fixed += REAL_ROBOT_FIXED_SECONDS
+        return self.samples(request) * per_sample + fixed
 
     @staticmethod
     def duration(request: PlanRequest) -> float:
@@ -88,7 +104,7 @@ class ServiceLimits:
     def max_samples_for(self, ik: str, real_robot: bool = False) -> int:
         """Most samples over all strategies that fit :attr:`max_request_s` with solver ``ik``."""
         per_sample = SECONDS_PER_SAMPLE[ik] + (REAL_ROBOT_SECONDS_PER_SAMPLE if real_robot else 0.0)
-        budget = self.max_request_s - FIXED_SECONDS.get(ik, 0.0)
+        budget = self.max_request_s - FIXED_SECONDS.get(ik, 0.0) - (REAL_ROBOT_FIXED_SECONDS if real_robot else 0.0)
         return min(self.max_samples, max(0, math.floor(budget / per_sample)))
 
     def check(self, request: PlanRequest) -> float:

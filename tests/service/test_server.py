@@ -153,7 +153,7 @@ def test_large_recording_and_default_consolidation(tmp_path: Path) -> None:
         ({"stairs": {"rise": 0.24, "tread": 0.20}, "strategies": ["circular"], "rate_hz": 50}, "infeasible", "stairs", None),
         ({"stairs": {"steps": 20}, "rate_hz": 2000}, "limits", "rate_hz", None),
         ({"ik": "neural-paper"}, "limits", "ik", "46503 samples over all strategies with ik 'neural-paper' would take about 656 s to plan, over this service's limit of 60 s per request (4255 samples at most); use 'neural' (the same networks, batched) or lower rate_hz"),
-        ({"robot": {"name": "talos_legs"}, "stairs": {"steps": 12}, "rate_hz": 2000}, "limits", "rate_hz", "282003 samples over all strategies with talos_legs with ik 'analytic' would take about 62 s to plan, over this service's limit of 60 s per request (272727 samples at most); lower rate_hz or plan fewer strategies or steps"),
+        ({"robot": {"name": "talos_legs"}, "stairs": {"steps": 20}, "rate_hz": 2000}, "limits", "rate_hz", "450003 samples over all strategies exceed this service's limit of 300000; lower rate_hz or plan fewer strategies or steps"),
         (b'{"stairs": {"steps": ' + b"7" * 5000 + b"}}", "schema", "stairs.steps", "Input should be a finite number (got inf)"),
         ({"robot": {"links": {"l1": 1e200}}}, "schema", "robot.links.l1", "Input should be less than or equal to 2 (got 1e+200)"),
         (b"x" * 400_000, "limits", None, "request of 400000 bytes exceeds the limit of 327680"),
