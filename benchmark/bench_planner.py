@@ -113,6 +113,20 @@ def main() -> None:
         f"arrow {sizes['arrow'] / 1e6:.2f} MB + json {sizes['json'] / 1e3:.1f} kB "
         f"(format json: {plain_json / 1e6:.1f} MB)"
     )
+    # The real robots' default request, end to end alike (their seed networks cached first).
+    for name in ("talos_legs", "human"):
+        robot_request = parse_request({"robot": {"name": name}, "outputs": {"format": "arrow"}})
+        robot_config = robot_request.to_config()
+        render([JsonWriter(final=True), ArrowWriter()], robot_request, plan(robot_config))
+        times = []
+        for _ in range(5):
+            start = time.perf_counter()
+            render([JsonWriter(final=True), ArrowWriter()], robot_request, plan(robot_config))
+            times.append(time.perf_counter() - start)
+        print(
+            f"{name} default request end to end in-process (the same, whole-body IK and coal): "
+            f"{statistics.median(times) * 1e3:.0f} ms (median of 5, best {min(times) * 1e3:.0f} ms)"
+        )
     print(
         f"\ndefault recording (3 strategies, 3 steps, 1 kHz): {size / 1e6:.2f} MB, built in "
         f"{statistics.median(record_times) * 1e3:.0f} ms (median of 5, best {min(record_times) * 1e3:.0f} ms)"
