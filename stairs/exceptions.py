@@ -16,6 +16,7 @@ __all__ = [
     "RobotCannotFollow",
     "StairsError",
     "TargetOutOfReach",
+    "Unbalanced",
 ]
 
 
@@ -108,6 +109,32 @@ class InfeasiblePlan(StairsError):
     """The request is well formed, but no plan exists for it (stairs, robot, timing)."""
 
     code = "infeasible"
+
+
+class Unbalanced(InfeasiblePlan):
+    """No hip path found keeps the full model's ZMP inside the feet with the margin asked.
+
+    Attributes:
+        strategy: the hip strategy.
+        iterations: balance steps taken.
+        margin: the least margin reached, in [m] (negative: outside the support).
+        required: the margin asked, in [m].
+        index: the sample where the margin is least. time: its time, in [s].
+    """
+
+    def __init__(self, strategy: str, iterations: int, margin: float, required: float, index: int, time: float) -> None:
+        self.strategy = strategy
+        self.iterations = iterations
+        self.margin = margin
+        self.required = required
+        self.index = index
+        self.time = time
+        super().__init__(
+            "balance",
+            f"{strategy}: the multibody ZMP stays at best {margin * 1e3:.1f} mm inside the support polygon "
+            f"(required {required * 1e3:.1f} mm) after {iterations} balance steps; least at t = {time:.4f} s "
+            f'(sample {index}); use "balance": "lipm" for the one-mass plan, or other stairs or timing',
+        )
 
 
 class TargetOutOfReach(InfeasiblePlan):

@@ -37,6 +37,9 @@ class LegSeedNetwork(nn.Module):
     neighbour as before (``BatchedWholeBodyIK``).
     """
 
+    mean: torch.Tensor
+    scale: torch.Tensor
+
     def __init__(self, joints: int) -> None:
         super().__init__()
         self.body = nn.Sequential(

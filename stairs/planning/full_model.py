@@ -10,7 +10,7 @@ import pinocchio as pin
 from stairs.planning.feet import AIRBORNE
 from stairs.robot.base_wrench import BaseWrench
 
-__all__ = ["GRAVITY", "multibody_zmp", "real_ankles"]
+__all__ = ["GRAVITY", "ground_plane", "multibody_zmp", "real_ankles"]
 
 GRAVITY = 9.81
 """In [m/s^2], as in the planner's pendulum."""
@@ -53,12 +53,17 @@ def multibody_zmp(
     v = _velocities(model, q, t)
     a = np.asarray(np.gradient(v, t, axis=0)) if n > 1 else np.zeros_like(v)
     wrench = _dynamics(model).wrench(q, v, a)
-    # The lowest point of each foot in contact (A when flat; S or T when it turns about them).
-    lowest = [np.min([points[f"{p}{k + 1}"][:, 1] for p in "AST" if f"{p}{k + 1}" in points], axis=0) for k in (0, 1)]
-    heights = np.stack([np.where(contact[k] == AIRBORNE, np.inf, lowest[k]) for k in (0, 1)])
-    z0 = heights.min(axis=0)
+    z0 = ground_plane(points, contact)
     zmp = (z0 * wrench[:, 0] - wrench[:, 4]) / wrench[:, 2]
     return com, zmp
+
+
+def ground_plane(points: dict[str, np.ndarray], contact: np.ndarray) -> np.ndarray:
+    """(n,) height [m] of the plane the ZMP is taken on: the lowest point (A when flat; S or T
+    when it turns about them) of the feet in contact at each sample."""
+    lowest = [np.min([points[f"{p}{k + 1}"][:, 1] for p in "AST" if f"{p}{k + 1}" in points], axis=0) for k in (0, 1)]
+    heights = np.stack([np.where(contact[k] == AIRBORNE, np.inf, lowest[k]) for k in (0, 1)])
+    return np.asarray(heights.min(axis=0))
 
 
 def _dynamics(model: pin.Model) -> BaseWrench:

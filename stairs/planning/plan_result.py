@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from stairs.planning.balance import BalanceReport
 from stairs.planning.coal_collision import FootDistance
 from stairs.planning.feet import FeetTrajectory
 from stairs.planning.hip_motion import HipPose
@@ -42,6 +43,8 @@ class StrategyPlan:
         configuration: (n, nq) the real robot's Pinocchio configurations (None for the paper's).
         foot_distance: per leg, coal's distance of the swinging foot from the stairs and its
             closest instant (stairs/planning/coal_collision.py).
+        zmp_plane_z: (n,) height [m] of the ground plane both ZMPs are taken on.
+        balance: how the ``multibody`` balance went (None with ``lipm``).
     """
 
     strategy: str
@@ -61,6 +64,8 @@ class StrategyPlan:
     zmp_x_multibody: np.ndarray
     configuration: np.ndarray | None
     foot_distance: tuple[FootDistance, FootDistance]
+    zmp_plane_z: np.ndarray
+    balance: BalanceReport | None = None
 
 
 @dataclass(frozen=True)

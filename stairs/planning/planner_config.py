@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 from stairs.exceptions import RequestError
 from stairs.ik import SOLVERS, make_solver
+from stairs.planning.balance import BALANCE_MODES
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.stairs import Stairs
@@ -40,6 +41,9 @@ class PlannerConfig:
         ik: name of the inverse-kinematics solver; None (the default) takes the robot's
             (:attr:`~stairs.robot.robot.Robot.default_ik`), and is replaced by it when built.
         ik_seed: seed of the neural solvers (same seed, same answers).
+        balance: ``lipm`` (the paper's one-mass plan) or ``multibody`` (its hip moved until the
+            full model's ZMP is 1 cm inside the feet); None takes the robot's default
+            (:attr:`~stairs.robot.robot.Robot.default_balance`).
     """
 
     robot: Robot = field(default_factory=PaperRobot)
@@ -52,6 +56,7 @@ class PlannerConfig:
     rate_hz: float = 1000.0
     ik: str | None = None
     ik_seed: int = 0
+    balance: str | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.robot, Robot):
@@ -73,6 +78,10 @@ class PlannerConfig:
             raise RequestError("strategies", "lists a strategy twice")
         if self.ik is None:
             object.__setattr__(self, "ik", self.robot.default_ik)  # frozen: set once, here
+        if self.balance is None:
+            object.__setattr__(self, "balance", self.robot.default_balance)
+        if self.balance not in BALANCE_MODES:
+            raise RequestError("balance", f"unknown mode {self.balance!r}; valid choices: {', '.join(BALANCE_MODES)}")
         if self.ik not in SOLVERS:
             make_solver(str(self.ik))  # raises the error that lists the valid names
         if not self.robot.toe_joint and not self.foot.rigid:

@@ -137,6 +137,10 @@ class PlanRequest(_Strict):
     """The leg IK solver (:data:`~stairs.ik.SOLVERS`); unset, the robot's default:
     ``neural-amortised`` for the paper's robot, ``analytic`` (the closed form) for the others."""
     ik_seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
+    balance: Literal["lipm", "multibody"] = "lipm"
+    """``lipm``: the paper's one-mass plan; ``multibody``: its hip x moved until the full
+    model's ZMP is 1 cm inside the feet at every sample, or the request is refused
+    (``infeasible`` on ``balance``; stairs/planning/balance.py)."""
     outputs: OutputsSpec = Field(default_factory=OutputsSpec)
 
     @field_validator("ik")
@@ -207,6 +211,7 @@ class PlanRequest(_Strict):
             rate_hz=self.rate_hz,
             ik=self.ik,
             ik_seed=self.ik_seed,
+            balance=self.balance,
         )
 
 

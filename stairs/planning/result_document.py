@@ -42,6 +42,7 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
             out["targets"] = {name: _series(value) for name, value in sp.targets.items()}
         if wanted.zmp:
             out["zmp_x"] = _series(sp.zmp_x)
+            out["zmp"] = {"multibody_x": _series(sp.zmp_x_multibody), "plane_z": _series(sp.zmp_plane_z)}
             out["support_x"] = {"min": _series(sp.support[0]), "max": _series(sp.support[1])}
     out["metrics"] = sp.metrics.as_dict()
     out["foot_distance"] = {
@@ -60,6 +61,14 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
         if wanted.ik:
             out["ik"]["iterations"] = {f"leg{k + 1}": _series(sp.ik_iterations[k]) for k in range(2)}
             out["ik"]["residual"] = {f"leg{k + 1}": _series(sp.ik_residual[k]) for k in range(2)}
+    out["balance"] = {"mode": request.balance}
+    if sp.balance is not None:
+        out["balance"].update(
+            iterations=sp.balance.iterations,
+            margin=sp.balance.margin,
+            residual=sp.balance.residual,
+            max_hip_shift=sp.balance.shift,
+        )
     out["hip"] = {
         "rest_height": sp.pose.height,
         "rest_forward": sp.pose.forward,

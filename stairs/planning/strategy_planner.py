@@ -3,13 +3,23 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
+from typing import NamedTuple
 
 import numpy as np
 
-from stairs.exceptions import CollisionError, InfeasiblePlan, NoSolutionFound, RobotCannotFollow, TargetOutOfReach
+from stairs.exceptions import (
+    CollisionError,
+    InfeasiblePlan,
+    NoSolutionFound,
+    RobotCannotFollow,
+    TargetOutOfReach,
+    Unbalanced,
+)
 from stairs.planning.adaptive_height import KNEE_LIMIT, check_height, hip_ceiling
+from stairs.planning.balance import BALANCE_MARGIN, BalanceReport, balance_hip
 from stairs.planning.feet import AIRBORNE
-from stairs.planning.full_model import multibody_zmp, real_ankles
+from stairs.planning.full_model import GRAVITY, ground_plane, multibody_zmp, real_ankles
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.hip_motion import HipMotion, HipPose
 from stairs.planning.metrics import Metrics, joint_derivatives, support_interval
@@ -23,6 +33,11 @@ __all__ = ["COAL_BROAD_PHASE", "plan_strategy"]
 
 _MAX_LOWERING_PASSES = 6
 
+BALANCE_LOWERING = 0.06
+"""Most the ``multibody`` balance lowers the hip's rest height [m] to find a balanced path."""
+
+_LOWERING_STEP = 0.015  # [m] per try
+
 COAL_BROAD_PHASE = 0.05
 """Coal measures a swinging foot's distance only where the planar clearance is under this, in
 [m] (plus the foot's ``foot_reach`` for a real robot): the least distance and any penetration
@@ -35,21 +50,14 @@ def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
     """Plan the hip strategy ``name`` over the feet of ``ctx``; each stage's time goes to ``ctx.clock``."""
     motion, pose = _hip_path(name, ctx)
     ctx.clock.lap("curves")
-    joints, iterations, residual = _leg_ik(name, ctx, motion)
-    ctx.clock.lap("ik")
-    q_planar = ctx.model.configuration(motion.hip, joints)
-    xyz = ctx.model.points(q_planar)
-    points = {p: xyz[:, i] for i, p in enumerate(POINTS)}
-    ctx.clock.lap("kinematics")
-    try:
-        q_full = ctx.robot.whole_body(points, ctx.t, q_planar)
-    except RobotCannotFollow as err:
-        raise RobotCannotFollow(err.solver, err.leg, err.index, f"{name}: {err.problem}", err.time) from None
+    body = _body(name, ctx, motion)
+    com, zmp_multibody = _multibody(ctx, body)
+    balance = None
+    if ctx.config.balance == "multibody":
+        motion, pose, body, com, zmp_multibody, balance = _balanced(name, ctx, motion, pose, body, com, zmp_multibody)
+        ctx.clock.lap("balance")
+    joints, iterations, residual, points, q_full = body
     configuration = q_full if ctx.robot.reports_configuration else None
-    ctx.clock.lap("whole_body")
-    com, zmp_multibody = multibody_zmp(
-        ctx.robot.full_model, q_full, ctx.t, points, ctx.feet.contact, ctx.robot.centre_of_mass(points)
-    )
     clearance, distances = _swing_checks(ctx, points, q_full, residual)
     targets = {"A1": ctx.feet.ankle[0], "A2": ctx.feet.ankle[1]}
     if pose.height < ctx.initial.height - 1e-9:
@@ -77,7 +85,105 @@ def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
         zmp_x_multibody=zmp_multibody,
         configuration=configuration,
         foot_distance=distances,
+        zmp_plane_z=ground_plane(points, ctx.feet.contact),
+        balance=balance,
     )
+
+
+class _Body(NamedTuple):
+    """The planar joints, IK iterations and residuals, points and full configuration of a hip path."""
+
+    joints: np.ndarray
+    iterations: np.ndarray
+    residual: np.ndarray
+    points: dict[str, np.ndarray]
+    q_full: np.ndarray
+
+
+def _body(name: str, ctx: PlanningContext, motion: HipMotion) -> _Body:
+    """Leg IK, forward kinematics and the whole body for ``motion`` (the ik, kinematics and
+    whole_body stages)."""
+    joints, iterations, residual = _leg_ik(name, ctx, motion)
+    ctx.clock.lap("ik")
+    q_planar = ctx.model.configuration(motion.hip, joints)
+    xyz = ctx.model.points(q_planar)
+    points = {p: xyz[:, i] for i, p in enumerate(POINTS)}
+    ctx.clock.lap("kinematics")
+    try:
+        q_full = ctx.robot.whole_body(points, ctx.t, q_planar)
+    except RobotCannotFollow as err:
+        raise RobotCannotFollow(err.solver, err.leg, err.index, f"{name}: {err.problem}", err.time) from None
+    ctx.clock.lap("whole_body")
+    return _Body(joints, iterations, residual, points, q_full)
+
+
+def _multibody(ctx: PlanningContext, body: _Body) -> tuple[np.ndarray, np.ndarray]:
+    """True CoM (n, 3) and multibody ZMP x (n,) [m] of ``body``."""
+    points = body.points
+    return multibody_zmp(
+        ctx.robot.full_model, body.q_full, ctx.t, points, ctx.feet.contact, ctx.robot.centre_of_mass(points)
+    )
+
+
+def _balanced(
+    name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose, body: _Body, com: np.ndarray, zmp: np.ndarray
+) -> tuple[HipMotion, HipPose, _Body, np.ndarray, np.ndarray, BalanceReport]:
+    """:func:`_balance`, and where the legs' reach or joints stop it, again with the hip's rest
+    height lowered (the strategy's curve kept: it is the adaptive height's lever, and a lower
+    hip leaves the legs room to move forward and back), up to BALANCE_LOWERING in all."""
+    lowered = 0.0
+    while True:
+        try:
+            moved, moved_body, moved_com, moved_zmp, report = _balance(name, ctx, motion, body, com, zmp)
+            return moved, pose, moved_body, moved_com, moved_zmp, report
+        except (Unbalanced, TargetOutOfReach, RobotCannotFollow):
+            if lowered + _LOWERING_STEP > BALANCE_LOWERING + 1e-12:
+                raise
+        lowered += _LOWERING_STEP
+        pose = HipPose(pose.forward, pose.height - _LOWERING_STEP)
+        check_height(pose.height, ctx.legs, ctx.stairs.rise)
+        motion = HipMotion.plan(ctx.t, ctx.steps, ctx.stairs, ctx.config.timing, pose, STRATEGIES[name])
+        body = _body(name, ctx, motion)
+        com, zmp = _multibody(ctx, body)
+
+
+def _balance(
+    name: str, ctx: PlanningContext, motion: HipMotion, body: _Body, com: np.ndarray, zmp: np.ndarray
+) -> tuple[HipMotion, _Body, np.ndarray, np.ndarray, BalanceReport]:
+    """The hip path moved until the multibody ZMP is BALANCE_MARGIN inside the feet
+    (:func:`~stairs.planning.balance.balance_hip`); raises Unbalanced where it cannot be."""
+    plane = ground_plane(body.points, ctx.feet.contact)
+    support = support_interval(body.points, ctx.feet.contact, ctx.robot.heel)  # the feet do not move
+    latest: dict[str, tuple[HipMotion, _Body, np.ndarray, np.ndarray]] = {"path": (motion, body, com, zmp)}
+
+    def evaluate(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        moved = replace(motion, hip=np.column_stack([x, motion.hip[:, 1]]))
+        moved_body = _body(name, ctx, moved)
+        moved_com, moved_zmp = _multibody(ctx, moved_body)
+        latest["path"] = (moved, moved_body, moved_com, moved_zmp)
+        return moved_zmp, moved_com[:, 2] - plane
+
+    # Each leg within the reach the hip path was planned to (its knee bent KNEE_LIMIT at least).
+    h = ctx.robot.ankle_height
+    ankles = real_ankles(ctx.feet.ankle, ctx.feet.sole, h) if h > 0.0 else ctx.feet.ankle
+    longest = np.array([LegGeometry(g.thigh, g.shank - h, g.sole, g.toe).reach_at_knee(KNEE_LIMIT) for g in ctx.legs])
+
+    def reach(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        dx = x[None] - ankles[:, :, 0]
+        dz = motion.hip[None, :, 1] - ankles[:, :, 1]
+        d = np.hypot(dx, dz)
+        return dx / d, longest[:, None] - 1e-4 - d
+
+    _, report = balance_hip(ctx.t, motion.hip[:, 0], evaluate, reach, support, zmp, com[:, 2] - plane)
+    moved, moved_body, moved_com, moved_zmp = latest["path"]
+    if report.residual > 0.0:
+        worst = int(np.argmin(np.minimum(moved_zmp - support[0], support[1] - moved_zmp)))
+        raise Unbalanced(name, report.iterations, report.margin, BALANCE_MARGIN, worst, float(ctx.t[worst]))
+    # The one-mass ZMP of the moved hip, for the record beside the multibody one.
+    hip = moved.hip
+    acc = np.gradient(np.gradient(hip, ctx.t, axis=0), ctx.t, axis=0)
+    one_mass = hip[:, 0] - (hip[:, 1] - plane) * acc[:, 0] / (acc[:, 1] + GRAVITY)
+    return replace(moved, zmp=one_mass), moved_body, moved_com, moved_zmp, report
 
 
 def _hip_path(name: str, ctx: PlanningContext) -> tuple[HipMotion, HipPose]:

@@ -78,6 +78,12 @@ class Robot(ABC):
         return "analytic"
 
     @property
+    def default_balance(self) -> str:
+        """The balance mode a request gets when it names none (``stairs.planning.balance``):
+        ``lipm``, the paper's one-mass plan (a real robot defaults to ``multibody``)."""
+        return "lipm"
+
+    @property
     def segment_feet(self) -> bool:
         """Whether the feet are the planar segments A-S-T themselves, with no volume: then the
         planar clearance measures them exactly and coal's 3D check would measure the same."""

@@ -46,6 +46,12 @@ def add_request_flags(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--ik-seed", type=int, dest="ik_seed", help="seed of the neural IK solvers (default 0)")
     p.add_argument(
+        "--balance",
+        choices=("lipm", "multibody"),
+        help="lipm: the paper's one-mass plan (default); multibody: the hip moved until the full model's ZMP "
+        "is 1 cm inside the feet, or refused",
+    )
+    p.add_argument(
         "--theta-c0",
         dest="theta_c0",
         help="cycloid start parameter [rad] in [pi, 2 pi), or 'derive' to compute it from the stairs "
@@ -121,7 +127,7 @@ def request_data(args: argparse.Namespace) -> dict[str, Any]:
                     "foot.theta_c0", f"must be a number in rad or 'derive', got {args.theta_c0!r}"
                 ) from None
         data["foot"] = foot
-    for key in ("strategies", "rate_hz", "ik", "ik_seed"):
+    for key in ("strategies", "rate_hz", "ik", "ik_seed", "balance"):
         value = getattr(args, key)
         if value is not None:
             data[key] = value

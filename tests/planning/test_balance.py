@@ -1,0 +1,118 @@
+"""The multibody balance: the hip moved until the full model's ZMP is 1 cm inside the feet."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from stairs.exceptions import RequestError
+from stairs.planning.balance import BALANCE_MARGIN, balance_hip
+from stairs.planning.full_model import GRAVITY
+from stairs.planning.plan_result import Plan
+from stairs.planning.planner import PlannerConfig, plan
+from stairs.planning.request import parse_request
+
+
+def _cart_table(t: np.ndarray, height: float) -> object:
+    """A point mass at the hip: its ZMP is x - h x'' / g, exactly what the QP's model says."""
+
+    def evaluate(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        acc = np.gradient(np.gradient(x, t), t)
+        return x - height * acc / GRAVITY, np.full(t.size, height)
+
+    return evaluate
+
+
+def _free_reach(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    return np.zeros((2, x.size)), np.ones((2, x.size))
+
+
+def test_a_cart_table_walker_is_brought_inside_its_support_with_the_margin() -> None:
+    t = np.arange(0.0, 4.0, 0.005)
+    x = 0.3 * (1 - np.cos(np.pi * t / 4.0)) / 2  # rest to rest over 0.3 m
+    height = 0.8
+    evaluate = _cart_table(t, height)
+    zmp, h = evaluate(x)
+    # A support band that the one-mass path leaves: 4 cm wide, centred 3 cm behind it.
+    lo, hi = x - 0.05, x - 0.01
+    assert float(np.min(np.minimum(zmp - lo, hi - zmp))) < 0.0
+    moved, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), zmp, h)
+    final, _ = evaluate(moved)
+    margin = np.minimum(final - lo, hi - final)
+    assert float(margin.min()) >= BALANCE_MARGIN
+    assert report.residual == 0.0
+    assert report.margin == pytest.approx(float(margin.min()), abs=1e-12)
+    assert 1 <= report.iterations <= 3  # the model is exact here: one step, maybe a polish
+    assert report.shift == pytest.approx(float(np.abs(moved - x).max()), abs=1e-12)
+    # At rest at both ends: the shift's velocity is zero there (to the differences' O(dt^2)),
+    # against millimetres per second in between.
+    v = np.gradient(moved - x, t, edge_order=2)
+    peak = float(np.abs(v).max())
+    assert peak > 1e-3
+    assert abs(v[0]) < 0.01 * peak
+    assert abs(v[-1]) < 0.01 * peak
+
+
+def test_a_support_too_narrow_for_the_margin_is_reported_short() -> None:
+    t = np.arange(0.0, 2.0, 0.005)
+    x = np.full(t.size, 0.1)
+    evaluate = _cart_table(t, 0.8)
+    zmp, h = evaluate(x)
+    lo, hi = x - 0.008, x + 0.008  # 16 mm wide: no point is 10 mm inside
+    _, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), zmp, h)
+    assert report.residual == pytest.approx(BALANCE_MARGIN - report.margin)
+    assert report.residual > 0.0
+
+
+@pytest.fixture(scope="module")
+def balanced() -> Plan:
+    config = parse_request({"balance": "multibody", "strategies": ["circular"], "rate_hz": 250}).to_config()
+    return plan(config)
+
+
+def test_the_paper_robot_balanced_keeps_its_full_zmp_a_centimetre_inside_its_feet(balanced: Plan) -> None:
+    sp = balanced.plans["circular"]
+    assert sp.balance is not None
+    assert sp.balance.residual == 0.0
+    lo, hi = sp.support
+    assert float(np.min(np.minimum(sp.zmp_x_multibody - lo, hi - sp.zmp_x_multibody))) >= BALANCE_MARGIN
+    assert sp.metrics.zmp_margin_multibody >= BALANCE_MARGIN
+    # Independently: Pinocchio's centroidal momentum of the returned motion, differenced.
+    model = balanced.robot.planar
+    q = model.configuration(sp.points["H"], sp.joints)
+    data = model.model.createData()
+    v = np.gradient(q, sp.t, axis=0)
+    h = np.array([pin.computeCentroidalMomentum(model.model, data, qi, vi).vector for qi, vi in zip(q, v, strict=True)])
+    com = np.array([pin.centerOfMass(model.model, data, qi) for qi in q])
+    rate = np.gradient(h, sp.t, axis=0)
+    mass = pin.computeTotalMass(model.model)
+    z0 = sp.zmp_plane_z
+    zmp = com[:, 0] - ((com[:, 2] - z0) * rate[:, 0] + rate[:, 4]) / (rate[:, 2] + mass * GRAVITY)
+    inner = slice(3, -3)
+    np.testing.assert_allclose(zmp[inner], sp.zmp_x_multibody[inner], atol=5e-3)
+
+
+def test_balancing_moves_only_the_hip_along_x_and_keeps_the_feet(balanced: Plan) -> None:
+    config = dataclasses.replace(PlannerConfig(strategies=("circular",), rate_hz=250), balance="lipm")
+    lipm = plan(config)
+    sp, one = balanced.plans["circular"], lipm.plans["circular"]
+    for name in ("A1", "S1", "T1", "A2", "S2", "T2"):
+        np.testing.assert_allclose(sp.points[name], one.points[name], atol=1e-9)
+    if sp.pose.height == one.pose.height:  # the strategy's curve kept, unless the rest was lowered
+        np.testing.assert_allclose(sp.points["H"][:, 1], one.points["H"][:, 1], atol=1e-12)
+    assert sp.metrics.max_ik_error < 1e-9
+    assert sp.metrics.min_foot_clearance > 0.0
+    assert one.balance is None
+
+
+def test_an_unknown_balance_mode_is_a_schema_error_naming_the_field() -> None:
+    with pytest.raises(RequestError) as err:
+        parse_request({"balance": "sideways"})
+    assert err.value.field == "balance"
+    with pytest.raises(RequestError) as err:
+        PlannerConfig(balance="sideways")
+    assert err.value.field == "balance"
+    assert "lipm, multibody" in err.value.reason
