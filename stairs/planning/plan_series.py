@@ -18,6 +18,7 @@ SERIES_UNITS = {
     "point": "m",
     "target": "m",
     "zmp_x": "m",
+    "zmp": "m",
     "support_min": "m",
     "support_max": "m",
     "configuration": "m and rad (Pinocchio q: base position, base quaternion, joints)",
@@ -30,7 +31,8 @@ SERIES_UNITS = {
 def series_columns(sp: StrategyPlan, wanted: OutputsSpec) -> dict[str, np.ndarray]:
     """The strategy's per-sample series that ``wanted`` asks for, one array per column, named
     as the JSON document nests them (``joints.theta1``, ``points.A1.x``, ``targets.A1.z``,
-    ``zmp_x``, ``support_x.min``, ``configuration`` (n, nq), ``ik.iterations.leg1``, ...)."""
+    ``zmp_x``, ``zmp.multibody_x``, ``zmp.plane_z``, ``support_x.min``, ``configuration`` (n, nq),
+    ``ik.iterations.leg1``, ...)."""
     from stairs.robot.model import POINTS
 
     out: dict[str, np.ndarray] = {}
@@ -46,6 +48,7 @@ def series_columns(sp: StrategyPlan, wanted: OutputsSpec) -> dict[str, np.ndarra
             out[f"targets.{name}.x"], out[f"targets.{name}.z"] = value[:, 0], value[:, 1]
     if wanted.zmp:
         out["zmp_x"] = sp.zmp_x
+        out["zmp.multibody_x"], out["zmp.plane_z"] = sp.zmp_x_multibody, sp.zmp_plane_z
         out["support_x.min"], out["support_x.max"] = sp.support[0], sp.support[1]
     if wanted.configuration and sp.configuration is not None:
         out["configuration"] = sp.configuration
@@ -95,6 +98,8 @@ def series_from_document(document: dict[str, Any]) -> dict[str, dict[str, np.nda
             columns["zmp_x"] = np.asarray(body["zmp_x"], dtype=float)
             columns["support_x.min"] = np.asarray(body["support_x"]["min"], dtype=float)
             columns["support_x.max"] = np.asarray(body["support_x"]["max"], dtype=float)
+        for name, values in body.get("zmp", {}).items():
+            columns[f"zmp.{name}"] = np.asarray(values, dtype=float)
         if "configuration" in body:
             columns["configuration"] = np.asarray(body["configuration"], dtype=float)
         for kind in ("iterations", "residual"):

@@ -58,10 +58,11 @@ def test_the_arrow_stream_is_plain_arrow_with_units_and_one_batch_per_strategy(d
     units = json.loads(reader.schema.metadata[b"stairs.units"])
     assert set(units) == set(reader.schema.names) - {"strategy"}
     assert (units["t"], units["joints.theta1"], units["points.A1.x"]) == ("s", "rad", "m")
+    assert (units["zmp.multibody_x"], units["zmp.plane_z"]) == ("m", "m")
     assert set(units.values()) <= set(SERIES_UNITS.values())
     # The document leaves the series out and says where they are; metrics stay.
     document = json.loads(outputs["json"][""])
     assert document["series"] == {"format": "arrow"}
     for name, body in document["plans"].items():
-        assert not {"t", "joints", "points", "targets", "zmp_x", "support_x"} & set(body)
+        assert not {"t", "joints", "points", "targets", "zmp_x", "zmp", "support_x"} & set(body)
         assert body["metrics"] == default_plan.plans[name].metrics.as_dict()
