@@ -106,16 +106,24 @@ class BatchedWholeBodyIK:
         bounds: tuple[np.ndarray, np.ndarray],
     ) -> np.ndarray:  # fmt: skip
         """The leg network's guesses (m, k) [rad] for targets (m, 4, 4) at roots (m, 4, 4)."""
-        from stairs.ik.leg_seed_network import SAGITTAL_SPAN, LegSeedNetwork  # imports torch
+        from stairs.ik.leg_seed_network import LegSeedNetwork  # imports torch
+
+        low, high = self.seed_range(chain, leg, crouch)
+        net = LegSeedNetwork.for_chain(chain, low, high)
+        return np.clip(net.guess(np.linalg.inv(root) @ target), bounds[0], bounds[1])
+
+    def seed_range(self, chain: LegChain, leg: int, crouch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The joint range (k,), (k,) [rad] a leg's seed network is trained on: the pitch joints
+        (hip, knee, ankle) within SAGITTAL_SPAN of the crouch and their limits, the others at it."""
+        from stairs.ik.leg_seed_network import SAGITTAL_SPAN
 
         model = self.robot.model
         names = self.robot.description.legs[leg]
         pitch = {model.joints[model.getJointId(j)].idx_q for j in (names.hip, names.knee, names.ankle)}
         rest = crouch[chain.q_index]
         span = np.array([SAGITTAL_SPAN if i in pitch else 0.0 for i in chain.q_index])
-        low, high = np.maximum(bounds[0], rest - span), np.minimum(bounds[1], rest + span)
-        net = LegSeedNetwork.for_chain(chain, low, high)
-        return np.clip(net.guess(np.linalg.inv(root) @ target), bounds[0], bounds[1])
+        lower, upper = model.lowerPositionLimit[chain.q_index], model.upperPositionLimit[chain.q_index]
+        return np.maximum(lower, rest - span), np.minimum(upper, rest + span)
 
     def _coarse(
         self, chain: LegChain, root: np.ndarray, target: np.ndarray, q: np.ndarray,

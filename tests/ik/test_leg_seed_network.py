@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import stairs.ik.network_cache as network_cache
-from stairs.ik.leg_seed_network import SAGITTAL_SPAN, LegSeedNetwork
+from stairs.ik.leg_seed_network import LegSeedNetwork
 from stairs.robot.batched_whole_body_ik import BatchedWholeBodyIK
 from stairs.robot.leg_chain import LegChain
 from stairs.robot.real_robot import RealRobot
@@ -17,13 +17,9 @@ from tests.robot.test_whole_body_ik import _trajectory, assert_reaches
 def _leg(robot: RealRobot, leg: int) -> tuple[LegChain, np.ndarray, np.ndarray, np.ndarray]:
     model = robot.model
     chain = LegChain.build(model, robot.sole_ids[leg], robot.leg_q[leg])
-    names = robot.description.legs[leg]
-    pitch = {model.joints[model.getJointId(j)].idx_q for j in (names.hip, names.knee, names.ankle)}
-    rest = WholeBodyIK(robot).crouch()[chain.q_index]
-    span = np.array([SAGITTAL_SPAN if i in pitch else 0.0 for i in chain.q_index])
-    low = np.maximum(model.lowerPositionLimit[chain.q_index], rest - span)
-    high = np.minimum(model.upperPositionLimit[chain.q_index], rest + span)
-    return chain, low, high, rest
+    crouch = WholeBodyIK(robot).crouch()
+    low, high = BatchedWholeBodyIK(robot).seed_range(chain, leg, crouch)
+    return chain, low, high, crouch[chain.q_index]
 
 
 def test_the_guess_is_near_the_joints_of_held_out_poses_and_far_nearer_than_the_crouch() -> None:
