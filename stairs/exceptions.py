@@ -120,10 +120,17 @@ class Unbalanced(InfeasiblePlan):
         margin: the least margin reached, in [m] (negative: outside the support).
         required: the margin asked, in [m].
         index: the sample where the margin is least. time: its time, in [s].
+        limit: the constraint that stops it there: ``"support"`` (the support polygon is too
+            narrow for the margin), ``"leg 1 reach"`` / ``"leg 2 reach"`` (that leg cannot
+            stretch to carry the hip further).
     """
 
-    def __init__(self, strategy: str, iterations: int, margin: float, required: float, index: int, time: float) -> None:
+    def __init__(
+        self, strategy: str, iterations: int, margin: float, required: float, index: int, time: float,
+        limit: str = "support",
+    ) -> None:  # fmt: skip
         self.strategy = strategy
+        self.limit = limit
         self.iterations = iterations
         self.margin = margin
         self.required = required
@@ -133,7 +140,8 @@ class Unbalanced(InfeasiblePlan):
             "balance",
             f"{strategy}: the multibody ZMP stays at best {margin * 1e3:.1f} mm inside the support polygon "
             f"(required {required * 1e3:.1f} mm) after {iterations} balance steps; least at t = {time:.4f} s "
-            f'(sample {index}); use "balance": "lipm" for the one-mass plan, or other stairs or timing',
+            f'(sample {index}), held back by {limit}; use "balance": "lipm" for the one-mass plan, or other '
+            "stairs or timing",
         )
 
 

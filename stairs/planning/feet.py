@@ -53,6 +53,13 @@ class FeetTrajectory:
     events: tuple[PhaseEvent, ...]
     shapes: tuple[SwingShape, ...] = ()
 
+    def at(self, index: np.ndarray) -> FeetTrajectory:
+        """The same feet at the samples ``index`` only (the swings and events as they are)."""
+        return replace(
+            self, ankle=self.ankle[:, index], sole=self.sole[:, index], toe=self.toe[:, index],
+            contact=self.contact[:, index],
+        )  # fmt: skip
+
     @classmethod
     def plan(
         cls,

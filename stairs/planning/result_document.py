@@ -65,6 +65,7 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
     if sp.balance is not None:
         out["balance"].update(
             iterations=sp.balance.iterations,
+            evaluations=sp.balance.evaluations,
             margin=sp.balance.margin,
             residual=sp.balance.residual,
             max_hip_shift=sp.balance.shift,

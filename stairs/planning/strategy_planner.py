@@ -134,17 +134,18 @@ def _balanced(
     lowered = 0.0
     while True:
         try:
+            if lowered > 0.0:
+                pose = HipPose(pose.forward, ctx.initial.height - lowered)
+                check_height(pose.height, ctx.legs, ctx.stairs.rise)
+                motion = HipMotion.plan(ctx.t, ctx.steps, ctx.stairs, ctx.config.timing, pose, STRATEGIES[name])
+                body = _body(name, ctx, motion)
+                com, zmp = _multibody(ctx, body)
             moved, moved_body, moved_com, moved_zmp, report = _balance(name, ctx, motion, body, com, zmp)
             return moved, pose, moved_body, moved_com, moved_zmp, report
         except (Unbalanced, TargetOutOfReach, RobotCannotFollow):
             if lowered + _LOWERING_STEP > BALANCE_LOWERING + 1e-12:
                 raise
         lowered += _LOWERING_STEP
-        pose = HipPose(pose.forward, pose.height - _LOWERING_STEP)
-        check_height(pose.height, ctx.legs, ctx.stairs.rise)
-        motion = HipMotion.plan(ctx.t, ctx.steps, ctx.stairs, ctx.config.timing, pose, STRATEGIES[name])
-        body = _body(name, ctx, motion)
-        com, zmp = _multibody(ctx, body)
 
 
 def _balance(
@@ -156,12 +157,19 @@ def _balance(
     support = support_interval(body.points, ctx.feet.contact, ctx.robot.heel)  # the feet do not move
     latest: dict[str, tuple[HipMotion, _Body, np.ndarray, np.ndarray]] = {"path": (motion, body, com, zmp)}
 
-    def evaluate(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def evaluate(x: np.ndarray, index: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
         moved = replace(motion, hip=np.column_stack([x, motion.hip[:, 1]]))
-        moved_body = _body(name, ctx, moved)
-        moved_com, moved_zmp = _multibody(ctx, moved_body)
-        latest["path"] = (moved, moved_body, moved_com, moved_zmp)
-        return moved_zmp, moved_com[:, 2] - plane
+        if index is None:
+            moved_body = _body(name, ctx, moved)
+            moved_com, moved_zmp = _multibody(ctx, moved_body)
+            latest["path"] = (moved, moved_body, moved_com, moved_zmp)
+            return moved_zmp, moved_com[:, 2] - plane
+        # The same stages on fewer samples: a context of its own (its warnings are not the plan's).
+        few = replace(ctx, t=ctx.t[index], feet=ctx.feet.at(index), warnings=[])
+        part = replace(moved, hip=moved.hip[index], zmp=moved.zmp[index])
+        part_body = _body(name, few, part)
+        part_com, part_zmp = _multibody(few, part_body)
+        return part_zmp, part_com[:, 2] - plane[index]
 
     # Each leg within the reach the hip path was planned to (its knee bent KNEE_LIMIT at least).
     h = ctx.robot.ankle_height
@@ -177,8 +185,10 @@ def _balance(
     _, report = balance_hip(ctx.t, motion.hip[:, 0], evaluate, reach, support, zmp, com[:, 2] - plane)
     moved, moved_body, moved_com, moved_zmp = latest["path"]
     if report.residual > 0.0:
-        worst = int(np.argmin(np.minimum(moved_zmp - support[0], support[1] - moved_zmp)))
-        raise Unbalanced(name, report.iterations, report.margin, BALANCE_MARGIN, worst, float(ctx.t[worst]))
+        raise Unbalanced(
+            name, report.iterations, report.margin, BALANCE_MARGIN, report.index, float(ctx.t[report.index]),
+            report.limit,
+        )  # fmt: skip
     # The one-mass ZMP of the moved hip, for the record beside the multibody one.
     hip = moved.hip
     acc = np.gradient(np.gradient(hip, ctx.t, axis=0), ctx.t, axis=0)

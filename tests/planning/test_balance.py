@@ -19,9 +19,12 @@ from stairs.planning.request import parse_request
 def _cart_table(t: np.ndarray, height: float) -> object:
     """A point mass at the hip: its ZMP is x - h x'' / g, exactly what the QP's model says."""
 
-    def evaluate(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        acc = np.gradient(np.gradient(x, t), t)
-        return x - height * acc / GRAVITY, np.full(t.size, height)
+    def evaluate(x: np.ndarray, index: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        # On the samples asked only, as the planner evaluates its model (coarse samples
+        # difference differently: the balance must correct for that).
+        tt, xx = (t, x) if index is None else (t[index], x[index])
+        acc = np.gradient(np.gradient(xx, tt), tt)
+        return xx - height * acc / GRAVITY, np.full(tt.size, height)
 
     return evaluate
 
@@ -41,6 +44,8 @@ def test_a_cart_table_walker_is_brought_inside_its_support_with_the_margin() -> 
     assert float(np.min(np.minimum(zmp - lo, hi - zmp))) < 0.0
     moved, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), zmp, h)
     final, _ = evaluate(moved)
+    assert report.limit == ""
+    assert report.evaluations >= 2  # accepted on every sample, not on the coarse ones
     margin = np.minimum(final - lo, hi - final)
     assert float(margin.min()) >= BALANCE_MARGIN
     assert report.residual == 0.0
@@ -65,6 +70,28 @@ def test_a_support_too_narrow_for_the_margin_is_reported_short() -> None:
     _, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), zmp, h)
     assert report.residual == pytest.approx(BALANCE_MARGIN - report.margin)
     assert report.residual > 0.0
+    assert report.limit == "support"
+
+
+def test_a_leg_at_its_reach_that_holds_the_hip_back_is_named() -> None:
+    t = np.arange(0.0, 2.0, 0.005)
+    x = np.full(t.size, 0.1)
+    evaluate = _cart_table(t, 0.8)
+    zmp, h = evaluate(x)
+    lo, hi = x + 0.02, x + 0.06  # the ZMP must move 3-5 cm forward ...
+
+    def leg_one_straight(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        # ... but leg 1 (its ankle behind the hip) may not stretch: dx <= 0 where t > 0.5 s.
+        slope = np.zeros((2, x.size))
+        slope[0] = 1.0
+        room = np.ones((2, x.size))
+        room[0, t > 0.5] = 0.0
+        return slope, room
+
+    moved, report = balance_hip(t, x, evaluate, leg_one_straight, (lo, hi), zmp, h)
+    assert report.residual > 0.0
+    assert report.limit == "leg 1 reach"
+    assert float(np.max((moved - x)[t > 0.5])) <= 1e-9  # the hard row held
 
 
 @pytest.fixture(scope="module")

@@ -1,0 +1,171 @@
+"""One step of the multibody balance: a QP for a smooth shift of the hip's x."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from stairs.planning.full_model import GRAVITY
+
+__all__ = ["HipShiftQP", "ShiftStep"]
+
+KNOT_S = 0.1
+"""[s] between the knots of the cubic B-spline of the hip shift. Finer knots let the shift
+swing between the rows (its acceleration moves the ZMP): at 0.04 s the ZMP of a step fell
+46 mm short between rows 10 ms apart, at 0.1 s 0.5 mm (measured on the paper robot's
+default stairs), and the QP is 8x faster."""
+
+_SHIFT_ACCELERATION_WEIGHT = 0.1**2  # [s^4]: smoothness against size of each shift
+# Cost of each metre the margin rows fall short, linear and quadratic: large against the
+# shift's own cost (mean square metres), so they fall short only where the hard rows leave no way.
+_SHORT_LINEAR = 1e3
+_SHORT_QUADRATIC = 1e6
+_TIGHT_ROOM = 0.02  # [m]: a leg's reach is a row where it has less room than this
+_REACH_S = 0.002  # [s] between the reach rows of a leg near its reach
+
+
+@dataclass(frozen=True)
+class ShiftStep:
+    """What one QP gave.
+
+    Attributes:
+        shift: (n,) change of the hip x at every sample [m].
+        short: most a margin row falls short of its bound [m] (0: the linearised step meets them all).
+        index: a sample where it falls shortest. reach: the leg (1 or 2) whose reach holds the
+            step back (its rows active), 0 for none (the support polygon is too narrow).
+        status: the solver's return status.
+    """
+
+    shift: np.ndarray
+    short: float
+    index: int
+    reach: int
+    status: str
+
+
+class HipShiftQP:
+    """A uniform cubic B-spline shift of the hip x over the plan's times ``t`` [s], at rest at
+    both ends (zero velocity and acceleration), and the QP that picks its coefficients.
+
+    The QP (CasADi ``conic`` with DAQP, a dual active-set method: 1 s a step at 1 kHz where
+    OSQP and HiGHS took 5-20 s on the dense form) minimises the shift's mean square plus its
+    acceleration's (weighted) under the cart-table response of the ZMP to a shift of the whole
+    body, ``dp = dx - h / g d2x/dt2``, at the rows given. The margin rows are soft (one slack,
+    costed far above the shift) so that the QP always has an answer and says where and by how
+    much the margin cannot be had; the legs' reach (linearised) and the rest at the ends are
+    hard.
+    """
+
+    def __init__(self, t: np.ndarray) -> None:
+        self.t = t
+        span = float(t[-1] - t[0])
+        self.h = span / max(1, round(span / KNOT_S))
+        self.count = round(span / self.h) + 3
+
+    def _local(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        u = (times - self.t[0]) / self.h
+        j = np.clip(np.floor(u).astype(int), 0, self.count - 4)
+        return j, u - j
+
+    def matrices(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Values and second derivatives [1/s^2] (m, count) of every basis function at ``times``."""
+        j, s = self._local(times)
+        value = np.zeros((times.size, self.count))
+        acc = np.zeros((times.size, self.count))
+        weights = [(1 - s) ** 3 / 6, (3 * s**3 - 6 * s**2 + 4) / 6, (-3 * s**3 + 3 * s**2 + 3 * s + 1) / 6, s**3 / 6]
+        second = [1 - s, 3 * s - 2, 1 - 3 * s, s]
+        rows = np.arange(times.size)
+        for k in range(4):
+            value[rows, j + k] = weights[k]
+            acc[rows, j + k] = second[k] / self.h**2
+        return value, acc
+
+    def shift(self, coefficients: np.ndarray, times: np.ndarray) -> np.ndarray:
+        """The shift [m] at ``times`` (four basis functions a sample: no dense matrix)."""
+        j, s = self._local(times)
+        weights = ((1 - s) ** 3 / 6, (3 * s**3 - 6 * s**2 + 4) / 6, (-3 * s**3 + 3 * s**2 + 3 * s + 1) / 6, s**3 / 6)
+        return np.asarray(sum(w * coefficients[j + k] for k, w in enumerate(weights)))
+
+    def solve(
+        self,
+        rows: np.ndarray,
+        regular: np.ndarray,
+        bounds: tuple[np.ndarray, np.ndarray],
+        height: np.ndarray,
+        slope: np.ndarray,
+        room: np.ndarray,
+    ) -> ShiftStep:
+        """The step over samples ``rows`` (indices into ``t``): there ``lo <= dp <= hi``
+        (``bounds``, (n,) [m], the ZMP's change asked) softly, each leg's ``slope * dx <= room``
+        (2, n) hard where its room is tight; ``regular`` (indices) are the samples the cost is
+        taken over (evenly spaced, so that it does not depend on where rows cluster)."""
+        import casadi as ca
+
+        lo, hi = bounds[0][rows], bounds[1][rows]
+        value, acc = self.matrices(self.t[rows])
+        response = value - (height[rows] / GRAVITY)[:, None] * acc
+        room = np.maximum(room, 0.0)  # a leg at its reach now may not stretch further, nor need to shrink
+        # Reach rows on every sample where a leg is nearly straight (at most _REACH_S apart):
+        # its room changes fast there (a landing foot), and a shift between the margin rows
+        # could stretch it past its reach.
+        every = max(1, round(_REACH_S / float(self.t[1] - self.t[0]))) if self.t.size > 1 else 1
+        tight = [np.flatnonzero(room[leg] < _TIGHT_ROOM)[::every] for leg in (0, 1)]
+        legs = [slope[leg, r][:, None] * self.matrices(self.t[r])[0] for leg, r in enumerate(tight)]
+        m, k = rows.size, self.count
+        ends = self._ends()
+        one = np.ones((m, 1))
+        # One slack for all margin rows (the most any falls short): a slack per row made the QP
+        # 7x larger and DAQP stopped at its iteration limit.
+        a = np.block([
+            [response, one],
+            [response, -one],
+            *[[rows_, np.zeros((rows_.shape[0], 1))] for rows_ in legs],
+            [ends, np.zeros((ends.shape[0], 1))],
+        ])  # fmt: skip
+        inf = np.inf
+        reach_rows = tight[0].size + tight[1].size
+        lower = np.r_[lo, np.full(m, -inf), np.full(reach_rows, -inf), np.zeros(ends.shape[0])]
+        upper = np.r_[np.full(m, inf), hi, room[0, tight[0]], room[1, tight[1]], np.zeros(ends.shape[0])]
+        reg_value, reg_acc = self.matrices(self.t[regular])
+        hess = np.zeros((k + 1, k + 1))
+        hess[:k, :k] = (reg_value.T @ reg_value + _SHIFT_ACCELERATION_WEIGHT * reg_acc.T @ reg_acc) / regular.size
+        hess[:k, :k] += 1e-9 * np.eye(k)
+        hess[k, k] = _SHORT_QUADRATIC
+        g = np.r_[np.zeros(k), _SHORT_LINEAR]
+        r_, c_ = np.nonzero(a)
+        a_dm = ca.DM.triplet(r_.tolist(), c_.tolist(), a[r_, c_], a.shape[0], k + 1)
+        h_dm = ca.sparsify(ca.DM(hess))
+        solver = ca.conic("balance", "daqp", {"h": h_dm.sparsity(), "a": a_dm.sparsity()}, {"error_on_fail": False})
+        lbx = np.r_[np.full(k, -inf), 0.0]
+        out = solver(h=h_dm, g=g, a=a_dm, lba=lower, uba=upper, lbx=lbx, ubx=np.full(k + 1, inf))
+        stats = solver.stats()
+        status = str(stats.get("return_status", ""))
+        if not stats.get("success", False):
+            # No shift at all meets the hard rows (room >= 0), so this is the solver's failure.
+            return ShiftStep(np.zeros(self.t.size), np.inf, int(rows[0]), 0, status)
+        solution = np.asarray(out["x"]).ravel()
+        coefficients, slack = solution[:k], float(solution[k])
+        # Where the margin falls shortest under this step's model.
+        dp = response @ coefficients
+        worst = int(np.argmax(np.maximum(lo - dp, dp - hi)))
+        index = int(rows[worst])
+        # The slack is one for all rows, so where it falls short says little: what holds it is
+        # a leg's reach when any of its rows is active (the leg with more of them), else the
+        # support polygon with the rest at the ends.
+        active = [
+            int(np.sum(slope[leg, r] * self.shift(coefficients, self.t[r]) >= room[leg, r] - 1e-6))
+            for leg, r in enumerate(tight)
+        ]
+        reach = 0 if slack <= 0.0 or max(active) == 0 else 1 + int(np.argmax(active))
+        return ShiftStep(self.shift(coefficients, self.t), slack, index, reach, status)
+
+    def _ends(self) -> np.ndarray:
+        """Rows that hold the shift's velocity and acceleration at zero at both ends."""
+        first = np.zeros((2, self.count))
+        first[0, :3] = (-0.5 / self.h, 0.0, 0.5 / self.h)
+        first[1, :3] = (1 / self.h**2, -2 / self.h**2, 1 / self.h**2)
+        last = np.zeros((2, self.count))
+        last[0, -3:] = (-0.5 / self.h, 0.0, 0.5 / self.h)
+        last[1, -3:] = (1 / self.h**2, -2 / self.h**2, 1 / self.h**2)
+        return np.vstack([first, last])
