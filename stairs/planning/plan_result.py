@@ -40,7 +40,8 @@ class StrategyPlan:
         com: (n, 3) true centre of mass of the full model (the real robot, or the paper's
             nine links), in [m].
         zmp_x_multibody: (n,) ZMP x of the full model, in [m].
-        configuration: (n, nq) the real robot's Pinocchio configurations (None for the paper's).
+        configuration: (n, nq) the robot model's Pinocchio configurations (the paper robot's
+            planar model, a real robot's model as example-robot-data loads it).
         foot_distance: per leg, coal's distance of the swinging foot from the stairs and its
             closest instant (stairs/planning/coal_collision.py).
         zmp_plane_z: (n,) height [m] of the ground plane both ZMPs are taken on.

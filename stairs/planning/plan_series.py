@@ -21,7 +21,7 @@ SERIES_UNITS = {
     "zmp": "m",
     "support_min": "m",
     "support_max": "m",
-    "configuration": "m and rad (Pinocchio q: base position, base quaternion, joints)",
+    "configuration": "m and rad (Pinocchio q: base position [m], base quaternion, joints [rad])",
     "ik_iterations": "1",
     "ik_residual": "m",
 }

@@ -116,7 +116,10 @@ class OutputsSpec(_Strict):
     ik: bool = False
     """Per-sample solver iterations and residuals [m] of both legs."""
     configuration: bool = False
-    """A real robot's Pinocchio configurations per sample (base pose, then its joints in [rad])."""
+    """The robot model's Pinocchio configuration q per sample: for a real robot the model as
+    ``example_robot_data.load(name)`` gives it (base position [m], base quaternion, then its
+    joints [rad]); for the paper robot its planar model (hip x, z [m], then the joints
+    theta1..theta9 in the model's order [rad]), so that anyone can recompute the ZMP."""
     format: Literal["json", "arrow"] = "json"
     """Where the per-sample series go: the JSON document (``json``), or an Apache Arrow IPC
     stream beside it (``arrow``: ``plan.arrow``, the service's reply of encoding

@@ -57,7 +57,6 @@ def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
         motion, pose, body, com, zmp_multibody, balance = _balanced(name, ctx, motion, pose, body, com, zmp_multibody)
         ctx.clock.lap("balance")
     joints, iterations, residual, points, q_full = body
-    configuration = q_full if ctx.robot.reports_configuration else None
     clearance, distances = _swing_checks(ctx, points, q_full, residual)
     targets = {"A1": ctx.feet.ankle[0], "A2": ctx.feet.ankle[1]}
     if pose.height < ctx.initial.height - 1e-9:
@@ -83,7 +82,7 @@ def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
         metrics=metrics,
         com=com,
         zmp_x_multibody=zmp_multibody,
-        configuration=configuration,
+        configuration=q_full,
         foot_distance=distances,
         zmp_plane_z=ground_plane(points, ctx.feet.contact),
         balance=balance,
@@ -132,6 +131,10 @@ def _balanced(
     height lowered (the strategy's curve kept: it is the adaptive height's lever, and a lower
     hip leaves the legs room to move forward and back), up to BALANCE_LOWERING in all."""
     lowered = 0.0
+    # What to refuse with when no height works: the attempt that came closest to the margin
+    # (its constraint named), else the first failure.
+    closest: Unbalanced | None = None
+    first: InfeasiblePlan | None = None
     while True:
         try:
             if lowered > 0.0:
@@ -142,9 +145,12 @@ def _balanced(
                 com, zmp = _multibody(ctx, body)
             moved, moved_body, moved_com, moved_zmp, report = _balance(name, ctx, motion, body, com, zmp)
             return moved, pose, moved_body, moved_com, moved_zmp, report
-        except (Unbalanced, TargetOutOfReach, RobotCannotFollow):
+        except (Unbalanced, TargetOutOfReach, RobotCannotFollow) as err:
+            first = first or err
+            if isinstance(err, Unbalanced) and (closest is None or err.margin > closest.margin):
+                closest = err
             if lowered + _LOWERING_STEP > BALANCE_LOWERING + 1e-12:
-                raise
+                raise (closest or first) from None
         lowered += _LOWERING_STEP
 
 

@@ -83,10 +83,6 @@ class PaperRobot(Robot):
     def urdf_text(self) -> str:
         return to_urdf(self.parameters, name=PAPER_ROBOT)
 
-    @property
-    def reports_configuration(self) -> bool:
-        return False  # the planar configuration is the joints and points already in the result
-
     def foot_objects(self) -> tuple[list[tuple[int, pin.GeometryObject]], float]:
         """A thin capsule along each foot link (sole A->S, toe S->T), padded by its radius."""
         p, model = self.parameters, self.planar.model

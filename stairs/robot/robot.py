@@ -126,11 +126,6 @@ class Robot(ABC):
         robot has it cheaper than Pinocchio per sample; None (the default): it has not."""
         return None
 
-    @property
-    def reports_configuration(self) -> bool:
-        """Whether a plan's ``configuration`` is this robot's own (not the planar model's)."""
-        return True
-
     def notes(self, theta_b: float) -> list[str]:
         """What a plan for this robot should say in its warnings; ``theta_b`` [rad] is the plan's
         lift-off pitch."""

@@ -12,9 +12,12 @@ Entity tree (one subtree per strategy ``<s>``):
   package, moved on ``t`` (:mod:`stairs.service.robot_meshes`).
 - ``/<s>/robot/{torso,leg1,leg2}``: the same links as line strips (a light stick figure), on ``t``.
 - ``/<s>/paths/{hip,ankle1,ankle2,toe1,toe2}``: point paths at the animation rate, static.
-- ``/<s>/zmp/point``, ``/<s>/support/edges``: the ZMP and the support polygon on the ground, on ``t``.
+- ``/<s>/zmp/point`` (one-mass, red), ``/<s>/zmp/multibody_point`` (the full model's, orange, on
+  the ground plane it is taken on), ``/<s>/support/edges``: both ZMPs and the support polygon on
+  the ground, on ``t``.
 - ``/<s>/joints/{angle,velocity,acceleration,jerk}``: theta1..theta4 in [rad], [rad/s],
-  [rad/s^2], [rad/s^3]; ``/<s>/hip/height`` [m]; ``/<s>/zmp/x`` ZMP and support edges [m].
+  [rad/s^2], [rad/s^3]; ``/<s>/hip/height`` [m]; ``/<s>/zmp/x`` one-mass ZMP and support edges,
+  ``/<s>/zmp/multibody_x`` the multibody ZMP, in [m].
 - ``/<s>/events``: phase changes as text log entries.
 """
 
@@ -72,6 +75,7 @@ def _blueprint(strategies: list[str], robot_name: str) -> rrb.Blueprint:
                 f"/{s}/robot/**",
                 f"/{s}/paths/**",
                 f"/{s}/zmp/point",
+                f"/{s}/zmp/multibody_point",
                 f"/{s}/support/**",
             ],
         )
@@ -83,7 +87,9 @@ def _blueprint(strategies: list[str], robot_name: str) -> rrb.Blueprint:
             rrb.TimeSeriesView(name=f"{s}: velocities", origin=f"/{s}/joints/velocity"),
             rrb.TimeSeriesView(name=f"{s}: accelerations", origin=f"/{s}/joints/acceleration"),
             rrb.TimeSeriesView(name=f"{s}: jerks", origin=f"/{s}/joints/jerk"),
-            rrb.TimeSeriesView(name=f"{s}: hip height, ZMP, support", contents=[f"/{s}/hip/**", f"/{s}/zmp/x"]),
+            rrb.TimeSeriesView(
+                name=f"{s}: hip height, ZMP, support", contents=[f"/{s}/hip/**", f"/{s}/zmp/x", f"/{s}/zmp/multibody_x"]
+            ),
             name=s,
         )
         for s in strategies
@@ -160,12 +166,9 @@ def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_pa
     full = [rr.TimeColumn("t", duration=t)]
 
     robot = plan.robot
-    if robot.reports_configuration:
-        if sp.configuration is None:
-            raise ValueError(f"{name}: a plan for {robot.name} carries no configuration")
-        q = sp.configuration[frames]
-    else:
-        q = robot.planar.configuration(sp.points["H"][frames], sp.joints[frames])
+    if sp.configuration is None:
+        raise ValueError(f"{name}: a plan for {robot.name} carries no configuration")
+    q = sp.configuration[frames]
     if urdf_path is not None:
         # The prefix is one entity-path part: rerun escapes any slash in it.
         tree = rru.UrdfTree.from_file_path(
@@ -203,6 +206,18 @@ def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_pa
     zmp = np.stack([sp.zmp_x[frames], plan.stairs.surface(sp.zmp_x[frames])], axis=1)
     rr.send_columns(f"/{name}/zmp/point", indexes=anim, columns=rr.Points3D.columns(positions=_xyz(zmp)), recording=rec)
     rec.log(f"/{name}/zmp/point", rr.Points3D.from_fields(colors=[(220, 30, 30)], radii=[0.012]), static=True)
+    # The full model's ZMP beside the one-mass one, on the ground plane it is taken on.
+    multibody = sp.zmp_x_multibody[frames]
+    plane = sp.zmp_plane_z[frames]
+    rr.send_columns(
+        f"/{name}/zmp/multibody_point",
+        indexes=anim,
+        columns=rr.Points3D.columns(positions=_xyz(np.stack([multibody, plane], axis=1))),
+        recording=rec,
+    )
+    rec.log(
+        f"/{name}/zmp/multibody_point", rr.Points3D.from_fields(colors=[(230, 140, 20)], radii=[0.012]), static=True
+    )
     lo, hi = sp.support[0][frames], sp.support[1][frames]
     # Each edge on the tread under it (the support may span two treads in double support).
     low_edge = np.stack([lo, plan.stairs.surface(lo)], axis=1)
@@ -230,12 +245,16 @@ def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_pa
     rec.log(f"/{name}/hip/height", rr.SeriesLines(names=["hip height above the stairs"]), static=True)
     height = sp.points["H"][frames, 1] - ground
     rr.send_columns(f"/{name}/hip/height", indexes=anim, columns=rr.Scalars.columns(scalars=height), recording=rec)
-    rec.log(f"/{name}/zmp/x", rr.SeriesLines(names=["ZMP x", "support min x", "support max x"]), static=True)
+    rec.log(f"/{name}/zmp/x", rr.SeriesLines(names=["ZMP x (one-mass)", "support min x", "support max x"]), static=True)
     rr.send_columns(
         f"/{name}/zmp/x",
         indexes=anim,
         columns=rr.Scalars.columns(scalars=np.stack([sp.zmp_x[frames], lo, hi], axis=1)),
         recording=rec,
+    )
+    rec.log(f"/{name}/zmp/multibody_x", rr.SeriesLines(names=["ZMP x (multibody)"]), static=True)
+    rr.send_columns(
+        f"/{name}/zmp/multibody_x", indexes=anim, columns=rr.Scalars.columns(scalars=multibody), recording=rec
     )
 
     events = plan.feet.events

@@ -14,6 +14,9 @@ from stairs.planning.full_model import GRAVITY
 from stairs.planning.plan_result import Plan
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.planning.request import parse_request
+from stairs.planning.result_document import result_document
+from stairs.robot.parameters import BipedParameters
+from stairs.robot.urdf import to_urdf
 
 
 def _cart_table(t: np.ndarray, height: float) -> object:
@@ -94,32 +97,62 @@ def test_a_leg_at_its_reach_that_holds_the_hip_back_is_named() -> None:
     assert float(np.max((moved - x)[t > 0.5])) <= 1e-9  # the hard row held
 
 
+BALANCED_REQUEST = {
+    "balance": "multibody",
+    "strategies": ["circular"],
+    "rate_hz": 250,
+    "outputs": {"zmp": True, "configuration": True},
+}
+
+
 @pytest.fixture(scope="module")
 def balanced() -> Plan:
-    config = parse_request({"balance": "multibody", "strategies": ["circular"], "rate_hz": 250}).to_config()
-    return plan(config)
+    return plan(parse_request(BALANCED_REQUEST).to_config())
+
+
+def _pinocchio_zmp(model: pin.Model, t: np.ndarray, q: np.ndarray, plane: np.ndarray) -> np.ndarray:
+    """The multibody ZMP x [m] from Pinocchio's CoM and centroidal momentum of ``q`` (n, nq),
+    velocities by central differences on the configuration space (one-sided at the ends)."""
+    data = model.createData()
+    n = q.shape[0]
+    v = np.empty((n, model.nv))
+    for i in range(n):
+        a, b = max(0, i - 1), min(n - 1, i + 1)
+        v[i] = pin.difference(model, q[a], q[b]) / (t[b] - t[a])
+    h = np.array([pin.computeCentroidalMomentum(model, data, qi, vi).vector for qi, vi in zip(q, v, strict=True)])
+    com = np.array([pin.centerOfMass(model, data, qi) for qi in q])
+    rate = np.gradient(h, t, axis=0)
+    mass = pin.computeTotalMass(model)
+    return com[:, 0] - ((com[:, 2] - plane) * rate[:, 0] + rate[:, 4]) / (rate[:, 2] + mass * GRAVITY)
 
 
 def test_the_paper_robot_balanced_keeps_its_full_zmp_a_centimetre_inside_its_feet(balanced: Plan) -> None:
     sp = balanced.plans["circular"]
     assert sp.balance is not None
     assert sp.balance.residual == 0.0
+    assert sp.balance.limit == ""
     lo, hi = sp.support
     assert float(np.min(np.minimum(sp.zmp_x_multibody - lo, hi - sp.zmp_x_multibody))) >= BALANCE_MARGIN
     assert sp.metrics.zmp_margin_multibody >= BALANCE_MARGIN
-    # Independently: Pinocchio's centroidal momentum of the returned motion, differenced.
-    model = balanced.robot.planar
-    q = model.configuration(sp.points["H"], sp.joints)
-    data = model.model.createData()
-    v = np.gradient(q, sp.t, axis=0)
-    h = np.array([pin.computeCentroidalMomentum(model.model, data, qi, vi).vector for qi, vi in zip(q, v, strict=True)])
-    com = np.array([pin.centerOfMass(model.model, data, qi) for qi in q])
-    rate = np.gradient(h, sp.t, axis=0)
-    mass = pin.computeTotalMass(model.model)
-    z0 = sp.zmp_plane_z
-    zmp = com[:, 0] - ((com[:, 2] - z0) * rate[:, 0] + rate[:, 4]) / (rate[:, 2] + mass * GRAVITY)
-    inner = slice(3, -3)
-    np.testing.assert_allclose(zmp[inner], sp.zmp_x_multibody[inner], atol=5e-3)
+
+
+def test_the_returned_configuration_gives_the_returned_multibody_zmp_to_anyone(balanced: Plan) -> None:
+    """Independently, from the result document alone: the paper robot's model rebuilt from its
+    URDF, the ZMP from Pinocchio's centroidal momentum of the returned configuration."""
+    doc = result_document(parse_request(BALANCED_REQUEST), balanced)["plans"]["circular"]
+    t = np.asarray(doc["t"])
+    q = np.asarray(doc["configuration"])
+    model = pin.buildModelFromXML(to_urdf(BipedParameters()))
+    assert q.shape == (t.size, model.nq)
+    plane = np.asarray(doc["zmp"]["plane_z"])
+    zmp = _pinocchio_zmp(model, t, q, plane)
+    inner = slice(3, -3)  # the one-sided differences at the ends are first order
+    np.testing.assert_allclose(zmp[inner], np.asarray(doc["zmp"]["multibody_x"])[inner], atol=5e-3)
+    lo, hi = np.asarray(doc["support_x"]["min"]), np.asarray(doc["support_x"]["max"])
+    assert float(np.min(np.minimum(zmp - lo, hi - zmp)[inner])) >= BALANCE_MARGIN
+    assert doc["balance"]["mode"] == "multibody"
+    assert doc["balance"]["residual"] == 0.0
+    assert doc["balance"]["evaluations"] >= 2
 
 
 def test_balancing_moves_only_the_hip_along_x_and_keeps_the_feet(balanced: Plan) -> None:

@@ -71,6 +71,8 @@ def test_entities_and_recording_id(rrd: Path, small_plan: Plan) -> None:
             f"/{name}/hip/height",
             f"/{name}/zmp/x",
             f"/{name}/zmp/point",
+            f"/{name}/zmp/multibody_x",
+            f"/{name}/zmp/multibody_point",
             f"/{name}/support/edges",
             f"/{name}/events",
         }
@@ -96,6 +98,13 @@ def test_static_parts_and_series_equal_the_result_json(chunks: dict[str, list], 
         frames = int(np.ceil(sp.t.size / round(200 / ANIMATION_RATE_HZ)))
         assert _times(chunks[f"/{name}/robot/leg1"]).size == frames
         assert _times(chunks[f"/{name}/urdf_joints/K1"]).size == frames
+        # Both ZMPs: the multibody one as the plan has it, on its ground plane.
+        step = round(200 / ANIMATION_RATE_HZ)
+        multibody = np.array(_column(chunks[f"/{name}/zmp/multibody_x"], "Scalars:scalars")).ravel()
+        np.testing.assert_array_equal(multibody, sp.zmp_x_multibody[::step])
+        points = np.array(_column(chunks[f"/{name}/zmp/multibody_point"], "Points3D:positions")).reshape(-1, 3)
+        np.testing.assert_array_equal(points[:, 0], sp.zmp_x_multibody[::step].astype(np.float32))  # rerun's positions
+        np.testing.assert_array_equal(points[:, 2], sp.zmp_plane_z[::step].astype(np.float32))
         texts = [row[0] for row in _column(chunks[f"/{name}/events"], "TextLog:text")]
         assert texts == [f"leg {e.leg}: {e.name}" for e in small_plan.feet.events]
 

@@ -1,0 +1,84 @@
+"""The multibody balance over a grid of stairs per robot: margins, outcome and time, side by side.
+
+Run: .venv/bin/python benchmark/bench_balance.py [--robots paper_toe_foot talos_legs ...]
+     [--rises 0.12 0.16 0.20] [--treads 0.25 0.30 0.35] [--strategy brachistochrone]
+
+For every robot and stair set (three steps, 1 kHz, the robot's default IK) it plans the one-mass
+plan (``lipm``) and the balanced one (``multibody``) and prints a markdown table: the multibody
+ZMP margin of each (the least distance inside the support polygon, in m; 0.01 is asked), the
+balance's QP steps and full evaluations, the wall time of each plan, and for a refusal its code,
+field and reason (which sample, which constraint). Nothing is asserted: the tests hold the
+properties; this is the table docs/robots.md quotes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from machine import cpu_name
+
+from stairs.exceptions import StairsError
+from stairs.planning.planner import plan
+from stairs.planning.request import parse_request
+from stairs.robot.catalogue import PAPER_ROBOT
+
+
+def _request(robot: str, rise: float, tread: float, strategy: str, balance: str) -> dict:
+    request: dict = {
+        "stairs": {"rise": rise, "tread": tread},
+        "strategies": [strategy],
+        "balance": balance,
+    }
+    if robot != PAPER_ROBOT:
+        request["robot"] = {"name": robot}
+    return request
+
+
+def _run(request: dict) -> tuple[float, str, object]:
+    """Wall time [s], outcome text, the strategy's plan or None."""
+    start = time.perf_counter()
+    try:
+        result = plan(parse_request(request).to_config())
+    except StairsError as err:
+        code = getattr(err, "code", type(err).__name__)
+        field = getattr(err, "field", "")
+        return time.perf_counter() - start, f"refused: {code} on {field}: {err}", None
+    return time.perf_counter() - start, "planned", next(iter(result.plans.values()))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--robots", nargs="+", default=[PAPER_ROBOT, "talos_legs", "human", "g1"])
+    parser.add_argument("--rises", nargs="+", type=float, default=[0.12, 0.16, 0.20])
+    parser.add_argument("--treads", nargs="+", type=float, default=[0.25, 0.30, 0.35])
+    parser.add_argument("--strategy", default="brachistochrone")
+    args = parser.parse_args()
+    print(f"machine: {cpu_name()}; strategy {args.strategy}, three steps, 1 kHz")
+    print()
+    print(
+        "| robot | rise x tread [m] | lipm: multibody margin [m] | multibody: margin [m] | QP steps / full evaluations "
+        "| time lipm / multibody [s] | outcome |"
+    )
+    print("|---|---|---|---|---|---|---|")
+    for robot in args.robots:
+        for rise in args.rises:
+            for tread in args.treads:
+                t_lipm, out_lipm, one = _run(_request(robot, rise, tread, args.strategy, "lipm"))
+                t_mb, out_mb, balanced = _run(_request(robot, rise, tread, args.strategy, "multibody"))
+                lipm_margin = f"{one.metrics.zmp_margin_multibody:.4f}" if one is not None else out_lipm[:60]
+                if balanced is not None and balanced.balance is not None:
+                    report = balanced.balance
+                    margin, steps = f"{report.margin:.4f}", f"{report.iterations} / {report.evaluations}"
+                else:
+                    margin, steps = "-", "-"
+                outcome = out_mb if balanced is None else "balanced"
+                print(
+                    f"| {robot} | {rise:.2f} x {tread:.2f} | {lipm_margin} | {margin} | {steps} | "
+                    f"{t_lipm:.2f} / {t_mb:.2f} | {outcome[:400]} |",
+                    flush=True,
+                )
+
+
+if __name__ == "__main__":
+    main()
