@@ -13,6 +13,7 @@ __all__ = [
     "InvalidRobotModel",
     "NoSolutionFound",
     "RequestError",
+    "RestPoseInfeasible",
     "RobotCannotFollow",
     "StairsError",
     "TargetOutOfReach",
@@ -142,6 +143,37 @@ class Unbalanced(InfeasiblePlan):
             f"(required {required * 1e3:.1f} mm) after {iterations} balance steps; least at t = {time:.4f} s "
             f'(sample {index}), held back by {limit}; use "balance": "lipm" for the one-mass plan, or other '
             "stairs or timing",
+        )
+
+
+class RestPoseInfeasible(InfeasiblePlan):
+    """No hip rest pose between steps that the stance leg can hold and the landing leg reach
+    from (:func:`~stairs.planning.rest_pose.rest_pose`): the optimiser's proof.
+
+    Attributes:
+        rise, tread: the stairs, in [m].
+        status: the NLP solver's (IPOPT's) return status.
+        values: each constraint's value at the pose that violates them least (units in its name).
+        bounds: each constraint's (lower, upper) bounds.
+    """
+
+    def __init__(
+        self, rise: float, tread: float, status: str, values: dict[str, float], bounds: dict[str, tuple[float, float]]
+    ) -> None:
+        self.rise = rise
+        self.tread = tread
+        self.status = status
+        self.values = values
+        self.bounds = bounds
+        broken = [
+            f"{name} {value:.4g} outside [{bounds[name][0]:.4g}, {bounds[name][1]:.4g}]"
+            for name, value in values.items()
+            if not bounds[name][0] - 1e-6 <= value <= bounds[name][1] + 1e-6
+        ]
+        super().__init__(
+            "stairs.rise",
+            f"{rise:.4f} m x {tread:.4f} m: no hip rest pose keeps the stance ankle within its limits and lets the "
+            f"landing leg reach the next tread (IPOPT: {status}; the pose nearest to it breaks {'; '.join(broken)})",
         )
 
 

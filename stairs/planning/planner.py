@@ -12,6 +12,7 @@ from stairs.planning.gait import step_sequence
 from stairs.planning.plan_result import Plan
 from stairs.planning.planner_config import LIMITS, PlannerConfig
 from stairs.planning.planning_context import PlanningContext
+from stairs.planning.rest_pose import rest_pose
 from stairs.planning.stage_clock import StageClock
 from stairs.planning.strategy_planner import plan_strategy
 from stairs.planning.swing_fit import swing_notes
@@ -36,7 +37,10 @@ def plan(config: PlannerConfig) -> Plan:
     duration = len(steps) * config.timing.t3 + config.timing.t2
     t = np.arange(round(duration / dt) + 1) * dt
     clock.lap("setup")
-    initial_pose = adaptive_pose(stairs, legs, config.foot, config.timing)
+    initial_pose = rest_pose(
+        adaptive_pose(stairs, legs, config.foot, config.timing), stairs, legs, config.foot, config.timing,
+        robot.joint_geometry,
+    )  # fmt: skip
     clock.lap("curves")
     feet = FeetTrajectory.plan(t, steps, stairs, legs, config.foot, config.timing)
     clock.lap("sampling")

@@ -25,13 +25,14 @@ from stairs.planning.hip_motion import HipMotion, HipPose
 from stairs.planning.metrics import Metrics, joint_derivatives, support_interval
 from stairs.planning.plan_result import StrategyPlan
 from stairs.planning.planning_context import PlanningContext
+from stairs.planning.rest_pose import rest_pose
 from stairs.planning.swing_checks import IK_ALLOWANCE, foot_clearances, ignore_masks
 from stairs.robot.model import POINTS
 from stairs.robot.parameters import LegGeometry
 
 __all__ = ["COAL_BROAD_PHASE", "plan_strategy"]
 
-_MAX_LOWERING_PASSES = 6
+_MAX_LOWERING_PASSES = 30  # the rest pose moving back for the ankle asks more lowering: a slow fixed point
 
 BALANCE_LOWERING = 0.06
 """Most the ``multibody`` balance lowers the hip's rest height [m] to find a balanced path."""
@@ -135,17 +136,23 @@ def _balanced(
     # (its constraint named), else the first failure.
     closest: Unbalanced | None = None
     first: InfeasiblePlan | None = None
+    shift = np.zeros(ctx.t.size)  # the last attempt's hip shift [m], where each lower one starts
+    lipm = motion
     while True:
         try:
             if lowered > 0.0:
                 pose = HipPose(pose.forward, ctx.initial.height - lowered)
                 check_height(pose.height, ctx.legs, ctx.stairs.rise)
-                motion = HipMotion.plan(ctx.t, ctx.steps, ctx.stairs, ctx.config.timing, pose, STRATEGIES[name])
-                body = _body(name, ctx, motion)
+                lipm = HipMotion.plan(ctx.t, ctx.steps, ctx.stairs, ctx.config.timing, pose, STRATEGIES[name])
+                motion, body = _shifted(name, ctx, lipm, shift)
                 com, zmp = _multibody(ctx, body)
-            moved, moved_body, moved_com, moved_zmp, report = _balance(name, ctx, motion, body, com, zmp)
+            last_x = motion.hip[:, 0].copy()
+            moved, moved_body, moved_com, moved_zmp, report = _balance(name, ctx, motion, body, com, zmp, last_x)
+            report = replace(report, shift=float(np.abs(moved.hip[:, 0] - lipm.hip[:, 0]).max()))
             return moved, pose, moved_body, moved_com, moved_zmp, report
         except (Unbalanced, TargetOutOfReach, RobotCannotFollow) as err:
+            if isinstance(err, Unbalanced):
+                shift = last_x - lipm.hip[:, 0]
             first = first or err
             if isinstance(err, Unbalanced) and (closest is None or err.margin > closest.margin):
                 closest = err
@@ -154,11 +161,25 @@ def _balanced(
         lowered += _LOWERING_STEP
 
 
+def _shifted(name: str, ctx: PlanningContext, motion: HipMotion, shift: np.ndarray) -> tuple[HipMotion, _Body]:
+    """``motion`` with its hip x moved by ``shift`` [m] and its body; where the shifted hip is
+    out of the legs' reach or joints, the motion as it is."""
+    if np.any(shift):
+        moved = replace(motion, hip=np.column_stack([motion.hip[:, 0] + shift, motion.hip[:, 1]]))
+        try:
+            return moved, _body(name, ctx, moved)
+        except (TargetOutOfReach, RobotCannotFollow):
+            pass
+    return motion, _body(name, ctx, motion)
+
+
 def _balance(
-    name: str, ctx: PlanningContext, motion: HipMotion, body: _Body, com: np.ndarray, zmp: np.ndarray
-) -> tuple[HipMotion, _Body, np.ndarray, np.ndarray, BalanceReport]:
+    name: str, ctx: PlanningContext, motion: HipMotion, body: _Body, com: np.ndarray, zmp: np.ndarray,
+    last_x: np.ndarray,
+) -> tuple[HipMotion, _Body, np.ndarray, np.ndarray, BalanceReport]:  # fmt: skip
     """The hip path moved until the multibody ZMP is BALANCE_MARGIN inside the feet
-    (:func:`~stairs.planning.balance.balance_hip`); raises Unbalanced where it cannot be."""
+    (:func:`~stairs.planning.balance.balance_hip`); raises Unbalanced where it cannot be.
+    ``last_x`` (n,) is set to the hip x [m] of the last path evaluated on every sample."""
     plane = ground_plane(body.points, ctx.feet.contact)
     support = support_interval(body.points, ctx.feet.contact, ctx.robot.heel)  # the feet do not move
     latest: dict[str, tuple[HipMotion, _Body, np.ndarray, np.ndarray]] = {"path": (motion, body, com, zmp)}
@@ -190,6 +211,7 @@ def _balance(
 
     _, report = balance_hip(ctx.t, motion.hip[:, 0], evaluate, reach, support, zmp, com[:, 2] - plane)
     moved, moved_body, moved_com, moved_zmp = latest["path"]
+    last_x[:] = moved.hip[:, 0]
     if report.residual > 0.0:
         raise Unbalanced(
             name, report.iterations, report.margin, BALANCE_MARGIN, report.index, float(ctx.t[report.index]),
@@ -222,7 +244,12 @@ def _hip_path(name: str, ctx: PlanningContext) -> tuple[HipMotion, HipPose]:
             break
         if attempt == _MAX_LOWERING_PASSES:
             raise InfeasiblePlan("stairs", f"{name}: no hip height keeps both legs within reach")
-        pose = HipPose(pose.forward, pose.height - excess - 1e-9)
+        lowered = pose.height - excess - 1e-9
+        # Lower, and where the stance ankle cannot hold the lower hip, move it back too.
+        pose = rest_pose(
+            HipPose(pose.forward, lowered), ctx.stairs, legs, ctx.config.foot, ctx.config.timing,
+            ctx.robot.joint_geometry, ceiling=lowered,
+        )  # fmt: skip
         check_height(pose.height, legs, ctx.stairs.rise)
         motion = HipMotion.plan(t, ctx.steps, ctx.stairs, ctx.config.timing, pose, strategy)
     return motion, pose

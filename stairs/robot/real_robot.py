@@ -138,6 +138,10 @@ class RealRobot(Robot):
         return self.geometry.foot_reach
 
     @property
+    def joint_geometry(self) -> SagittalGeometry:
+        return self.geometry
+
+    @property
     def urdf_text(self) -> str | None:
         return self.source.text if self.source is not None else None
 

@@ -11,6 +11,7 @@ import pinocchio as pin
 
 from stairs.robot.model import BipedModel
 from stairs.robot.parameters import BipedParameters
+from stairs.robot.sagittal_geometry import SagittalGeometry
 
 __all__ = ["Robot"]
 
@@ -70,6 +71,13 @@ class Robot(ABC):
     def ankle_height(self) -> float:
         """Height of the ankle joint above the planar ankle point (on the sole), in [m]."""
         return 0.0
+
+    @property
+    def joint_geometry(self) -> SagittalGeometry | None:
+        """The real leg's sagittal measures and joint limits, which hold the rest pose
+        (:func:`~stairs.planning.rest_pose.rest_pose`); None for a robot with no joint limits
+        but the knee's (the paper's)."""
+        return None
 
     @property
     def default_ik(self) -> str:

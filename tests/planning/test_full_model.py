@@ -190,19 +190,17 @@ def test_static_real_pose_zmp_is_the_com_projection() -> None:
     np.testing.assert_allclose(zmp, expected[0], atol=1e-12)
 
 
-@pytest.mark.parametrize(
-    ("name", "ankle"), [("g1", "left_ankle_pitch_joint (-0.873 rad"), ("romeo", "LAnklePitch (-0.524 rad")]
-)
-def test_robots_whose_ankles_cannot_rest_on_these_stairs_are_refused_with_the_reason(name: str, ankle: str) -> None:
-    from stairs.exceptions import RobotCannotFollow
+@pytest.mark.parametrize("name", ["g1", "romeo"])
+def test_robots_whose_ankles_cannot_rest_on_these_stairs_are_refused_with_the_reason(name: str) -> None:
+    from stairs.exceptions import RestPoseInfeasible
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request
 
-    with pytest.raises(RobotCannotFollow) as err:
+    with pytest.raises(RestPoseInfeasible) as err:
         plan(parse_request({"robot": {"name": name}, "strategies": ["circular"], "rate_hz": 100}).to_config())
-    assert (err.value.field, err.value.leg, err.value.time) == ("robot.name", 1, 0.0)
-    assert ankle in str(err.value)
-    assert "(its dorsiflexion limit: the shank leans too far forward over the foot" in str(err.value)
+    assert err.value.field == "stairs.rise"
+    assert "no hip rest pose keeps the stance ankle within its limits" in str(err.value)
+    assert "stance ankle dorsiflexion [rad]" in err.value.values
 
 
 def test_a_stair_too_high_for_talos_is_refused_with_the_reason() -> None:

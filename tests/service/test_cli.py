@@ -204,9 +204,9 @@ def test_a_real_robot_the_gait_does_not_fit_is_an_error_not_a_traceback(
     assert main(["plan", *FAST, "--robot", "g1", "--strategy", "circular", "--json", str(out)]) == 3
     err = capsys.readouterr().err
     assert err.startswith(
-        "stairs: error: robot.name: solver 'whole-body' failed for leg 1 at t = 0.0000 s: circular: the g1 sole"
+        "stairs: error: stairs.rise: 0.1700 m x 0.2900 m: no hip rest pose keeps the stance ankle within its limits"
     )
-    assert "left_ankle_pitch_joint (-0.873 rad, limits [-0.873, 0.524]) (its dorsiflexion limit" in err
+    assert "(IPOPT: Infeasible_Problem_Detected; the pose nearest to it breaks " in err
     assert not out.exists()
 
 

@@ -1,0 +1,187 @@
+"""The hip's rest pose between steps, held inside a real robot's joint limits (CasADi, IPOPT)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from stairs.exceptions import RestPoseInfeasible
+from stairs.planning.adaptive_height import KNEE_LIMIT, SQUAT_LIMIT
+from stairs.planning.gait_parameters import FootParameters, Timing
+from stairs.planning.hip_motion import HipPose
+from stairs.planning.stairs import Stairs
+from stairs.planning.swing import lift_off
+from stairs.robot.parameters import LegGeometry
+from stairs.robot.sagittal_geometry import SagittalGeometry
+
+__all__ = ["ANKLE_MARGIN", "FOOT_MARGIN", "rest_pose"]
+
+import os
+
+ANKLE_MARGIN = float(os.environ.get("AM", 0.05))
+"""[rad] the rest pose keeps the stance ankle this far inside its dorsiflexion limit (the
+motion between rests moves the hip, and the whole-body IK needs room to follow)."""
+
+FOOT_MARGIN = 0.02
+"""[m] the hip at rest stays this far inside the stance foot's length (heel to toe), so that
+the standing robot's weight is over its foot."""
+
+_GRID = 0.002  # [m] spacing of the exhaustive grid over (forward, height) that IPOPT starts from
+
+
+def rest_pose(
+    rule: HipPose, stairs: Stairs, legs: tuple[LegGeometry, LegGeometry], foot: FootParameters, timing: Timing,
+    geometry: SagittalGeometry | None, ceiling: float = math.inf,
+) -> HipPose:  # fmt: skip
+    """The paper's adaptive rest pose ``rule`` where the robot's stance leg can hold it, else
+    the pose nearest to it that the leg can.
+
+    The paper's rule (:func:`~stairs.planning.adaptive_height.adaptive_pose`) knows the leg
+    lengths and the knee's least bend only; a real ankle has a dorsiflexion limit, and a short
+    leg on a high rise crouches past it (G1 and Romeo on the default stairs). Here, for a
+    robot with ``geometry`` (None: the paper's robot, whose rule is kept), the rest pose is the
+    solution of a small NLP (CasADi ``Opti``, IPOPT, started from the feasible pose of an
+    exhaustive 2 mm grid nearest to the rule: the problem is not convex, and IPOPT alone may
+    stop at a local infeasibility): hip forward ``f`` and height ``h`` as near the rule's as
+    possible (least squares) under
+
+    - the landing leg still reaching its touch-down ankle on the next tread with its knee bent
+      :data:`~stairs.planning.adaptive_height.KNEE_LIMIT` at least (both legs, the rule's own
+      constraint, now an inequality);
+    - the stance leg, foot flat, as a thigh-shank chain from the real ankle: shank lean (the
+      ankle's dorsiflexion) at most the limit less :data:`ANKLE_MARGIN`, knee bend between
+      ``KNEE_LIMIT`` and the knee's limit;
+    - the hip over the stance foot (:data:`FOOT_MARGIN` inside heel and toe), above the squat
+      limit and at most ``ceiling`` [m] (where the strategy's path had to be lowered).
+
+    Raises RestPoseInfeasible where no pose of the grid meets them and IPOPT (from the rule)
+    finds none either, with its status and each constraint's value at the grid's least
+    violating pose: the proof, to the grid's 2 mm, that this gait cannot hold the robot on
+    these stairs.
+    """
+    if geometry is None or (rule.height <= ceiling and _holds(rule, geometry)):
+        return rule
+    problem = _RestProblem(stairs, legs, foot, timing, geometry, ceiling)
+    start, worst = problem.grid_start(rule)
+    pose, status = problem.solve(rule, start)
+    if pose is None:
+        raise RestPoseInfeasible(stairs.rise, stairs.tread, status, *problem.report(worst))
+    return pose
+
+
+class _RestProblem:
+    """The rest pose's constraints, in closed form (numpy, for a grid) and as an NLP (CasADi)."""
+
+    def __init__(
+        self, stairs: Stairs, legs: tuple[LegGeometry, LegGeometry], foot: FootParameters, timing: Timing,
+        geometry: SagittalGeometry, ceiling: float,
+    ) -> None:  # fmt: skip
+        self.g = geometry
+        self.d, self.rise = stairs.tread, stairs.rise
+        self.landing = []
+        for leg in legs:
+            offset = lift_off(np.array([timing.t2]), leg, foot, timing)[0][0]
+            self.landing.append((float(offset[0]), float(offset[1]), leg.reach_at_knee(KNEE_LIMIT)))
+        self.forward = (-geometry.foot_back + FOOT_MARGIN, geometry.foot_front - FOOT_MARGIN)
+        self.height = (SQUAT_LIMIT * min(leg.reach for leg in legs), min(ceiling, geometry.hip_height_max))
+
+    def values(self, f: np.ndarray, h: np.ndarray) -> dict[str, tuple[np.ndarray, float, float]]:
+        """Each constraint's value and bounds at poses (f, h) [m] (closed form: the stance leg
+        by the law of cosines; NaN where it cannot reach)."""
+        g = self.g
+        out: dict[str, tuple[np.ndarray, float, float]] = {}
+        for i, (ox, oz, reach) in enumerate(self.landing, start=1):
+            out[f"leg {i} reaches the next tread [m^2]"] = (
+                (f - self.d - ox) ** 2 + (h + self.rise - oz) ** 2,
+                0.0,
+                reach**2,
+            )
+        height = h - g.ankle_height
+        distance = np.hypot(f, height)
+        with np.errstate(invalid="ignore"):
+            inner = np.arccos((g.shank**2 + distance**2 - g.thigh**2) / (2 * g.shank * distance))
+            knee = np.pi - np.arccos((g.thigh**2 + g.shank**2 - distance**2) / (2 * g.thigh * g.shank))
+        out["stance ankle dorsiflexion [rad]"] = (
+            np.arctan2(f, height) + inner, -g.ankle_plantarflexion, g.ankle_dorsiflexion - ANKLE_MARGIN
+        )  # fmt: skip
+        out["stance knee bend [rad]"] = (knee, KNEE_LIMIT, g.knee_limit)
+        out["hip over the stance foot [m]"] = (f, *self.forward)
+        out["hip height [m]"] = (h, *self.height)
+        return out
+
+    def violation(self, f: np.ndarray, h: np.ndarray) -> np.ndarray:
+        """The largest violation of any constraint (inf where the stance leg cannot reach)."""
+        worst = np.zeros(np.broadcast(f, h).shape)
+        for value, lo, hi in self.values(f, h).values():
+            worst = np.maximum(worst, np.nan_to_num(np.maximum(lo - value, value - hi), nan=np.inf))
+        return worst
+
+    def grid_start(self, rule: HipPose) -> tuple[HipPose | None, HipPose]:
+        """The feasible pose of a 2 mm grid nearest to ``rule`` (None: no grid pose is
+        feasible), and the grid pose that violates the constraints least."""
+        f = np.arange(self.forward[0], self.forward[1] + 1e-9, _GRID)
+        top = self.height[1] if math.isfinite(self.height[1]) else self.g.hip_height_max
+        h = np.arange(self.height[0], top + 1e-9, _GRID)
+        ff, hh = np.meshgrid(f, h, indexing="ij")
+        worst = self.violation(ff, hh)
+        least = np.unravel_index(int(np.argmin(worst)), worst.shape)
+        closest = HipPose(float(ff[least]), float(hh[least]))
+        if not np.any(worst <= 0.0):
+            return None, closest
+        distance = np.where(worst <= 0.0, (ff - rule.forward) ** 2 + (hh - rule.height) ** 2, np.inf)
+        best = np.unravel_index(int(np.argmin(distance)), distance.shape)
+        return HipPose(float(ff[best]), float(hh[best])), closest
+
+    def solve(self, rule: HipPose, start: HipPose | None) -> tuple[HipPose | None, str]:
+        """IPOPT's pose nearest to ``rule`` from ``start`` (or from the rule where the grid has
+        none), and its status; None where it finds none that meets every constraint."""
+        import casadi as ca
+
+        g = self.g
+        begin = start or rule
+        opti = ca.Opti()
+        f, h = opti.variable(), opti.variable()
+        lean, back = opti.variable(), opti.variable()  # shank forward of vertical, thigh behind it [rad]
+        opti.minimize((f - rule.forward) ** 2 + (h - rule.height) ** 2)
+        for ox, oz, reach in self.landing:
+            opti.subject_to((f - self.d - ox) ** 2 + (h + self.rise - oz) ** 2 <= reach**2)
+        opti.subject_to(f == g.shank * ca.sin(lean) - g.thigh * ca.sin(back))
+        opti.subject_to(h - g.ankle_height == g.shank * ca.cos(lean) + g.thigh * ca.cos(back))
+        opti.subject_to(opti.bounded(-g.ankle_plantarflexion, lean, g.ankle_dorsiflexion - ANKLE_MARGIN))
+        opti.subject_to(opti.bounded(KNEE_LIMIT, lean + back, g.knee_limit))
+        opti.subject_to(opti.bounded(self.forward[0], f, self.forward[1]))
+        opti.subject_to(opti.bounded(self.height[0], h, self.height[1]))
+        ankle = float(
+            self.values(np.array(begin.forward), np.array(begin.height))["stance ankle dorsiflexion [rad]"][0]
+        )
+        knee = float(self.values(np.array(begin.forward), np.array(begin.height))["stance knee bend [rad]"][0])
+        opti.set_initial(f, begin.forward)
+        opti.set_initial(h, begin.height)
+        opti.set_initial(lean, ankle if math.isfinite(ankle) else 0.5)
+        opti.set_initial(back, knee - ankle if math.isfinite(knee) and math.isfinite(ankle) else 0.5)
+        opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes"})
+        try:
+            solution = opti.solve()
+        except RuntimeError:
+            return start, str(opti.stats().get("return_status", "failed"))  # the grid's pose, if any
+        pose = HipPose(float(solution.value(f)), float(solution.value(h)))
+        status = str(opti.stats().get("return_status", ""))
+        if self.violation(np.array(pose.forward), np.array(pose.height)) > 1e-6:
+            return start, status
+        return pose, status
+
+    def report(self, pose: HipPose) -> tuple[dict[str, float], dict[str, tuple[float, float]]]:
+        """Each constraint's value and bounds at ``pose``."""
+        values = self.values(np.array(pose.forward), np.array(pose.height))
+        return {k: float(v) for k, (v, _, _) in values.items()}, {k: (lo, hi) for k, (_, lo, hi) in values.items()}
+
+
+def _holds(pose: HipPose, g: SagittalGeometry) -> bool:
+    """Whether the stance leg holds ``pose`` with its ankle ANKLE_MARGIN inside dorsiflexion."""
+    height = pose.height - g.ankle_height
+    distance = math.hypot(pose.forward, height)
+    if not abs(g.thigh - g.shank) < distance < g.thigh + g.shank:
+        return False
+    inner = math.acos((g.shank**2 + distance**2 - g.thigh**2) / (2 * g.shank * distance))
+    return math.atan2(pose.forward, height) + inner <= g.ankle_dorsiflexion - ANKLE_MARGIN
