@@ -41,8 +41,9 @@ class BalanceReport:
         residual: how far [m] the margin falls short of :data:`BALANCE_MARGIN` (0: met).
         shift: largest change of the hip x [m] from the one-mass plan.
         index: the sample of the least margin. limit: what stops the margin there when it is
-            short: ``"support"`` (the polygon is too narrow for it), ``"leg 1 reach"`` or
-            ``"leg 2 reach"`` (that leg cannot stretch to move the hip further); ``""`` when met.
+            short: ``"support"`` (the polygon is too narrow for it), or the name of the limit
+            that holds the hip back (e.g. ``"leg 1 reach"``: that leg cannot stretch further);
+            ``""`` when met.
     """
 
     iterations: int
@@ -58,17 +59,19 @@ Evaluate = Callable[[np.ndarray, "np.ndarray | None"], tuple[np.ndarray, np.ndar
 """(Hip x (n,) [m], the sample indices to evaluate, None for all) -> (multibody ZMP x [m],
 CoM height above the ground plane [m]) at those samples."""
 
-Reach = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
-"""Hip x (n,) [m] -> (slope (2, n), room (2, n) [m]): each leg stays in reach while
-``slope * dx <= room`` (its hip-ankle distance, linearised, under the longest allowed)."""
+Limits = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+"""Hip x (n,) -> (slope (k, n), room (k, n)): each of k limits holds while ``slope * dx <=
+room`` (linearised at that hip x; e.g. a leg's hip-ankle distance under its longest [m], an
+ankle angle inside its range [rad])."""
 
 
 def balance_hip(
-    t: np.ndarray, hip_x: np.ndarray, evaluate: Evaluate, reach: Reach, support: tuple[np.ndarray, np.ndarray],
-    zmp: np.ndarray, height: np.ndarray,
+    t: np.ndarray, hip_x: np.ndarray, evaluate: Evaluate, limits: Limits, support: tuple[np.ndarray, np.ndarray],
+    zmp: np.ndarray, height: np.ndarray, names: tuple[str, ...],
 ) -> tuple[np.ndarray, BalanceReport]:  # fmt: skip
     """The hip x (n,) [m] whose multibody ZMP stays :data:`BALANCE_MARGIN` inside ``support``
-    (lo, hi (n,) [m]), from the one-mass plan's ``hip_x`` and its ZMP ``zmp`` and CoM height.
+    (lo, hi (n,) [m]), from the one-mass plan's ``hip_x`` and its ZMP ``zmp`` and CoM height,
+    within ``limits`` (called ``names``).
 
     A dynamics filter: each step solves a QP (:class:`~stairs.planning.hip_shift_qp.HipShiftQP`)
     for a C2 shift of the hip under the cart-table model; then the full model is evaluated again
@@ -116,7 +119,7 @@ def balance_hip(
             continue
         want = BALANCE_MARGIN + _QP_MARGIN
         rows = _rows(base_rows, np.minimum(predicted - lo, hi - predicted), want)
-        step = qp.solve(rows, base_rows, (lo + want - predicted, hi - want - predicted), predicted_height, *reach(x))
+        step = qp.solve(rows, base_rows, (lo + want - predicted, hi - want - predicted), predicted_height, *limits(x))
         iterations += 1
         x = x + step.shift
         coarse_zmp, coarse_height = evaluate(x, grid)
@@ -128,7 +131,7 @@ def balance_hip(
     least = float(margin[worst])
     limit = ""
     if least < BALANCE_MARGIN:
-        limit = f"leg {step.reach} reach" if step is not None and step.reach else "support"
+        limit = names[step.limit - 1] if step is not None and step.limit else "support"
     report = BalanceReport(
         iterations, evaluations, least, max(0.0, BALANCE_MARGIN - least), float(np.abs(x - hip_x).max()), worst, limit
     )

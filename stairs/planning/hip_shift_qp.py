@@ -21,8 +21,8 @@ _SHIFT_ACCELERATION_WEIGHT = 0.1**2  # [s^4]: smoothness against size of each sh
 # shift's own cost (mean square metres), so they fall short only where the hard rows leave no way.
 _SHORT_LINEAR = 1e3
 _SHORT_QUADRATIC = 1e6
-_TIGHT_ROOM = 0.02  # [m]: a leg's reach is a row where it has less room than this
-_REACH_S = 0.002  # [s] between the reach rows of a leg near its reach
+_TIGHT_SHIFT = 0.02  # [m]: a limit is a row where a shift this large could use up its room
+_LIMIT_S = 0.002  # [s] between the rows of a limit near its bound
 
 
 @dataclass(frozen=True)
@@ -32,15 +32,16 @@ class ShiftStep:
     Attributes:
         shift: (n,) change of the hip x at every sample [m].
         short: most a margin row falls short of its bound [m] (0: the linearised step meets them all).
-        index: a sample where it falls shortest. reach: the leg (1 or 2) whose reach holds the
-            step back (its rows active), 0 for none (the support polygon is too narrow).
+        index: a sample where it falls shortest. limit: the limit (1-based index of the caller's
+            families) whose rows hold the step back, 0 for none (the support polygon is too
+            narrow).
         status: the solver's return status.
     """
 
     shift: np.ndarray
     short: float
     index: int
-    reach: int
+    limit: int
     status: str
 
 
@@ -53,8 +54,8 @@ class HipShiftQP:
     acceleration's (weighted) under the cart-table response of the ZMP to a shift of the whole
     body, ``dp = dx - h / g d2x/dt2``, at the rows given. The margin rows are soft (one slack,
     costed far above the shift) so that the QP always has an answer and says where and by how
-    much the margin cannot be had; the legs' reach (linearised) and the rest at the ends are
-    hard.
+    much the margin cannot be had; the limits (each leg's reach and joint angles, linearised
+    by the caller) and the rest at the ends are hard.
     """
 
     def __init__(self, t: np.ndarray) -> None:
@@ -97,21 +98,20 @@ class HipShiftQP:
         room: np.ndarray,
     ) -> ShiftStep:
         """The step over samples ``rows`` (indices into ``t``): there ``lo <= dp <= hi``
-        (``bounds``, (n,) [m], the ZMP's change asked) softly, each leg's ``slope * dx <= room``
-        (2, n) hard where its room is tight; ``regular`` (indices) are the samples the cost is
+        (``bounds``, (n,) [m], the ZMP's change asked) softly, each limit's ``slope * dx <=
+        room`` (k, n) hard where its room is tight; ``regular`` (indices) are the samples the cost is
         taken over (evenly spaced, so that it does not depend on where rows cluster)."""
         import casadi as ca
 
         lo, hi = bounds[0][rows], bounds[1][rows]
         value, acc = self.matrices(self.t[rows])
         response = value - (height[rows] / GRAVITY)[:, None] * acc
-        room = np.maximum(room, 0.0)  # a leg at its reach now may not stretch further, nor need to shrink
-        # Reach rows on every sample where a leg is nearly straight (at most _REACH_S apart):
-        # its room changes fast there (a landing foot), and a shift between the margin rows
-        # could stretch it past its reach.
-        every = max(1, round(_REACH_S / float(self.t[1] - self.t[0]))) if self.t.size > 1 else 1
-        tight = [np.flatnonzero(room[leg] < _TIGHT_ROOM)[::every] for leg in (0, 1)]
-        legs = [slope[leg, r][:, None] * self.matrices(self.t[r])[0] for leg, r in enumerate(tight)]
+        room = np.maximum(room, 0.0)  # a limit met now may not be passed, nor need to be left
+        # Rows on every sample where a limit is near (at most _LIMIT_S apart): its room changes
+        # fast there (a landing foot), and a shift between the margin rows could pass it.
+        every = max(1, round(_LIMIT_S / float(self.t[1] - self.t[0]))) if self.t.size > 1 else 1
+        tight = [np.flatnonzero(room[i] < _TIGHT_SHIFT * np.abs(slope[i]))[::every] for i in range(room.shape[0])]
+        legs = [slope[i, r][:, None] * self.matrices(self.t[r])[0] for i, r in enumerate(tight)]
         m, k = rows.size, self.count
         ends = self._ends()
         one = np.ones((m, 1))
@@ -124,9 +124,9 @@ class HipShiftQP:
             [ends, np.zeros((ends.shape[0], 1))],
         ])  # fmt: skip
         inf = np.inf
-        reach_rows = tight[0].size + tight[1].size
-        lower = np.r_[lo, np.full(m, -inf), np.full(reach_rows, -inf), np.zeros(ends.shape[0])]
-        upper = np.r_[np.full(m, inf), hi, room[0, tight[0]], room[1, tight[1]], np.zeros(ends.shape[0])]
+        limit_rows = sum(r.size for r in tight)
+        lower = np.r_[lo, np.full(m, -inf), np.full(limit_rows, -inf), np.zeros(ends.shape[0])]
+        upper = np.r_[np.full(m, inf), hi, *[room[i, r] for i, r in enumerate(tight)], np.zeros(ends.shape[0])]
         reg_value, reg_acc = self.matrices(self.t[regular])
         hess = np.zeros((k + 1, k + 1))
         hess[:k, :k] = (reg_value.T @ reg_value + _SHIFT_ACCELERATION_WEIGHT * reg_acc.T @ reg_acc) / regular.size
@@ -151,14 +151,14 @@ class HipShiftQP:
         worst = int(np.argmax(np.maximum(lo - dp, dp - hi)))
         index = int(rows[worst])
         # The slack is one for all rows, so where it falls short says little: what holds it is
-        # a leg's reach when any of its rows is active (the leg with more of them), else the
-        # support polygon with the rest at the ends.
+        # a limit when any of its rows is active (the one with most of them), else the support
+        # polygon with the rest at the ends.
         active = [
-            int(np.sum(slope[leg, r] * self.shift(coefficients, self.t[r]) >= room[leg, r] - 1e-6))
-            for leg, r in enumerate(tight)
+            int(np.sum(slope[i, r] * self.shift(coefficients, self.t[r]) >= room[i, r] - 1e-6))
+            for i, r in enumerate(tight)
         ]
-        reach = 0 if slack <= 0.0 or max(active) == 0 else 1 + int(np.argmax(active))
-        return ShiftStep(self.shift(coefficients, self.t), slack, index, reach, status)
+        limit = 0 if slack <= 0.0 or max(active, default=0) == 0 else 1 + int(np.argmax(active))
+        return ShiftStep(self.shift(coefficients, self.t), slack, index, limit, status)
 
     def _ends(self) -> np.ndarray:
         """Rows that hold the shift's velocity and acceleration at zero at both ends."""

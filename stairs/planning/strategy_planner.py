@@ -22,6 +22,7 @@ from stairs.planning.feet import AIRBORNE
 from stairs.planning.full_model import GRAVITY, ground_plane, multibody_zmp, real_ankles
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.hip_motion import HipMotion, HipPose
+from stairs.planning.leg_limits import LegLimits
 from stairs.planning.metrics import Metrics, joint_derivatives, support_interval
 from stairs.planning.plan_result import StrategyPlan
 from stairs.planning.planning_context import PlanningContext
@@ -198,18 +199,10 @@ def _balance(
         part_com, part_zmp = _multibody(few, part_body)
         return part_zmp, part_com[:, 2] - plane[index]
 
-    # Each leg within the reach the hip path was planned to (its knee bent KNEE_LIMIT at least).
-    h = ctx.robot.ankle_height
-    ankles = real_ankles(ctx.feet.ankle, ctx.feet.sole, h) if h > 0.0 else ctx.feet.ankle
-    longest = np.array([LegGeometry(g.thigh, g.shank - h, g.sole, g.toe).reach_at_knee(KNEE_LIMIT) for g in ctx.legs])
-
-    def reach(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        dx = x[None] - ankles[:, :, 0]
-        dz = motion.hip[None, :, 1] - ankles[:, :, 1]
-        d = np.hypot(dx, dz)
-        return dx / d, longest[:, None] - 1e-4 - d
-
-    _, report = balance_hip(ctx.t, motion.hip[:, 0], evaluate, reach, support, zmp, com[:, 2] - plane)
+    limits = LegLimits(ctx.feet, ctx.legs, motion.hip[:, 1], ctx.robot.ankle_height, ctx.robot.joint_geometry)
+    _, report = balance_hip(
+        ctx.t, motion.hip[:, 0], evaluate, limits, support, zmp, com[:, 2] - plane, limits.names
+    )  # fmt: skip
     moved, moved_body, moved_com, moved_zmp = latest["path"]
     last_x[:] = moved.hip[:, 0]
     if report.residual > 0.0:

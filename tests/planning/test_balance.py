@@ -32,6 +32,9 @@ def _cart_table(t: np.ndarray, height: float) -> object:
     return evaluate
 
 
+_NAMES = ("leg 1 reach", "leg 2 reach")
+
+
 def _free_reach(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.zeros((2, x.size)), np.ones((2, x.size))
 
@@ -45,7 +48,7 @@ def test_a_cart_table_walker_is_brought_inside_its_support_with_the_margin() -> 
     # A support band that the one-mass path leaves: 4 cm wide, centred 3 cm behind it.
     lo, hi = x - 0.05, x - 0.01
     assert float(np.min(np.minimum(zmp - lo, hi - zmp))) < 0.0
-    moved, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), zmp, h)
+    moved, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), zmp, h, _NAMES)
     final, _ = evaluate(moved)
     assert report.limit == ""
     assert report.evaluations >= 2  # accepted on every sample, not on the coarse ones
@@ -70,7 +73,7 @@ def test_a_support_too_narrow_for_the_margin_is_reported_short() -> None:
     evaluate = _cart_table(t, 0.8)
     zmp, h = evaluate(x)
     lo, hi = x - 0.008, x + 0.008  # 16 mm wide: no point is 10 mm inside
-    _, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), zmp, h)
+    _, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), zmp, h, _NAMES)
     assert report.residual == pytest.approx(BALANCE_MARGIN - report.margin)
     assert report.residual > 0.0
     assert report.limit == "support"
@@ -91,7 +94,7 @@ def test_a_leg_at_its_reach_that_holds_the_hip_back_is_named() -> None:
         room[0, t > 0.5] = 0.0
         return slope, room
 
-    moved, report = balance_hip(t, x, evaluate, leg_one_straight, (lo, hi), zmp, h)
+    moved, report = balance_hip(t, x, evaluate, leg_one_straight, (lo, hi), zmp, h, _NAMES)
     assert report.residual > 0.0
     assert report.limit == "leg 1 reach"
     assert float(np.max((moved - x)[t > 0.5])) <= 1e-9  # the hard row held
