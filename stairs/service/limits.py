@@ -12,7 +12,9 @@ from stairs.planning.request import PlanRequest
 from stairs.robot.urdf_text import MAX_URDF_BYTES
 
 __all__ = [
+    "BALANCE_SECONDS_PER_SAMPLE",
     "FIXED_SECONDS",
+    "REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE",
     "REAL_ROBOT_FIXED_SECONDS",
     "REAL_ROBOT_SECONDS_PER_SAMPLE",
     "SECONDS_PER_SAMPLE",
@@ -40,6 +42,16 @@ of the whole request, against 7.7 us for the paper robot; set at twice the human
 REAL_ROBOT_FIXED_SECONDS = 20.0
 """Time [s] a real robot's request may pay once: its whole-body IK's leg seed networks train
 when not cached (14-17 s measured for TALOS and the human; ``stairs warm --robot``)."""
+
+BALANCE_SECONDS_PER_SAMPLE = 2.5e-4
+"""What ``"balance": "multibody"`` adds per sample [s] for the paper robot: its QP steps and
+full-model evaluations (measured 2026-12-16: 25-130 us per sample over nine stair sets,
+benchmark/bench_balance.py; set at twice the most)."""
+
+REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE = 1.3e-3
+"""The same for a real robot [s]: its whole-body IK in every evaluation, and the rest-height
+retries before a refusal (measured up to 0.63 ms per sample, the human refused after 9.7 s;
+set at twice that)."""
 
 FIXED_SECONDS = {"neural-amortised": 5.0}
 """Time [s] a request may pay once whatever its size: ``neural-amortised`` trains a network
@@ -84,11 +96,9 @@ class ServiceLimits:
 
     def estimate(self, request: PlanRequest) -> float:
         """Estimated planning time of ``request`` on this project's 2-core machine, in [s]."""
-        per_sample = SECONDS_PER_SAMPLE[request.solver]
-        fixed = FIXED_SECONDS.get(request.solver, 0.0)
-        if request.robot.whole_body:
-            per_sample += REAL_ROBOT_SECONDS_PER_SAMPLE
-            fixed += REAL_ROBOT_FIXED_SECONDS
+        real = request.robot.whole_body
+        per_sample = _per_sample(request.solver, real, request.balance)
+        fixed = FIXED_SECONDS.get(request.solver, 0.0) + (REAL_ROBOT_FIXED_SECONDS if real else 0.0)
         return self.samples(request) * per_sample + fixed
 
     @staticmethod
@@ -101,9 +111,9 @@ class ServiceLimits:
         """Samples over all strategies of ``request``."""
         return int(cls.duration(request) * request.rate_hz + 1) * len(request.strategies)
 
-    def max_samples_for(self, ik: str, real_robot: bool = False) -> int:
+    def max_samples_for(self, ik: str, real_robot: bool = False, balance: str = "lipm") -> int:
         """Most samples over all strategies that fit :attr:`max_request_s` with solver ``ik``."""
-        per_sample = SECONDS_PER_SAMPLE[ik] + (REAL_ROBOT_SECONDS_PER_SAMPLE if real_robot else 0.0)
+        per_sample = _per_sample(ik, real_robot, balance)
         budget = self.max_request_s - FIXED_SECONDS.get(ik, 0.0) - (REAL_ROBOT_FIXED_SECONDS if real_robot else 0.0)
         return min(self.max_samples, max(0, math.floor(budget / per_sample)))
 
@@ -133,14 +143,18 @@ class ServiceLimits:
         estimate = self.estimate(request)
         if estimate > self.max_request_s:
             real = request.robot.whole_body
-            most = self.max_samples_for(request.solver, real)
+            most = self.max_samples_for(request.solver, real, request.balance)
             if request.solver in ("neural-paper", "neural"):
                 where, hint = "ik", "use 'neural-amortised' or 'analytic', or lower rate_hz"
                 if request.solver == "neural-paper":
                     hint = "use 'neural' (the same networks, batched) or lower rate_hz"
             else:
                 where, hint = "rate_hz", "lower rate_hz or plan fewer strategies or steps"
+                if request.balance == "multibody":
+                    hint += ', or use "balance": "lipm"'
             who = f"{request.robot.name} with ik '{request.solver}'" if real else f"ik '{request.solver}'"
+            if request.balance == "multibody":
+                who += " balanced for the full body"
             raise LimitExceeded(
                 where,
                 f"{samples} samples over all strategies with {who} would take about {estimate:.0f} s to plan, over "
@@ -162,3 +176,12 @@ class ServiceLimits:
         data["max_samples_by_ik"] = {ik: self.max_samples_for(ik) for ik in SECONDS_PER_SAMPLE}
         data["max_real_robot_samples_by_ik"] = {ik: self.max_samples_for(ik, True) for ik in SECONDS_PER_SAMPLE}
         return data
+
+
+def _per_sample(ik: str, real_robot: bool, balance: str) -> float:
+    """Planning time per sample [s] of solver ``ik`` for the paper robot or a real one, in a
+    balance mode."""
+    per_sample = SECONDS_PER_SAMPLE[ik] + (REAL_ROBOT_SECONDS_PER_SAMPLE if real_robot else 0.0)
+    if balance == "multibody":
+        per_sample += REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE if real_robot else BALANCE_SECONDS_PER_SAMPLE
+    return per_sample

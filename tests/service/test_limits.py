@@ -11,7 +11,15 @@ from hypothesis import strategies as st
 from stairs.ik import SOLVERS
 from stairs.planning.request import parse_request
 from stairs.service.client import PlanClient
-from stairs.service.limits import SECONDS_PER_SAMPLE, LimitExceeded, ServiceLimits
+from stairs.service.limits import (
+    BALANCE_SECONDS_PER_SAMPLE,
+    REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE,
+    REAL_ROBOT_FIXED_SECONDS,
+    REAL_ROBOT_SECONDS_PER_SAMPLE,
+    SECONDS_PER_SAMPLE,
+    LimitExceeded,
+    ServiceLimits,
+)
 
 CLIENT_TIMEOUT_S = inspect.signature(PlanClient).parameters["timeout"].default
 
@@ -30,17 +38,19 @@ def test_the_budget_leaves_room_for_one_request_ahead_in_the_queue() -> None:
     ik=st.sampled_from(sorted(SECONDS_PER_SAMPLE)),
     robot=st.sampled_from(["paper_toe_foot", "talos_legs"]),
     strategies=st.integers(1, 3),
+    balance=st.sampled_from(["lipm", "multibody"]),
 )
 @settings(max_examples=200, deadline=None)
 def test_a_request_is_accepted_exactly_when_its_samples_fit_the_budget(
-    steps: int, rate: float, ik: str, robot: str, strategies: int
+    steps: int, rate: float, ik: str, robot: str, strategies: int, balance: str
 ) -> None:
     limits = ServiceLimits()
     names = ["brachistochrone", "circular", "virtual_slope"][:strategies]
-    request = parse_request(
-        {"robot": {"name": robot}, "stairs": {"steps": steps}, "rate_hz": rate, "ik": ik, "strategies": names}
-    )
-    fits = limits.samples(request) <= limits.max_samples_for(ik, robot != "paper_toe_foot")
+    request = parse_request({
+        "robot": {"name": robot}, "stairs": {"steps": steps}, "rate_hz": rate, "ik": ik, "strategies": names,
+        "balance": balance,
+    })  # fmt: skip
+    fits = limits.samples(request) <= limits.max_samples_for(ik, robot != "paper_toe_foot", balance)
     try:
         estimate = limits.check(request)
     except LimitExceeded as err:
@@ -63,6 +73,27 @@ def test_the_paper_solvers_old_cap_is_refused_with_the_time_it_would_take() -> N
         "8501 samples over all strategies with ik 'neural-paper' would take about 120 s to plan, over this "
         "service's limit of 60 s per request (4255 samples at most)"
     )
+
+
+def test_the_full_body_balance_is_charged_its_measured_cost() -> None:
+    limits = ServiceLimits()
+    lipm = parse_request({})
+    multibody = parse_request({"balance": "multibody"})
+    samples = limits.samples(lipm)
+    assert limits.estimate(multibody) - limits.estimate(lipm) == pytest.approx(samples * BALANCE_SECONDS_PER_SAMPLE)
+    assert limits.check(multibody) <= limits.max_request_s  # the paper robot's default request is served
+    # TALOS's three strategies balanced would outlast the client's timeout: refused, with the way out.
+    talos = parse_request({"robot": {"name": "talos_legs"}, "balance": "multibody"})
+    with pytest.raises(LimitExceeded) as err:
+        limits.check(talos)
+    assert err.value.field == "rate_hz"
+    assert "talos_legs with ik 'analytic' balanced for the full body would take about" in err.value.reason
+    assert err.value.reason.endswith('or use "balance": "lipm"')
+    one = parse_request({"robot": {"name": "talos_legs"}, "balance": "multibody", "strategies": ["circular"]})
+    assert limits.check(one) == pytest.approx(
+        limits.samples(one) * (SECONDS_PER_SAMPLE["analytic"] + REAL_ROBOT_SECONDS_PER_SAMPLE
+                               + REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE) + REAL_ROBOT_FIXED_SECONDS
+    )  # fmt: skip
 
 
 def test_info_lists_the_cache_bounds_and_the_caps_per_solver() -> None:
