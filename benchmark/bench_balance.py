@@ -6,8 +6,9 @@ Run: .venv/bin/python benchmark/bench_balance.py [--robots paper_toe_foot talos_
 For every robot and stair set (three steps, 1 kHz, the robot's default IK) it plans the one-mass
 plan (``lipm``) and the balanced one (``multibody``) and prints a markdown table: the multibody
 ZMP margin of each (the least distance inside the support polygon, in m; 0.01 is asked), the
-balance's QP steps and full evaluations, the wall time of each plan, and for a refusal its code,
-field and reason (which sample, which constraint). Nothing is asserted: the tests hold the
+balance's QP steps and full evaluations, the wall time of each plan (after an untimed one that
+warms the process's caches: swing fits, networks), and for a refusal its code, field and reason
+(which sample, which constraint). Nothing is asserted: the tests hold the
 properties; this is the table docs/robots.md quotes.
 """
 
@@ -64,6 +65,7 @@ def main() -> None:
     for robot in args.robots:
         for rise in args.rises:
             for tread in args.treads:
+                _run(_request(robot, rise, tread, args.strategy, "lipm"))  # warm: swing fits, networks
                 t_lipm, out_lipm, one = _run(_request(robot, rise, tread, args.strategy, "lipm"))
                 t_mb, out_mb, balanced = _run(_request(robot, rise, tread, args.strategy, "multibody"))
                 lipm_margin = f"{one.metrics.zmp_margin_multibody:.4f}" if one is not None else out_lipm[:60]
