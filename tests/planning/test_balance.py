@@ -158,6 +158,27 @@ def test_the_returned_configuration_gives_the_returned_multibody_zmp_to_anyone(b
     assert doc["balance"]["evaluations"] >= 2
 
 
+def test_the_human_balanced_at_200_hz_gives_anyone_its_zmp_from_its_configuration() -> None:
+    """The human on the default stairs (at 200 Hz: at 1 kHz it is refused, 0.5 mm short), its
+    ZMP recomputed from the result document with the model example-robot-data loads."""
+    import example_robot_data
+
+    request = {**BALANCED_REQUEST, "rate_hz": 200, "robot": {"name": "human"}}
+    result = plan(parse_request(request).to_config())
+    doc = result_document(parse_request(request), result)["plans"]["circular"]
+    assert doc["balance"]["residual"] == 0.0
+    t, q = np.asarray(doc["t"]), np.asarray(doc["configuration"])
+    model = example_robot_data.load("human").model
+    assert q.shape == (t.size, model.nq)  # base position, quaternion, then every joint
+    zmp = _pinocchio_zmp(model, t, q, np.asarray(doc["zmp"]["plane_z"]))
+    inner = slice(3, -3)
+    np.testing.assert_allclose(zmp[inner], np.asarray(doc["zmp"]["multibody_x"])[inner], atol=5e-3)
+    lo, hi = np.asarray(doc["support_x"]["min"]), np.asarray(doc["support_x"]["max"])
+    assert float(np.min(np.minimum(zmp - lo, hi - zmp)[inner])) >= BALANCE_MARGIN
+    assert doc["metrics"]["max_ik_error"] < 1e-9
+    assert doc["metrics"]["min_foot_clearance"] > 0.0
+
+
 def test_balancing_moves_only_the_hip_along_x_and_keeps_the_feet(balanced: Plan) -> None:
     config = dataclasses.replace(PlannerConfig(strategies=("circular",), rate_hz=250), balance="lipm")
     lipm = plan(config)
