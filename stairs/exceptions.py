@@ -123,12 +123,14 @@ class Unbalanced(InfeasiblePlan):
         index: the sample where the margin is least. time: its time, in [s].
         limit: the constraint that stops it there: ``"support"`` (the support polygon is too
             narrow for the margin), ``"leg 1 reach"`` / ``"leg 2 reach"`` (that leg cannot
-            stretch to carry the hip further).
+            stretch to carry the hip further), ``"leg k ankle dorsiflexion"`` / ``"leg k ankle
+            plantar flexion"`` (that ankle is at its limit), or the QP solver's failure.
+        passed: True where the margin is met but only on a path that passes ``limit``.
     """
 
     def __init__(
         self, strategy: str, iterations: int, margin: float, required: float, index: int, time: float,
-        limit: str = "support",
+        limit: str = "support", passed: bool = False,
     ) -> None:  # fmt: skip
         self.strategy = strategy
         self.limit = limit
@@ -137,12 +139,19 @@ class Unbalanced(InfeasiblePlan):
         self.required = required
         self.index = index
         self.time = time
+        self.passed = passed
+        where = f"t = {time:.4f} s (sample {index})"
+        if passed:
+            what = f"the multibody ZMP meets the margin only on a path that passes {limit} at {where}"
+        else:
+            what = (
+                f"the multibody ZMP stays at best {margin * 1e3:.1f} mm inside the support polygon (required "
+                f"{required * 1e3:.1f} mm); least at {where}, held back by {limit}"
+            )
         super().__init__(
             "balance",
-            f"{strategy}: the multibody ZMP stays at best {margin * 1e3:.1f} mm inside the support polygon "
-            f"(required {required * 1e3:.1f} mm) after {iterations} balance steps; least at t = {time:.4f} s "
-            f'(sample {index}), held back by {limit}; use "balance": "lipm" for the one-mass plan, or other '
-            "stairs or timing",
+            f'{strategy}: {what} after {iterations} balance steps; use "balance": "lipm" for the one-mass plan, '
+            "or other stairs or timing",
         )
 
 

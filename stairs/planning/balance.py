@@ -9,7 +9,7 @@ import numpy as np
 
 from stairs.planning.hip_shift_qp import HipShiftQP, ShiftStep
 
-__all__ = ["BALANCE_MARGIN", "BALANCE_MODES", "COARSE_S", "BalanceReport", "balance_hip"]
+__all__ = ["BALANCE_MARGIN", "BALANCE_MODES", "COARSE_S", "MAX_ITERATIONS", "BalanceReport", "balance_hip"]
 
 BALANCE_MODES = ("lipm", "multibody")
 """``lipm``: the paper's one-mass plan as it is; ``multibody``: its hip x corrected until the
@@ -26,7 +26,8 @@ MAX_ITERATIONS = 12
 _QP_MARGIN = 0.0015  # [m] asked beyond BALANCE_MARGIN of each linearised step
 _JUMP = 0.005  # [m] between neighbouring samples: the support changed (a foot landed or left)
 _ROW_S = 0.02  # [s] between the QP's rows (besides the support's jumps and the worst samples)
-_EVALUATIONS = 3  # full evaluations at most that may restart a stalled iteration
+_EVALUATIONS = 3  # full evaluations (the plan's own counted) after which a short one ends the iteration
+_LIMIT_TOLERANCE = 1e-6  # [m] or [rad] a limit may be passed by on the accepted path (round-off)
 _PROGRESS = 0.0005  # [m]: two steps running that gain less margin than this end the iteration
 
 
@@ -38,10 +39,11 @@ class BalanceReport:
         iterations: QP steps taken (0: the plan was balanced as it was).
         evaluations: full-model evaluations on every sample (the first, the plan's own, counted).
         margin: least distance [m] of the multibody ZMP inside the support at the end.
-        residual: how far [m] the margin falls short of :data:`BALANCE_MARGIN` (0: met).
+        residual: how far [m] the margin falls short of :data:`BALANCE_MARGIN` (0: met; inf:
+            the margin is met but the path passes one of the limits, named in ``limit``).
         shift: largest change of the hip x [m] from the one-mass plan.
-        index: the sample of the least margin. limit: what stops the margin there when it is
-            short: ``"support"`` (the polygon is too narrow for it), or the name of the limit
+        index: the sample of the least margin (or of the limit passed). limit: what stops the
+            margin there when it is short: ``"support"`` (the polygon is too narrow for it), or the name of the limit
             that holds the hip back (e.g. ``"leg 1 reach"``: that leg cannot stretch further);
             ``""`` when met.
     """
@@ -84,12 +86,20 @@ def balance_hip(
     ``residual`` > 0.
     """
     lo, hi = support
+    if t.size < 4:  # too short for a spline or a difference: only the plan as it is
+        least = float(np.min(np.minimum(zmp - lo, hi - zmp), initial=np.inf))
+        short = BALANCE_MARGIN - least if np.isfinite(least) else np.inf
+        worst = int(np.argmin(np.minimum(zmp - lo, hi - zmp))) if t.size else 0
+        return hip_x.copy(), BalanceReport(0, 1, least, max(0.0, short), 0.0, worst, "support" if short > 0 else "")
     qp = HipShiftQP(t)
     jumps = _jumps(lo, hi)
     # The model is evaluated on a uniform grid: samples 1 ms apart beside others 10 ms apart
     # would difference a landing foot's velocity kink into a spurious ZMP (measured: -0.6 m).
     grid = _every(t, COARSE_S, np.zeros(0, dtype=int))
     base_rows = _every(t, _ROW_S, jumps)
+    # What the one-mass plan already asks of each limit (its legs at their reach: a room of
+    # -1e-4 m by construction): the balance may use none beyond that, anywhere.
+    allowance = np.minimum(limits(hip_x)[1], 0.0)
     x = hip_x.copy()
     full_zmp, full_height = zmp, height
     coarse_zmp, coarse_height = evaluate(x, grid)
@@ -112,14 +122,17 @@ def balance_hip(
             height_correction = full_height - np.interp(t, t[grid], coarse_height)
             predicted, predicted_height, exact = full_zmp, full_height, True
             evaluations += 1
-            # The coarse steps stalled on a correction made far from here: with this one, the
-            # steps may gain again.
-            if not met and iterations < MAX_ITERATIONS and evaluations <= _EVALUATIONS:
+            # Short on every sample although the coarse steps met it or stalled: with this
+            # correction the steps may gain again.
+            short = float(np.minimum(full_zmp - lo, hi - full_zmp).min()) < BALANCE_MARGIN
+            if short and iterations < MAX_ITERATIONS and evaluations <= _EVALUATIONS:
                 previous, stuck = -np.inf, 0
             continue
         want = BALANCE_MARGIN + _QP_MARGIN
         rows = _rows(base_rows, np.minimum(predicted - lo, hi - predicted), want)
-        step = qp.solve(rows, base_rows, (lo + want - predicted, hi - want - predicted), predicted_height, *limits(x))
+        slope, room = limits(x)
+        step = qp.solve(rows, base_rows, (lo + want - predicted, hi - want - predicted), predicted_height, slope,
+                        room - allowance)  # fmt: skip
         iterations += 1
         x = x + step.shift
         coarse_zmp, coarse_height = evaluate(x, grid)
@@ -128,12 +141,22 @@ def balance_hip(
         exact = False
     margin = np.minimum(full_zmp - lo, hi - full_zmp)
     worst = int(np.argmin(margin))
-    least = float(margin[worst])
+    least = float(margin[worst]) if np.all(np.isfinite(margin)) else -np.inf
     limit = ""
+    # The limits hold on every sample of the accepted path, not only where the QP had rows
+    # (they are linearised there): a path that breaks one is refused, naming it.
+    broken = (limits(x)[1] - allowance).min(axis=1)
     if least < BALANCE_MARGIN:
         limit = names[step.limit - 1] if step is not None and step.limit else "support"
+        if step is not None and not np.isfinite(step.short):
+            limit = f"the QP solver ({step.status})"
+    residual = BALANCE_MARGIN - least if np.isfinite(least) else np.inf
+    if least >= BALANCE_MARGIN and float(broken.min()) < -_LIMIT_TOLERANCE:
+        family = int(np.argmin(broken))
+        worst = int(np.argmin(limits(x)[1][family] - allowance[family]))
+        residual, limit = np.inf, names[family]
     report = BalanceReport(
-        iterations, evaluations, least, max(0.0, BALANCE_MARGIN - least), float(np.abs(x - hip_x).max()), worst, limit
+        iterations, evaluations, least, max(0.0, residual), float(np.abs(x - hip_x).max()), worst, limit
     )
     return x, report
 

@@ -23,6 +23,7 @@ _SHORT_LINEAR = 1e3
 _SHORT_QUADRATIC = 1e6
 _TIGHT_SHIFT = 0.02  # [m]: a limit is a row where a shift this large could use up its room
 _LIMIT_S = 0.002  # [s] between the rows of a limit near its bound
+_LIMIT_ROUNDS = 4  # QPs at most per step, each with the limit rows the one before passed
 
 
 @dataclass(frozen=True)
@@ -49,8 +50,8 @@ class HipShiftQP:
     """A uniform cubic B-spline shift of the hip x over the plan's times ``t`` [s], at rest at
     both ends (zero velocity and acceleration), and the QP that picks its coefficients.
 
-    The QP (CasADi ``conic`` with DAQP, a dual active-set method: 1 s a step at 1 kHz where
-    OSQP and HiGHS took 5-20 s on the dense form) minimises the shift's mean square plus its
+    The QP (CasADi ``conic`` with DAQP, a dual active-set method: 0.04-0.3 s a step on 1 kHz
+    plans, where OSQP and HiGHS took 5-20 s on an earlier, larger form) minimises the shift's mean square plus its
     acceleration's (weighted) under the cart-table response of the ZMP to a shift of the whole
     body, ``dp = dx - h / g d2x/dt2``, at the rows given. The margin rows are soft (one slack,
     costed far above the shift) so that the QP always has an answer and says where and by how
@@ -59,6 +60,8 @@ class HipShiftQP:
     """
 
     def __init__(self, t: np.ndarray) -> None:
+        if t.size < 2 or not t[-1] > t[0]:
+            raise ValueError("a hip shift needs at least two sample times, increasing")
         self.t = t
         span = float(t[-1] - t[0])
         self.h = span / max(1, round(span / KNOT_S))
@@ -99,18 +102,37 @@ class HipShiftQP:
     ) -> ShiftStep:
         """The step over samples ``rows`` (indices into ``t``): there ``lo <= dp <= hi``
         (``bounds``, (n,) [m], the ZMP's change asked) softly, each limit's ``slope * dx <=
-        room`` (k, n) hard where its room is tight; ``regular`` (indices) are the samples the cost is
-        taken over (evenly spaced, so that it does not depend on where rows cluster)."""
-        import casadi as ca
-
+        room`` (k, n) hard where its room is tight and wherever the step would pass it;
+        ``regular`` (indices) are the samples the cost is taken over (evenly spaced but for the
+        support's jumps, so that it does not depend on where the margin's rows cluster)."""
         lo, hi = bounds[0][rows], bounds[1][rows]
         value, acc = self.matrices(self.t[rows])
         response = value - (height[rows] / GRAVITY)[:, None] * acc
         room = np.maximum(room, 0.0)  # a limit met now may not be passed, nor need to be left
-        # Rows on every sample where a limit is near (at most _LIMIT_S apart): its room changes
-        # fast there (a landing foot), and a shift between the margin rows could pass it.
-        every = max(1, round(_LIMIT_S / float(self.t[1] - self.t[0]))) if self.t.size > 1 else 1
-        tight = [np.flatnonzero(room[i] < _TIGHT_SHIFT * np.abs(slope[i]))[::every] for i in range(room.shape[0])]
+        # Rows on samples where a limit is near (at most _LIMIT_S apart): its room changes fast
+        # there (a landing foot), and a shift between the margin rows could pass it ...
+        every = max(1, round(_LIMIT_S / float(self.t[1] - self.t[0])))
+        near = [np.flatnonzero(room[i] < _TIGHT_SHIFT * np.abs(slope[i])) for i in range(room.shape[0])]
+        tight = [r[r % every == 0] for r in near]
+        for _ in range(_LIMIT_ROUNDS):
+            step = self._solve(rows, regular, lo, hi, response, slope, room, tight)
+            if not np.isfinite(step.short):
+                return step
+            # ... and on every sample where the step passes one as linearised (a large step
+            # reaches limits that were not near): those rows added, the QP solved again.
+            passed = [np.flatnonzero(slope[i] * step.shift > room[i] + 1e-9) for i in range(room.shape[0])]
+            if not any(p.size for p in passed):
+                break
+            tight = [np.union1d(r, p) for r, p in zip(tight, passed, strict=True)]
+        return step
+
+    def _solve(
+        self, rows: np.ndarray, regular: np.ndarray, lo: np.ndarray, hi: np.ndarray, response: np.ndarray,
+        slope: np.ndarray, room: np.ndarray, tight: list[np.ndarray],
+    ) -> ShiftStep:  # fmt: skip
+        """One QP with margin rows ``rows`` and each limit's rows ``tight``."""
+        import casadi as ca
+
         legs = [slope[i, r][:, None] * self.matrices(self.t[r])[0] for i, r in enumerate(tight)]
         m, k = rows.size, self.count
         ends = self._ends()

@@ -29,7 +29,7 @@ class LegLimits:
     - for a real robot (``geometry``), ``leg k ankle dorsiflexion`` and ``leg k ankle plantar
       flexion``: the ankle pitch of the thigh-shank chain from the real ankle to the hip, foot
       as planned, inside the joint's limits less :data:`ANKLE_ROOM`, in [rad] (the same angle
-      as the whole-body IK's, tested to 1e-10 rad).
+      as the whole-body IK's, tested to 1e-9 rad).
     """
 
     def __init__(
@@ -66,7 +66,8 @@ class LegLimits:
         """(2, n) ankle dorsiflexion [rad] (plantar flexion negative) of each leg with the hip at
         x (n,) [m]: the shank's lean forward of vertical, less the foot's pitch."""
         g = self.geometry
-        assert g is not None  # called for a robot with ankle limits only
+        if g is None:
+            raise ValueError("this robot has no ankle limits: its legs are the planar ones")
         dx = x[None] - self.ankles[:, :, 0]
         dz = self.hip_z[None] - self.ankles[:, :, 1]
         d = np.hypot(dx, dz)

@@ -17,9 +17,7 @@ from stairs.robot.sagittal_geometry import SagittalGeometry
 
 __all__ = ["ANKLE_MARGIN", "FOOT_MARGIN", "rest_pose"]
 
-import os
-
-ANKLE_MARGIN = float(os.environ.get("AM", 0.05))
+ANKLE_MARGIN = 0.05
 """[rad] the rest pose keeps the stance ankle this far inside its dorsiflexion limit (the
 motion between rests moves the hip, and the whole-body IK needs room to follow)."""
 
@@ -123,6 +121,8 @@ class _RestProblem:
         f = np.arange(self.forward[0], self.forward[1] + 1e-9, _GRID)
         top = self.height[1] if math.isfinite(self.height[1]) else self.g.hip_height_max
         h = np.arange(self.height[0], top + 1e-9, _GRID)
+        if f.size == 0 or h.size == 0:  # the bounds alone leave no pose (a ceiling under the squat limit)
+            return None, HipPose(float(np.clip(rule.forward, *self.forward)), float(self.height[0]))
         ff, hh = np.meshgrid(f, h, indexing="ij")
         worst = self.violation(ff, hh)
         least = np.unravel_index(int(np.argmin(worst)), worst.shape)
@@ -178,7 +178,10 @@ class _RestProblem:
 
 
 def _holds(pose: HipPose, g: SagittalGeometry) -> bool:
-    """Whether the stance leg holds ``pose`` with its ankle ANKLE_MARGIN inside dorsiflexion."""
+    """Whether the stance leg holds ``pose`` with its ankle ANKLE_MARGIN inside dorsiflexion:
+    the one constraint the paper's rule does not know (it meets the landing reach and the knee
+    by construction; its hip may rest ahead of the toe, the one-mass pendulum's dynamic rest,
+    which a moved pose is not allowed)."""
     height = pose.height - g.ankle_height
     distance = math.hypot(pose.forward, height)
     if not abs(g.thigh - g.shank) < distance < g.thigh + g.shank:

@@ -138,13 +138,11 @@ def _balanced(
     closest: Unbalanced | None = None
     first: InfeasiblePlan | None = None
     shift = np.zeros(ctx.t.size)  # the last attempt's hip shift [m], where each lower one starts
-    lipm = motion
+    start, lipm = pose, motion
     while True:
         try:
             if lowered > 0.0:
-                pose = HipPose(pose.forward, ctx.initial.height - lowered)
-                check_height(pose.height, ctx.legs, ctx.stairs.rise)
-                lipm = HipMotion.plan(ctx.t, ctx.steps, ctx.stairs, ctx.config.timing, pose, STRATEGIES[name])
+                lipm, pose = _hip_path(name, ctx, HipPose(start.forward, start.height - lowered))
                 motion, body = _shifted(name, ctx, lipm, shift)
                 com, zmp = _multibody(ctx, body)
             last_x = motion.hip[:, 0].copy()
@@ -154,11 +152,13 @@ def _balanced(
         except (Unbalanced, TargetOutOfReach, RobotCannotFollow) as err:
             if isinstance(err, Unbalanced):
                 shift = last_x - lipm.hip[:, 0]
+                if closest is None or err.margin > closest.margin:
+                    closest = err
             first = first or err
-            if isinstance(err, Unbalanced) and (closest is None or err.margin > closest.margin):
-                closest = err
-            if lowered + _LOWERING_STEP > BALANCE_LOWERING + 1e-12:
-                raise (closest or first) from None
+        except InfeasiblePlan as err:  # no lower rest (the squat limit, the ankle): stop lowering
+            raise (closest or first or err) from None
+        if lowered + _LOWERING_STEP > BALANCE_LOWERING + 1e-12:
+            raise (closest or first) from None
         lowered += _LOWERING_STEP
 
 
@@ -195,7 +195,14 @@ def _balance(
         # The same stages on fewer samples: a context of its own (its warnings are not the plan's).
         few = replace(ctx, t=ctx.t[index], feet=ctx.feet.at(index), warnings=[])
         part = replace(moved, hip=moved.hip[index], zmp=moved.zmp[index])
-        part_body = _body(name, few, part)
+        try:
+            part_body = _body(name, few, part)
+        except TargetOutOfReach as err:  # its sample numbered as the plan's
+            raise TargetOutOfReach(
+                err.leg, int(index[err.index]), err.distance, err.reach, err.time, err.shortest
+            ) from None
+        except RobotCannotFollow as err:
+            raise RobotCannotFollow(err.solver, err.leg, int(index[err.index]), err.problem, err.time) from None
         part_com, part_zmp = _multibody(few, part_body)
         return part_zmp, part_com[:, 2] - plane[index]
 
@@ -208,7 +215,7 @@ def _balance(
     if report.residual > 0.0:
         raise Unbalanced(
             name, report.iterations, report.margin, BALANCE_MARGIN, report.index, float(ctx.t[report.index]),
-            report.limit,
+            report.limit, passed=math.isinf(report.residual) and report.margin >= BALANCE_MARGIN,
         )  # fmt: skip
     # The one-mass ZMP of the moved hip, for the record beside the multibody one.
     hip = moved.hip
@@ -217,10 +224,13 @@ def _balance(
     return replace(moved, zmp=one_mass), moved_body, moved_com, moved_zmp, report
 
 
-def _hip_path(name: str, ctx: PlanningContext) -> tuple[HipMotion, HipPose]:
-    """The strategy's hip path, lowered until both legs reach their ankles everywhere: the
-    paper's adaptive height, applied to the strategy's own curve."""
-    strategy, pose, legs, t = STRATEGIES[name], ctx.initial, ctx.legs, ctx.t
+def _hip_path(name: str, ctx: PlanningContext, start: HipPose | None = None) -> tuple[HipMotion, HipPose]:
+    """The strategy's hip path from the rest pose ``start`` (the plan's adaptive one when None),
+    lowered until both legs reach their ankles everywhere: the paper's adaptive height, applied
+    to the strategy's own curve. Every lower rest is held inside the stance ankle's limits
+    (:func:`~stairs.planning.rest_pose.rest_pose`)."""
+    strategy, legs, t = STRATEGIES[name], ctx.legs, ctx.t
+    pose = ctx.initial if start is None else _held(ctx, start)
     motion = HipMotion.plan(t, ctx.steps, ctx.stairs, ctx.config.timing, pose, strategy)
     # A real ankle sits above its sole point: check the reach of the real thigh and shank (for
     # the paper's robot the height is 0 and these are its own legs and ankles).
@@ -237,15 +247,21 @@ def _hip_path(name: str, ctx: PlanningContext) -> tuple[HipMotion, HipPose]:
             break
         if attempt == _MAX_LOWERING_PASSES:
             raise InfeasiblePlan("stairs", f"{name}: no hip height keeps both legs within reach")
-        lowered = pose.height - excess - 1e-9
         # Lower, and where the stance ankle cannot hold the lower hip, move it back too.
-        pose = rest_pose(
-            HipPose(pose.forward, lowered), ctx.stairs, legs, ctx.config.foot, ctx.config.timing,
-            ctx.robot.joint_geometry, ceiling=lowered,
-        )  # fmt: skip
-        check_height(pose.height, legs, ctx.stairs.rise)
+        pose = _held(ctx, HipPose(pose.forward, pose.height - excess - 1e-9))
         motion = HipMotion.plan(t, ctx.steps, ctx.stairs, ctx.config.timing, pose, strategy)
     return motion, pose
+
+
+def _held(ctx: PlanningContext, pose: HipPose) -> HipPose:
+    """``pose``, or the nearest rest pose no higher that the stance ankle holds; raises
+    InfeasiblePlan below the squat limit or where none is held."""
+    check_height(pose.height, ctx.legs, ctx.stairs.rise)
+    held = rest_pose(
+        pose, ctx.stairs, ctx.legs, ctx.config.foot, ctx.config.timing, ctx.robot.joint_geometry, ceiling=pose.height
+    )  # fmt: skip
+    check_height(held.height, ctx.legs, ctx.stairs.rise)
+    return held
 
 
 def _leg_ik(name: str, ctx: PlanningContext, motion: HipMotion) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -79,6 +79,26 @@ def test_a_support_too_narrow_for_the_margin_is_reported_short() -> None:
     assert report.limit == "support"
 
 
+def test_a_path_that_passes_a_limit_the_rows_did_not_see_is_refused_naming_it() -> None:
+    t = np.arange(0.0, 2.0, 0.005)
+    x = np.full(t.size, 0.1)
+    evaluate = _cart_table(t, 0.8)
+    zmp, h = evaluate(x)
+    lo, hi = x + 0.02, x + 0.06  # the ZMP must move 3-5 cm forward
+
+    def hidden(moved: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        # Leg 2 may move 5 mm forward at most, but its linearisation says it does not care.
+        room = np.ones((2, moved.size))
+        room[1] = 0.005 - (moved - x)
+        return np.zeros((2, moved.size)), room
+
+    _, report = balance_hip(t, x, evaluate, hidden, (lo, hi), zmp, h, _NAMES)
+    assert report.margin >= BALANCE_MARGIN  # the margin was met ...
+    assert report.residual == np.inf  # ... on a path that is refused
+    assert report.limit == "leg 2 reach"
+    assert t[report.index] > 0.0
+
+
 def test_a_leg_at_its_reach_that_holds_the_hip_back_is_named() -> None:
     t = np.arange(0.0, 2.0, 0.005)
     x = np.full(t.size, 0.1)

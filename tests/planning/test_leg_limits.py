@@ -45,7 +45,12 @@ def test_the_rows_predict_the_limits_to_second_order(talos: Plan) -> None:
         "leg 1 ankle plantar flexion", "leg 2 ankle plantar flexion",
     )  # fmt: skip
     g = talos.robot.joint_geometry
-    np.testing.assert_allclose(room[2:4], g.ankle_dorsiflexion - ANKLE_ROOM - limits.ankle(x), atol=1e-12)
+    # The rooms are the distances to the joint's own limits, less ANKLE_ROOM, from the IK's angle.
+    model, robot, sp = talos.robot.full_model, talos.robot, talos.plans["circular"]
+    for leg, chain in enumerate(robot.description.legs):
+        q = robot.flexion[leg][2] * sp.configuration[:, model.joints[model.getJointId(chain.ankle)].idx_q]
+        np.testing.assert_allclose(room[2 + leg], g.ankle_dorsiflexion - ANKLE_ROOM - q, atol=1e-9)
+        np.testing.assert_allclose(room[4 + leg], q + g.ankle_plantarflexion - ANKLE_ROOM, atol=1e-9)
     # A shift dx uses up slope * dx of the room, to O(dx^2): the error falls 4x as dx halves.
     errors = []
     for dx in (0.02, 0.01, 0.005):
@@ -62,3 +67,5 @@ def test_the_paper_robot_has_no_ankle_limits() -> None:
     assert limits.names == ("leg 1 reach", "leg 2 reach")
     slope, room = limits(p.plans["circular"].points["H"][:, 0])
     assert slope.shape == room.shape == (2, p.plans["circular"].t.size)
+    with pytest.raises(ValueError, match="no ankle limits"):
+        limits.ankle(p.plans["circular"].points["H"][:, 0])

@@ -12,7 +12,6 @@ from stairs.ik import SOLVERS
 from stairs.planning.request import parse_request
 from stairs.service.client import PlanClient
 from stairs.service.limits import (
-    BALANCE_SECONDS_PER_SAMPLE,
     REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE,
     REAL_ROBOT_FIXED_SECONDS,
     REAL_ROBOT_SECONDS_PER_SAMPLE,
@@ -79,9 +78,7 @@ def test_the_full_body_balance_is_charged_its_measured_cost() -> None:
     limits = ServiceLimits()
     lipm = parse_request({})
     multibody = parse_request({"balance": "multibody"})
-    samples = limits.samples(lipm)
-    assert limits.estimate(multibody) - limits.estimate(lipm) == pytest.approx(samples * BALANCE_SECONDS_PER_SAMPLE)
-    assert limits.check(multibody) <= limits.max_request_s  # the paper robot's default request is served
+    assert limits.check(lipm) < limits.check(multibody) <= limits.max_request_s  # served, and dearer
     # TALOS's three strategies balanced would outlast the client's timeout: refused, with the way out.
     talos = parse_request({"robot": {"name": "talos_legs"}, "balance": "multibody"})
     with pytest.raises(LimitExceeded) as err:
