@@ -175,6 +175,9 @@ class ServiceLimits:
         data["real_robot_seconds_per_sample"] = REAL_ROBOT_SECONDS_PER_SAMPLE
         data["max_samples_by_ik"] = {ik: self.max_samples_for(ik) for ik in SECONDS_PER_SAMPLE}
         data["max_real_robot_samples_by_ik"] = {ik: self.max_samples_for(ik, True) for ik in SECONDS_PER_SAMPLE}
+        data["multibody_balance_seconds_per_sample"] = {
+            "paper_robot": BALANCE_SECONDS_PER_SAMPLE, "real_robot": REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE
+        }  # fmt: skip
         return data
 
 

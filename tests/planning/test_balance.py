@@ -199,6 +199,22 @@ def test_the_human_balanced_at_200_hz_gives_anyone_its_zmp_from_its_configuratio
     assert doc["metrics"]["min_foot_clearance"] > 0.0
 
 
+def test_a_balance_that_needs_a_lower_rest_lowers_it_and_keeps_every_knee_bent() -> None:
+    from stairs.planning.adaptive_height import KNEE_LIMIT
+
+    stairs = {"rise": 0.16, "tread": 0.35}
+    request = {"balance": "multibody", "strategies": ["brachistochrone"], "rate_hz": 250, "stairs": stairs}
+    balanced = plan(parse_request(request).to_config()).plans["brachistochrone"]
+    one = plan(parse_request({**request, "balance": "lipm"}).to_config()).plans["brachistochrone"]
+    assert balanced.pose.height < one.pose.height - 0.01  # the first rest could not be balanced
+    assert balanced.balance is not None
+    assert balanced.balance.residual == 0.0
+    assert balanced.metrics.zmp_margin_multibody >= BALANCE_MARGIN
+    # The legs' reach held on every sample of the accepted path: no knee straighter than the
+    # planner's least bend (theta2, theta4 are the knees).
+    assert float(np.min(np.abs(balanced.joints[:, [1, 3]]))) >= KNEE_LIMIT - 1e-6
+
+
 def test_balancing_moves_only_the_hip_along_x_and_keeps_the_feet(balanced: Plan) -> None:
     config = dataclasses.replace(PlannerConfig(strategies=("circular",), rate_hz=250), balance="lipm")
     lipm = plan(config)

@@ -97,6 +97,14 @@ def test_info_lists_the_cache_bounds_and_the_caps_per_solver() -> None:
     data = ServiceLimits().as_dict()
     assert data["cache"] == {"max_files": 64, "max_bytes": 16 * 1024 * 1024, "max_in_memory": 8}
     assert data["max_samples_by_ik"] == {ik: ServiceLimits().max_samples_for(ik) for ik in SECONDS_PER_SAMPLE}
+    # What info lists is what the estimate charges: the balanced request's extra cost per sample.
+    one, balanced = (
+        parse_request({"strategies": ["circular"]}),
+        parse_request({"balance": "multibody", "strategies": ["circular"]}),
+    )
+    extra = (ServiceLimits().estimate(balanced) - ServiceLimits().estimate(one)) / ServiceLimits.samples(one)
+    assert data["multibody_balance_seconds_per_sample"]["paper_robot"] == pytest.approx(extra, rel=1e-12)
+    assert data["multibody_balance_seconds_per_sample"]["real_robot"] == REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE
 
 
 def test_the_replica_process_does_not_import_torch() -> None:
