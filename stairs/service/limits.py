@@ -43,14 +43,14 @@ REAL_ROBOT_FIXED_SECONDS = 20.0
 """Time [s] a real robot's request may pay once: its whole-body IK's leg seed networks train
 when not cached (14-17 s measured for TALOS and the human; ``stairs warm --robot``)."""
 
-BALANCE_SECONDS_PER_SAMPLE = 2.8e-4
+BALANCE_SECONDS_PER_SAMPLE = 4.6e-4
 """What ``"balance": "multibody"`` adds per sample [s] for the paper robot: its QP steps and
-full-model evaluations (measured 2026-12-16: 21-139 us per sample over nine stair sets,
+full-model evaluations (measured 2026-12-16: 30-228 us per sample over ten stair sets,
 benchmark/bench_balance.py; set at twice the most)."""
 
-REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE = 1.8e-3
+REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE = 3.6e-3
 """The same for a real robot [s]: its whole-body IK in every evaluation, and the rest-height
-retries before a refusal (measured up to 0.88 ms per sample: TALOS refused after 13.7 s;
+retries before a refusal (measured up to 1.8 ms per sample: the human refused after 27.9 s;
 set at twice that)."""
 
 FIXED_SECONDS = {"neural-amortised": 5.0}

@@ -179,7 +179,7 @@ def test_the_returned_configuration_gives_the_returned_multibody_zmp_to_anyone(b
 
 
 def test_the_human_balanced_at_200_hz_gives_anyone_its_zmp_from_its_configuration() -> None:
-    """The human on the default stairs (at 200 Hz: at 1 kHz it is refused, 0.5 mm short), its
+    """The human on the default stairs (at 200 Hz: at 1 kHz it is refused, 6.4 mm short), its
     ZMP recomputed from the result document with the model example-robot-data loads."""
     import example_robot_data
 

@@ -86,7 +86,10 @@ def test_the_full_body_balance_is_charged_its_measured_cost() -> None:
     assert err.value.field == "rate_hz"
     assert "talos_legs with ik 'analytic' balanced for the full body would take about" in err.value.reason
     assert err.value.reason.endswith('or use "balance": "lipm"')
-    one = parse_request({"robot": {"name": "talos_legs"}, "balance": "multibody", "strategies": ["circular"]})
+    # One strategy at 500 Hz is served, at its measured cost.
+    one = parse_request(
+        {"robot": {"name": "talos_legs"}, "balance": "multibody", "strategies": ["circular"], "rate_hz": 500}
+    )
     assert limits.check(one) == pytest.approx(
         limits.samples(one) * (SECONDS_PER_SAMPLE["analytic"] + REAL_ROBOT_SECONDS_PER_SAMPLE
                                + REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE) + REAL_ROBOT_FIXED_SECONDS
