@@ -1,0 +1,130 @@
+"""The ``multibody`` balance of one hip strategy: its hip path moved until the full model's ZMP
+is BALANCE_MARGIN inside the feet, the rest lowered where the legs stop it, or a refusal."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from stairs.exceptions import InfeasiblePlan, RobotCannotFollow, TargetOutOfReach, Unbalanced
+from stairs.planning.balance import BALANCE_MARGIN, BalanceReport, balance_hip
+from stairs.planning.full_model import GRAVITY, ground_plane
+from stairs.planning.hip_motion import HipMotion, HipPose
+from stairs.planning.leg_limits import LegLimits
+from stairs.planning.metrics import support_interval
+from stairs.planning.planning_context import PlanningContext
+from stairs.planning.strategy_body import StrategyBody, hip_path, multibody, strategy_body
+
+__all__ = ["BALANCE_LOWERING", "balanced"]
+
+BALANCE_LOWERING = 0.06
+"""Most the ``multibody`` balance lowers the hip's rest height [m] to find a balanced path."""
+
+_LOWERING_STEP = 0.015  # [m] per try
+
+
+def balanced(
+    name: str,
+    ctx: PlanningContext,
+    motion: HipMotion,
+    pose: HipPose,
+    body: StrategyBody,
+    com: np.ndarray,
+    zmp: np.ndarray,
+) -> tuple[HipMotion, HipPose, StrategyBody, np.ndarray, np.ndarray, BalanceReport]:
+    """The strategy's path balanced (:func:`_balance`), and where the legs' reach or joints
+    stop it, again with the hip's rest height lowered (the strategy's curve kept: it is the
+    adaptive height's lever, and a lower hip leaves the legs room to move forward and back), up
+    to BALANCE_LOWERING in all."""
+    lowered = 0.0
+    # What to refuse with when no height works: the attempt that came closest to the margin
+    # (its constraint named), else the first failure.
+    closest: Unbalanced | None = None
+    first: InfeasiblePlan | None = None
+    shift = np.zeros(ctx.t.size)  # the last attempt's hip shift [m], where each lower one starts
+    start, lipm = pose, motion
+    while True:
+        try:
+            if lowered > 0.0:
+                lipm, pose = hip_path(name, ctx, HipPose(start.forward, start.height - lowered))
+                motion, body = _shifted(name, ctx, lipm, shift)
+                com, zmp = multibody(ctx, body)
+            last_x = motion.hip[:, 0].copy()
+            moved, moved_body, moved_com, moved_zmp, report = _balance(name, ctx, motion, body, com, zmp, last_x)
+            report = replace(report, shift=float(np.abs(moved.hip[:, 0] - lipm.hip[:, 0]).max()))
+            return moved, pose, moved_body, moved_com, moved_zmp, report
+        except (Unbalanced, TargetOutOfReach, RobotCannotFollow) as err:
+            if isinstance(err, Unbalanced):
+                shift = last_x - lipm.hip[:, 0]
+                if closest is None or err.margin > closest.margin:
+                    closest = err
+            first = first or err
+        except InfeasiblePlan as err:  # no lower rest (the squat limit, the ankle): stop lowering
+            raise (closest or first or err) from None
+        if lowered + _LOWERING_STEP > BALANCE_LOWERING + 1e-12:
+            raise (closest or first) from None
+        lowered += _LOWERING_STEP
+
+
+def _shifted(name: str, ctx: PlanningContext, motion: HipMotion, shift: np.ndarray) -> tuple[HipMotion, StrategyBody]:
+    """``motion`` with its hip x moved by ``shift`` [m] and its body; where the shifted hip is
+    out of the legs' reach or joints, the motion as it is."""
+    if np.any(shift):
+        moved = replace(motion, hip=np.column_stack([motion.hip[:, 0] + shift, motion.hip[:, 1]]))
+        try:
+            return moved, strategy_body(name, ctx, moved)
+        except (TargetOutOfReach, RobotCannotFollow):
+            pass
+    return motion, strategy_body(name, ctx, motion)
+
+
+def _balance(
+    name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBody, com: np.ndarray, zmp: np.ndarray,
+    last_x: np.ndarray,
+) -> tuple[HipMotion, StrategyBody, np.ndarray, np.ndarray, BalanceReport]:  # fmt: skip
+    """The hip path moved until the multibody ZMP is BALANCE_MARGIN inside the feet
+    (:func:`~stairs.planning.balance.balance_hip`); raises Unbalanced where it cannot be.
+    ``last_x`` (n,) is set to the hip x [m] of the last path evaluated on every sample."""
+    plane = ground_plane(body.points, ctx.feet.contact)
+    support = support_interval(body.points, ctx.feet.contact, ctx.robot.heel)  # the feet do not move
+    latest: dict[str, tuple[HipMotion, StrategyBody, np.ndarray, np.ndarray]] = {"path": (motion, body, com, zmp)}
+
+    def evaluate(x: np.ndarray, index: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        moved = replace(motion, hip=np.column_stack([x, motion.hip[:, 1]]))
+        if index is None:
+            moved_body = strategy_body(name, ctx, moved)
+            moved_com, moved_zmp = multibody(ctx, moved_body)
+            latest["path"] = (moved, moved_body, moved_com, moved_zmp)
+            return moved_zmp, moved_com[:, 2] - plane
+        # The same stages on fewer samples: a context of its own (its warnings are not the plan's).
+        few = replace(ctx, t=ctx.t[index], feet=ctx.feet.at(index), warnings=[])
+        part = replace(moved, hip=moved.hip[index], zmp=moved.zmp[index])
+        try:
+            part_body = strategy_body(name, few, part)
+        except TargetOutOfReach as err:  # its sample numbered as the plan's
+            raise TargetOutOfReach(
+                err.leg, int(index[err.index]), err.distance, err.reach, err.time, err.shortest
+            ) from None
+        except RobotCannotFollow as err:
+            raise RobotCannotFollow(err.solver, err.leg, int(index[err.index]), err.problem, err.time) from None
+        part_com, part_zmp = multibody(few, part_body)
+        return part_zmp, part_com[:, 2] - plane[index]
+
+    limits = LegLimits(ctx.feet, ctx.legs, motion.hip[:, 1], ctx.robot.ankle_height, ctx.robot.joint_geometry)
+    _, report = balance_hip(
+        ctx.t, motion.hip[:, 0], evaluate, limits, support, zmp, com[:, 2] - plane, limits.names
+    )  # fmt: skip
+    moved, moved_body, moved_com, moved_zmp = latest["path"]
+    last_x[:] = moved.hip[:, 0]
+    if report.residual > 0.0:
+        raise Unbalanced(
+            name, report.iterations, report.margin, BALANCE_MARGIN, report.index, float(ctx.t[report.index]),
+            report.limit, passed=math.isinf(report.residual) and report.margin >= BALANCE_MARGIN,
+        )  # fmt: skip
+    # The one-mass ZMP of the moved hip, for the record beside the multibody one.
+    hip = moved.hip
+    acc = np.gradient(np.gradient(hip, ctx.t, axis=0), ctx.t, axis=0)
+    one_mass = hip[:, 0] - (hip[:, 1] - plane) * acc[:, 0] / (acc[:, 1] + GRAVITY)
+    return replace(moved, zmp=one_mass), moved_body, moved_com, moved_zmp, report
