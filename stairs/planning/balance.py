@@ -145,7 +145,8 @@ def balance_hip(
     limit = ""
     # The limits hold on every sample of the accepted path, not only where the QP had rows
     # (they are linearised there): a path that breaks one is refused, naming it.
-    broken = (limits(x)[1] - allowance).min(axis=1)
+    room = limits(x)[1] - allowance
+    broken = room.min(axis=1)
     if least < BALANCE_MARGIN:
         limit = names[step.limit - 1] if step is not None and step.limit else "support"
         if step is not None and not np.isfinite(step.short):
@@ -153,7 +154,7 @@ def balance_hip(
     residual = BALANCE_MARGIN - least if np.isfinite(least) else np.inf
     if least >= BALANCE_MARGIN and float(broken.min()) < -_LIMIT_TOLERANCE:
         family = int(np.argmin(broken))
-        worst = int(np.argmin(limits(x)[1][family] - allowance[family]))
+        worst = int(np.argmin(room[family]))
         residual, limit = np.inf, names[family]
     report = BalanceReport(
         iterations, evaluations, least, max(0.0, residual), float(np.abs(x - hip_x).max()), worst, limit

@@ -77,7 +77,7 @@ class HipShiftQP:
         j, s = self._local(times)
         value = np.zeros((times.size, self.count))
         acc = np.zeros((times.size, self.count))
-        weights = [(1 - s) ** 3 / 6, (3 * s**3 - 6 * s**2 + 4) / 6, (-3 * s**3 + 3 * s**2 + 3 * s + 1) / 6, s**3 / 6]
+        weights = _weights(s)
         second = [1 - s, 3 * s - 2, 1 - 3 * s, s]
         rows = np.arange(times.size)
         for k in range(4):
@@ -88,8 +88,7 @@ class HipShiftQP:
     def shift(self, coefficients: np.ndarray, times: np.ndarray) -> np.ndarray:
         """The shift [m] at ``times`` (four basis functions a sample: no dense matrix)."""
         j, s = self._local(times)
-        weights = ((1 - s) ** 3 / 6, (3 * s**3 - 6 * s**2 + 4) / 6, (-3 * s**3 + 3 * s**2 + 3 * s + 1) / 6, s**3 / 6)
-        return np.asarray(sum(w * coefficients[j + k] for k, w in enumerate(weights)))
+        return np.asarray(sum(w * coefficients[j + k] for k, w in enumerate(_weights(s))))
 
     def solve(
         self,
@@ -191,3 +190,8 @@ class HipShiftQP:
         last[0, -3:] = (-0.5 / self.h, 0.0, 0.5 / self.h)
         last[1, -3:] = (1 / self.h**2, -2 / self.h**2, 1 / self.h**2)
         return np.vstack([first, last])
+
+
+def _weights(s: np.ndarray) -> list[np.ndarray]:
+    """The four uniform cubic B-spline weights at local parameters ``s`` in [0, 1)."""
+    return [(1 - s) ** 3 / 6, (3 * s**3 - 6 * s**2 + 4) / 6, (-3 * s**3 + 3 * s**2 + 3 * s + 1) / 6, s**3 / 6]

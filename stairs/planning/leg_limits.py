@@ -10,7 +10,7 @@ from stairs.planning.full_model import real_ankles
 from stairs.robot.parameters import LegGeometry
 from stairs.robot.sagittal_geometry import SagittalGeometry
 
-__all__ = ["ANKLE_ROOM", "LegLimits"]
+__all__ = ["ANKLE_ROOM", "LegLimits", "thigh_shank_angles"]
 
 ANKLE_ROOM = 0.01
 """[rad] the balance keeps a real ankle this far inside its pitch limits (the whole-body IK
@@ -68,8 +68,22 @@ class LegLimits:
         g = self.geometry
         if g is None:
             raise ValueError("this robot has no ankle limits: its legs are the planar ones")
-        dx = x[None] - self.ankles[:, :, 0]
-        dz = self.hip_z[None] - self.ankles[:, :, 1]
-        d = np.hypot(dx, dz)
-        cos_inner = np.clip((g.shank**2 + d**2 - g.thigh**2) / (2 * g.shank * d), -1.0, 1.0)
-        return np.arctan2(dx, dz) + np.arccos(cos_inner) - self.sole
+        lean, _ = thigh_shank_angles(
+            x[None] - self.ankles[:, :, 0], self.hip_z[None] - self.ankles[:, :, 1], g, clip=True
+        )
+        return lean - self.sole
+
+
+def thigh_shank_angles(
+    dx: np.ndarray, dz: np.ndarray, g: SagittalGeometry, clip: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
+    """The real leg's shank lean forward of vertical and knee bend [rad] with the hip ``dx``,
+    ``dz`` [m] from the real ankle (knee forward, law of cosines). Out of the leg's reach: NaN,
+    or with ``clip`` the nearest straight or folded leg."""
+    d = np.hypot(dx, dz)
+    cos_inner = (g.shank**2 + d**2 - g.thigh**2) / (2 * g.shank * d)
+    cos_knee = (g.thigh**2 + g.shank**2 - d**2) / (2 * g.thigh * g.shank)
+    if clip:
+        cos_inner, cos_knee = np.clip(cos_inner, -1.0, 1.0), np.clip(cos_knee, -1.0, 1.0)
+    with np.errstate(invalid="ignore"):
+        return np.arctan2(dx, dz) + np.arccos(cos_inner), np.pi - np.arccos(cos_knee)

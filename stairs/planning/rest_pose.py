@@ -10,6 +10,7 @@ from stairs.exceptions import RestPoseInfeasible
 from stairs.planning.adaptive_height import KNEE_LIMIT, SQUAT_LIMIT
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip_motion import HipPose
+from stairs.planning.leg_limits import thigh_shank_angles
 from stairs.planning.stairs import Stairs
 from stairs.planning.swing import lift_off
 from stairs.robot.parameters import LegGeometry
@@ -95,14 +96,8 @@ class _RestProblem:
                 0.0,
                 reach**2,
             )
-        height = h - g.ankle_height
-        distance = np.hypot(f, height)
-        with np.errstate(invalid="ignore"):
-            inner = np.arccos((g.shank**2 + distance**2 - g.thigh**2) / (2 * g.shank * distance))
-            knee = np.pi - np.arccos((g.thigh**2 + g.shank**2 - distance**2) / (2 * g.thigh * g.shank))
-        out["stance ankle dorsiflexion [rad]"] = (
-            np.arctan2(f, height) + inner, -g.ankle_plantarflexion, g.ankle_dorsiflexion - ANKLE_MARGIN
-        )  # fmt: skip
+        lean, knee = thigh_shank_angles(f, h - g.ankle_height, g)
+        out["stance ankle dorsiflexion [rad]"] = (lean, -g.ankle_plantarflexion, g.ankle_dorsiflexion - ANKLE_MARGIN)
         out["stance knee bend [rad]"] = (knee, KNEE_LIMIT, g.knee_limit)
         out["hip over the stance foot [m]"] = (f, *self.forward)
         out["hip height [m]"] = (h, *self.height)
@@ -182,9 +177,5 @@ def _holds(pose: HipPose, g: SagittalGeometry) -> bool:
     the one constraint the paper's rule does not know (it meets the landing reach and the knee
     by construction; its hip may rest ahead of the toe, the one-mass pendulum's dynamic rest,
     which a moved pose is not allowed)."""
-    height = pose.height - g.ankle_height
-    distance = math.hypot(pose.forward, height)
-    if not abs(g.thigh - g.shank) < distance < g.thigh + g.shank:
-        return False
-    inner = math.acos((g.shank**2 + distance**2 - g.thigh**2) / (2 * g.shank * distance))
-    return math.atan2(pose.forward, height) + inner <= g.ankle_dorsiflexion - ANKLE_MARGIN
+    lean, _ = thigh_shank_angles(np.array(pose.forward), np.array(pose.height - g.ankle_height), g)
+    return bool(lean <= g.ankle_dorsiflexion - ANKLE_MARGIN)  # False where the leg cannot reach (NaN)

@@ -51,15 +51,19 @@ def balanced(
                 lipm, pose = hip_path(name, ctx, HipPose(start.forward, start.height - lowered))
                 motion, body = _shifted(name, ctx, lipm, shift)
                 com, zmp = multibody(ctx, body)
-            last_x = motion.hip[:, 0].copy()
-            moved, moved_body, moved_com, moved_zmp, report = _balance(name, ctx, motion, body, com, zmp, last_x)
-            report = replace(report, shift=float(np.abs(moved.hip[:, 0] - lipm.hip[:, 0]).max()))
-            return moved, pose, moved_body, moved_com, moved_zmp, report
-        except (Unbalanced, TargetOutOfReach, RobotCannotFollow) as err:
-            if isinstance(err, Unbalanced):
-                shift = last_x - lipm.hip[:, 0]
-                if closest is None or err.margin > closest.margin:
-                    closest = err
+            moved, moved_body, moved_com, moved_zmp, report = _balance(name, ctx, motion, body, com, zmp)
+            shift = moved.hip[:, 0] - lipm.hip[:, 0]
+            if report.residual == 0.0:
+                report = replace(report, shift=float(np.abs(shift).max()))
+                return moved, pose, moved_body, moved_com, moved_zmp, report
+            refusal = Unbalanced(
+                name, report.iterations, report.margin, BALANCE_MARGIN, report.index, float(ctx.t[report.index]),
+                report.limit, passed=math.isinf(report.residual) and report.margin >= BALANCE_MARGIN,
+            )  # fmt: skip
+            if closest is None or refusal.margin > closest.margin:
+                closest = refusal
+            first = first or refusal
+        except (TargetOutOfReach, RobotCannotFollow) as err:
             first = first or err
         except InfeasiblePlan as err:  # no lower rest (the squat limit, the ankle): stop lowering
             raise (closest or first or err) from None
@@ -81,12 +85,11 @@ def _shifted(name: str, ctx: PlanningContext, motion: HipMotion, shift: np.ndarr
 
 
 def _balance(
-    name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBody, com: np.ndarray, zmp: np.ndarray,
-    last_x: np.ndarray,
-) -> tuple[HipMotion, StrategyBody, np.ndarray, np.ndarray, BalanceReport]:  # fmt: skip
+    name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBody, com: np.ndarray, zmp: np.ndarray
+) -> tuple[HipMotion, StrategyBody, np.ndarray, np.ndarray, BalanceReport]:
     """The hip path moved until the multibody ZMP is BALANCE_MARGIN inside the feet
-    (:func:`~stairs.planning.balance.balance_hip`); raises Unbalanced where it cannot be.
-    ``last_x`` (n,) is set to the hip x [m] of the last path evaluated on every sample."""
+    (:func:`~stairs.planning.balance.balance_hip`): the last path evaluated on every sample,
+    its body, CoM, multibody ZMP and the report (``residual`` > 0: not balanced)."""
     plane = ground_plane(body.points, ctx.feet.contact)
     support = support_interval(body.points, ctx.feet.contact, ctx.robot.heel)  # the feet do not move
     latest: dict[str, tuple[HipMotion, StrategyBody, np.ndarray, np.ndarray]] = {"path": (motion, body, com, zmp)}
@@ -117,12 +120,8 @@ def _balance(
         ctx.t, motion.hip[:, 0], evaluate, limits, support, zmp, com[:, 2] - plane, limits.names
     )  # fmt: skip
     moved, moved_body, moved_com, moved_zmp = latest["path"]
-    last_x[:] = moved.hip[:, 0]
     if report.residual > 0.0:
-        raise Unbalanced(
-            name, report.iterations, report.margin, BALANCE_MARGIN, report.index, float(ctx.t[report.index]),
-            report.limit, passed=math.isinf(report.residual) and report.margin >= BALANCE_MARGIN,
-        )  # fmt: skip
+        return moved, moved_body, moved_com, moved_zmp, report
     # The one-mass ZMP of the moved hip, for the record beside the multibody one.
     hip = moved.hip
     acc = np.gradient(np.gradient(hip, ctx.t, axis=0), ctx.t, axis=0)

@@ -17,6 +17,7 @@ from stairs.planning.request import parse_request
 from stairs.planning.result_document import result_document
 from stairs.robot.parameters import BipedParameters
 from stairs.robot.urdf import to_urdf
+from tests.planning.centroidal_zmp import centroidal_zmp
 
 
 def _cart_table(t: np.ndarray, height: float) -> object:
@@ -133,22 +134,6 @@ def balanced() -> Plan:
     return plan(parse_request(BALANCED_REQUEST).to_config())
 
 
-def _pinocchio_zmp(model: pin.Model, t: np.ndarray, q: np.ndarray, plane: np.ndarray) -> np.ndarray:
-    """The multibody ZMP x [m] from Pinocchio's CoM and centroidal momentum of ``q`` (n, nq),
-    velocities by central differences on the configuration space (one-sided at the ends)."""
-    data = model.createData()
-    n = q.shape[0]
-    v = np.empty((n, model.nv))
-    for i in range(n):
-        a, b = max(0, i - 1), min(n - 1, i + 1)
-        v[i] = pin.difference(model, q[a], q[b]) / (t[b] - t[a])
-    h = np.array([pin.computeCentroidalMomentum(model, data, qi, vi).vector for qi, vi in zip(q, v, strict=True)])
-    com = np.array([pin.centerOfMass(model, data, qi) for qi in q])
-    rate = np.gradient(h, t, axis=0)
-    mass = pin.computeTotalMass(model)
-    return com[:, 0] - ((com[:, 2] - plane) * rate[:, 0] + rate[:, 4]) / (rate[:, 2] + mass * GRAVITY)
-
-
 def test_the_paper_robot_balanced_keeps_its_full_zmp_a_centimetre_inside_its_feet(balanced: Plan) -> None:
     sp = balanced.plans["circular"]
     assert sp.balance is not None
@@ -168,7 +153,7 @@ def test_the_returned_configuration_gives_the_returned_multibody_zmp_to_anyone(b
     model = pin.buildModelFromXML(to_urdf(BipedParameters()))
     assert q.shape == (t.size, model.nq)
     plane = np.asarray(doc["zmp"]["plane_z"])
-    zmp = _pinocchio_zmp(model, t, q, plane)
+    zmp = centroidal_zmp(model, t, q, plane)
     inner = slice(3, -3)  # the one-sided differences at the ends are first order
     np.testing.assert_allclose(zmp[inner], np.asarray(doc["zmp"]["multibody_x"])[inner], atol=5e-3)
     lo, hi = np.asarray(doc["support_x"]["min"]), np.asarray(doc["support_x"]["max"])
@@ -190,7 +175,7 @@ def test_the_human_balanced_at_200_hz_gives_anyone_its_zmp_from_its_configuratio
     t, q = np.asarray(doc["t"]), np.asarray(doc["configuration"])
     model = example_robot_data.load("human").model
     assert q.shape == (t.size, model.nq)  # base position, quaternion, then every joint
-    zmp = _pinocchio_zmp(model, t, q, np.asarray(doc["zmp"]["plane_z"]))
+    zmp = centroidal_zmp(model, t, q, np.asarray(doc["zmp"]["plane_z"]))
     inner = slice(3, -3)
     np.testing.assert_allclose(zmp[inner], np.asarray(doc["zmp"]["multibody_x"])[inner], atol=5e-3)
     lo, hi = np.asarray(doc["support_x"]["min"]), np.asarray(doc["support_x"]["max"])

@@ -13,6 +13,7 @@ from stairs.planning.full_model import GRAVITY, multibody_zmp
 from stairs.planning.plan_result import Plan
 from stairs.robot.model import BipedModel
 from stairs.robot.real_robot import RealRobot
+from tests.planning.centroidal_zmp import centroidal_zmp
 
 
 def _ground(n: int, z: float = 0.0) -> tuple[dict[str, np.ndarray], np.ndarray]:
@@ -281,19 +282,6 @@ def test_velocities_are_pinocchio_differences(case: str) -> None:
         np.testing.assert_allclose(v[i], pin.difference(model, q[a], q[b]) / (t[b] - t[a]), rtol=1e-12, atol=1e-12)
 
 
-def _momentum_rate_zmp(model: pin.Model, q: np.ndarray, t: np.ndarray, z0: np.ndarray) -> np.ndarray:
-    """The multibody ZMP the other way: Pinocchio's centroidal momentum per sample, its rate by
-    central differences (velocities by differences of q, as the planner takes them)."""
-    data = model.createData()
-    v = np.gradient(q, t, axis=0) if model.nq == model.nv else None
-    assert v is not None
-    h = np.array([pin.computeCentroidalMomentum(model, data, qi, vi).vector for qi, vi in zip(q, v, strict=True)])
-    com = np.array([pin.centerOfMass(model, data, qi) for qi in q])
-    rate = np.gradient(h, t, axis=0)
-    mass = pin.computeTotalMass(model)
-    return com[:, 0] - ((com[:, 2] - z0) * rate[:, 0] + rate[:, 4]) / (rate[:, 2] + mass * GRAVITY)
-
-
 def test_the_rnea_zmp_agrees_with_the_rate_of_centroidal_momentum(default_plan: Plan) -> None:
     # Two discretisations of the same derivative: they agree to O(dt^2) inside the plan.
     model = BipedModel.build()
@@ -306,7 +294,7 @@ def test_the_rnea_zmp_agrees_with_the_rate_of_centroidal_momentum(default_plan: 
     _, zmp = multibody_zmp(model.model, q, t, points, contact)
     lowest = [np.min([points[f"{p}{k}"][:, 1] for p in "AST"], axis=0) for k in (1, 2)]
     z0 = np.min([np.where(contact[k] == AIRBORNE, np.inf, lowest[k]) for k in (0, 1)], axis=0)
-    reference = _momentum_rate_zmp(model.model, q, t, z0)
+    reference = centroidal_zmp(model.model, t, q, z0)
     inner = slice(2, -2)
     np.testing.assert_allclose(zmp[inner], reference[inner], atol=2e-6)
     np.testing.assert_allclose(zmp[inner], sp.zmp_x_multibody[window][inner], atol=1e-12)

@@ -1,0 +1,25 @@
+"""The multibody ZMP the other way: Pinocchio's centroidal momentum, differenced (for tests)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from stairs.planning.full_model import GRAVITY
+
+
+def centroidal_zmp(model: pin.Model, t: np.ndarray, q: np.ndarray, plane: np.ndarray) -> np.ndarray:
+    """ZMP x [m] on the ground heights ``plane`` (n,) from Pinocchio's CoM and centroidal
+    momentum of ``q`` (n, nq): velocities by central differences on the configuration space
+    (``pin.difference``, one-sided at the ends), the momentum's rate by central differences."""
+    data = model.createData()
+    n = q.shape[0]
+    v = np.empty((n, model.nv))
+    for i in range(n):
+        a, b = max(0, i - 1), min(n - 1, i + 1)
+        v[i] = pin.difference(model, q[a], q[b]) / (t[b] - t[a])
+    h = np.array([pin.computeCentroidalMomentum(model, data, qi, vi).vector for qi, vi in zip(q, v, strict=True)])
+    com = np.array([pin.centerOfMass(model, data, qi) for qi in q])
+    rate = np.gradient(h, t, axis=0)
+    mass = pin.computeTotalMass(model)
+    return com[:, 0] - ((com[:, 2] - plane) * rate[:, 0] + rate[:, 4]) / (rate[:, 2] + mass * GRAVITY)
