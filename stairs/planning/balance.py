@@ -29,6 +29,11 @@ _ROW_S = 0.02  # [s] between the QP's rows (besides the support's jumps and the 
 _EVALUATIONS = 3  # full evaluations (the plan's own counted) after which a short one ends the iteration
 _LIMIT_TOLERANCE = 1e-6  # [m] or [rad] a limit may be passed by on the accepted path (round-off)
 _PROGRESS = 0.0005  # [m]: two steps running that gain less margin than this end the iteration
+# A step that moves the hip less than _STILL [m] while its QP falls _FAR [m] short has found
+# the closest path the limits leave (steps of a millimetre cannot gain centimetres): it ends
+# the iteration, without the fresh starts a full evaluation gives (TALOS: 12 steps to 8).
+_STILL = 0.001
+_FAR = 0.005
 
 
 @dataclass(frozen=True)
@@ -114,7 +119,8 @@ def balance_hip(
         met = least >= BALANCE_MARGIN
         stuck = stuck + 1 if least < previous + _PROGRESS else 0
         previous = max(previous, least)
-        if met or iterations == MAX_ITERATIONS or stuck >= 2:
+        still = step is not None and step.short > _FAR and float(np.abs(step.shift).max()) < _STILL
+        if met or iterations == MAX_ITERATIONS or stuck >= 2 or still:
             if exact:
                 break
             full_zmp, full_height = evaluate(x, None)
@@ -125,7 +131,7 @@ def balance_hip(
             # Short on every sample although the coarse steps met it or stalled: with this
             # correction the steps may gain again.
             short = float(np.minimum(full_zmp - lo, hi - full_zmp).min()) < BALANCE_MARGIN
-            if short and iterations < MAX_ITERATIONS and evaluations <= _EVALUATIONS:
+            if short and not still and iterations < MAX_ITERATIONS and evaluations <= _EVALUATIONS:
                 previous, stuck = -np.inf, 0
             continue
         want = BALANCE_MARGIN + _QP_MARGIN

@@ -17,6 +17,9 @@ ANKLE_ROOM = 0.01
 stops at the limits themselves)."""
 
 _STEP = 1e-6  # [m] of hip x for the ankle angles' central differences
+# [rad] past its joint's limit an ankle must be asked to turn for :meth:`LegLimits.ankle_passed`
+# to say the whole-body IK fails there: it stops at the limit and fails a sole 6e-5 rad off.
+_PASSED = 1e-3
 
 
 class LegLimits:
@@ -61,6 +64,21 @@ class LegLimits:
             slopes += [rate, -rate]
             rooms += [g.ankle_dorsiflexion - ANKLE_ROOM - angle, angle + g.ankle_plantarflexion - ANKLE_ROOM]
         return np.concatenate(slopes), np.concatenate(rooms)
+
+    def ankle_passed(self, x: np.ndarray) -> tuple[str, int] | None:
+        """The ankle limit (its name) and the sample where the hip at x (n,) [m] asks an ankle
+        to turn past the joint's own limit (not less ANKLE_ROOM), by most; None where none is
+        (or the robot has no ankle limits). The whole-body IK cannot follow such a path: this
+        says so without solving it."""
+        g = self.geometry
+        if g is None:
+            return None
+        angle = self.ankle(x)
+        excess = np.concatenate([angle - g.ankle_dorsiflexion, -angle - g.ankle_plantarflexion])
+        family, index = np.unravel_index(int(np.argmax(excess)), excess.shape)
+        if excess[family, index] <= _PASSED:
+            return None
+        return self.names[2 + int(family)], int(index)
 
     def ankle(self, x: np.ndarray) -> np.ndarray:
         """(2, n) ankle dorsiflexion [rad] (plantar flexion negative) of each leg with the hip at

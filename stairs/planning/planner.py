@@ -17,7 +17,8 @@ from stairs.planning.stage_clock import StageClock
 from stairs.planning.strategy_planner import plan_strategy
 from stairs.planning.swing_fit import swing_notes
 
-__all__ = ["LIMITS", "PlannerConfig", "plan"]  # the configuration is re-exported: callers plan with it
+# The configuration is re-exported: callers plan with it.
+__all__ = ["LIMITS", "PlannerConfig", "plan", "planning_context"]
 
 
 def plan(config: PlannerConfig) -> Plan:
@@ -27,6 +28,14 @@ def plan(config: PlannerConfig) -> Plan:
         RequestError: a field is malformed (raised when ``config`` is built).
         InfeasiblePlan: the stairs cannot be descended as asked; the message says why.
     """
+    ctx = planning_context(config)
+    plans = {name: plan_strategy(name, ctx) for name in config.strategies}
+    return Plan(ctx.robot, ctx.stairs, ctx.feet, plans, ctx.clock.stages, ctx.warnings)
+
+
+def planning_context(config: PlannerConfig) -> PlanningContext:
+    """What every strategy of ``config`` shares: the times, the feet, the rest pose, the IK
+    solver (each stage's time on the context's clock)."""
     clock = StageClock()
     robot = config.robot
     model = robot.planar
@@ -48,6 +57,6 @@ def plan(config: PlannerConfig) -> Plan:
     clock.lap("ik")  # building a neural solver imports torch: count it as IK time
     warnings = robot.notes(config.foot.theta_b) + swing_notes(feet, steps)
     clock.lap("setup")
-    ctx = PlanningContext(config, model, legs, stairs, steps, t, dt, feet, initial_pose, solver, robot, warnings, clock)
-    plans = {name: plan_strategy(name, ctx) for name in config.strategies}
-    return Plan(robot, stairs, feet, plans, clock.stages, warnings)
+    return PlanningContext(
+        config, model, legs, stairs, steps, t, dt, feet, initial_pose, solver, robot, warnings, clock
+    )  # fmt: skip

@@ -45,24 +45,32 @@ def balanced(
     first: InfeasiblePlan | None = None
     shift = np.zeros(ctx.t.size)  # the last attempt's hip shift [m], where each lower one starts
     start, lipm = pose, motion
+    found: tuple[HipMotion, StrategyBody] | None = (motion, body)
     while True:
         try:
             if lowered > 0.0:
                 lipm, pose = hip_path(name, ctx, HipPose(start.forward, start.height - lowered))
-                motion, body = _shifted(name, ctx, lipm, shift)
-                com, zmp = multibody(ctx, body)
-            moved, moved_body, moved_com, moved_zmp, report = _balance(name, ctx, motion, body, com, zmp)
-            shift = moved.hip[:, 0] - lipm.hip[:, 0]
-            if report.residual == 0.0:
-                report = replace(report, shift=float(np.abs(shift).max()))
-                return moved, pose, moved_body, moved_com, moved_zmp, report
-            refusal = Unbalanced(
-                name, report.iterations, report.margin, BALANCE_MARGIN, report.index, float(ctx.t[report.index]),
-                report.limit, passed=math.isinf(report.residual) and report.margin >= BALANCE_MARGIN,
-            )  # fmt: skip
-            if closest is None or refusal.margin > closest.margin:
-                closest = refusal
-            first = first or refusal
+                # None: this rest's own path turns an ankle past its joint; the next lower one is tried.
+                found = _shifted(name, ctx, lipm, shift)
+                if found is not None:
+                    com, zmp = multibody(ctx, found[1])
+            if found is None:
+                first = first or InfeasiblePlan(
+                    "balance", f"{name}: with the hip's rest {lowered:.3f} m lower an ankle turns past its joint"
+                )
+            else:
+                moved, moved_body, moved_com, moved_zmp, report = _balance(name, ctx, *found, com, zmp)
+                shift = moved.hip[:, 0] - lipm.hip[:, 0]
+                if report.residual == 0.0:
+                    report = replace(report, shift=float(np.abs(shift).max()))
+                    return moved, pose, moved_body, moved_com, moved_zmp, report
+                refusal = Unbalanced(
+                    name, report.iterations, report.margin, BALANCE_MARGIN, report.index, float(ctx.t[report.index]),
+                    report.limit, passed=math.isinf(report.residual) and report.margin >= BALANCE_MARGIN,
+                )  # fmt: skip
+                if closest is None or refusal.margin > closest.margin:
+                    closest = refusal
+                first = first or refusal
         except (TargetOutOfReach, RobotCannotFollow) as err:
             first = first or err
         except InfeasiblePlan as err:  # no lower rest (the squat limit, the ankle): stop lowering
@@ -72,16 +80,29 @@ def balanced(
         lowered += _LOWERING_STEP
 
 
-def _shifted(name: str, ctx: PlanningContext, motion: HipMotion, shift: np.ndarray) -> tuple[HipMotion, StrategyBody]:
+def _shifted(
+    name: str, ctx: PlanningContext, motion: HipMotion, shift: np.ndarray
+) -> tuple[HipMotion, StrategyBody] | None:
     """``motion`` with its hip x moved by ``shift`` [m] and its body; where the shifted hip is
-    out of the legs' reach or joints, the motion as it is."""
+    out of the legs' reach or joints, the motion as it is; None where that too asks an ankle
+    past its joint's limit (the whole-body IK, which stops there, is not run: 0.7-0.9 s for
+    nothing on a 1 kHz TALOS plan)."""
+    limits = _limits(ctx, motion)
     if np.any(shift):
         moved = replace(motion, hip=np.column_stack([motion.hip[:, 0] + shift, motion.hip[:, 1]]))
-        try:
-            return moved, strategy_body(name, ctx, moved)
-        except (TargetOutOfReach, RobotCannotFollow):
-            pass
+        if limits.ankle_passed(moved.hip[:, 0]) is None:
+            try:
+                return moved, strategy_body(name, ctx, moved)
+            except (TargetOutOfReach, RobotCannotFollow):
+                pass
+    if limits.ankle_passed(motion.hip[:, 0]) is not None:
+        return None
     return motion, strategy_body(name, ctx, motion)
+
+
+def _limits(ctx: PlanningContext, motion: HipMotion) -> LegLimits:
+    """The legs' limits along ``motion``'s hip height."""
+    return LegLimits(ctx.feet, ctx.legs, motion.hip[:, 1], ctx.robot.ankle_height, ctx.robot.joint_geometry)
 
 
 def _balance(
@@ -115,7 +136,7 @@ def _balance(
         part_com, part_zmp = multibody(few, part_body)
         return part_zmp, part_com[:, 2] - plane[index]
 
-    limits = LegLimits(ctx.feet, ctx.legs, motion.hip[:, 1], ctx.robot.ankle_height, ctx.robot.joint_geometry)
+    limits = _limits(ctx, motion)
     _, report = balance_hip(
         ctx.t, motion.hip[:, 0], evaluate, limits, support, zmp, com[:, 2] - plane, limits.names
     )  # fmt: skip

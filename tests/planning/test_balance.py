@@ -119,6 +119,10 @@ def test_a_leg_at_its_reach_that_holds_the_hip_back_is_named() -> None:
     assert report.residual > 0.0
     assert report.limit == "leg 1 reach"
     assert float(np.max((moved - x)[t > 0.5])) <= 1e-9  # the hard row held
+    # Its one step stands still (the leg leaves it no way) while centimetres short: that ends
+    # the iteration, with the one evaluation on every sample that a result needs (without
+    # the rule: 6 steps and 4 evaluations to the same margin).
+    assert (report.iterations, report.evaluations) == (1, 2)
 
 
 BALANCED_REQUEST = {

@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
+from stairs.exceptions import RobotCannotFollow, TargetOutOfReach
 from stairs.planning.leg_limits import ANKLE_ROOM, LegLimits
 from stairs.planning.plan_result import Plan
-from stairs.planning.planner import plan
+from stairs.planning.planner import plan, planning_context
 from stairs.planning.request import parse_request
+from stairs.planning.strategy_body import hip_path, strategy_body
 
 
 @pytest.fixture(scope="module")
@@ -69,3 +73,35 @@ def test_the_paper_robot_has_no_ankle_limits() -> None:
     assert slope.shape == room.shape == (2, p.plans["circular"].t.size)
     with pytest.raises(ValueError, match="no ankle limits"):
         limits.ankle(p.plans["circular"].points["H"][:, 0])
+
+
+def test_a_hip_path_that_asks_an_ankle_past_its_joint_is_one_the_whole_body_ik_cannot_follow() -> None:
+    # The balance skips the whole-body IK on such a path (the lower rests it tries): sound
+    # only if the IK indeed fails there, on the leg named.
+    config = parse_request({"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100}).to_config()
+    ctx = planning_context(config)
+    motion, _ = hip_path("circular", ctx)
+    limits = LegLimits(ctx.feet, ctx.legs, motion.hip[:, 1], ctx.robot.ankle_height, ctx.robot.joint_geometry)
+    assert limits.ankle_passed(motion.hip[:, 0]) is None  # the plan's own path: followed
+    verdicts, failures = [], []
+    for dx in (-0.08, -0.04, 0.04, 0.08):
+        moved = replace(motion, hip=np.column_stack([motion.hip[:, 0] + dx, motion.hip[:, 1]]))
+        passed = limits.ankle_passed(moved.hip[:, 0])
+        try:
+            strategy_body("circular", ctx, moved)
+            followed = True
+        except RobotCannotFollow as err:
+            followed = False
+            failures.append((moved.hip[:, 0], err.leg, err.index))
+        except TargetOutOfReach:
+            continue
+        if passed is not None:
+            assert not followed, (dx, passed)
+        verdicts.append(passed is None)
+    assert True in verdicts  # both kinds of path were tried
+    assert False in verdicts
+    # Where the IK gives up, its leg's ankle is asked to reach or pass its limit.
+    g = ctx.robot.joint_geometry
+    for x, leg, index in failures:
+        angle = limits.ankle(x)[leg - 1, index]
+        assert max(angle - g.ankle_dorsiflexion, -angle - g.ankle_plantarflexion) > -1e-6, (leg, index, angle)
