@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from stairs.exceptions import NoSolutionFound, TargetOutOfReach
 from stairs.planning.hip_shift_qp import HipShiftQP, ShiftStep
 
 __all__ = ["BALANCE_MARGIN", "BALANCE_MODES", "COARSE_S", "MAX_ITERATIONS", "BalanceReport", "balance_hip"]
@@ -34,6 +35,7 @@ _PROGRESS = 0.0005  # [m]: two steps running that gain less margin than this end
 # the iteration, without the fresh starts a full evaluation gives (TALOS: 12 steps to 8).
 _STILL = 0.001
 _FAR = 0.005
+_BACKTRACK = (1.0, 0.5, 0.25, 0.125)  # fractions of a QP step tried until the legs follow one
 
 
 @dataclass(frozen=True)
@@ -114,16 +116,25 @@ def balance_hip(
     predicted, predicted_height = full_zmp, full_height
     step: ShiftStep | None = None
     previous = -np.inf
+    followed = x  # the last path evaluated on every sample
+    blocked = False  # the legs cannot follow even a short step: the iteration ends
     while True:
         least = float(np.minimum(predicted - lo, hi - predicted).min())
         met = least >= BALANCE_MARGIN
         stuck = stuck + 1 if least < previous + _PROGRESS else 0
         previous = max(previous, least)
         still = step is not None and step.short > _FAR and float(np.abs(step.shift).max()) < _STILL
-        if met or iterations == MAX_ITERATIONS or stuck >= 2 or still:
+        if met or iterations == MAX_ITERATIONS or stuck >= 2 or still or blocked:
             if exact:
                 break
-            full_zmp, full_height = evaluate(x, None)
+            try:
+                full_zmp, full_height = evaluate(x, None)
+            except (TargetOutOfReach, NoSolutionFound):
+                # Between the coarse samples the legs cannot follow it: the last path that
+                # they follow on every sample is the answer.
+                x, exact = followed, True
+                break
+            followed = x
             correction = full_zmp - np.interp(t, t[grid], coarse_zmp)
             height_correction = full_height - np.interp(t, t[grid], coarse_height)
             predicted, predicted_height, exact = full_zmp, full_height, True
@@ -140,8 +151,18 @@ def balance_hip(
         step = qp.solve(rows, base_rows, (lo + want - predicted, hi - want - predicted), predicted_height, slope,
                         room - allowance)  # fmt: skip
         iterations += 1
-        x = x + step.shift
-        coarse_zmp, coarse_height = evaluate(x, grid)
+        # A step the legs cannot follow (the rows are linearised: a leg at its reach, a knee
+        # at its limit) is shortened, as a line search would.
+        for scale in _BACKTRACK:
+            try:
+                coarse_zmp, coarse_height = evaluate(x + scale * step.shift, grid)
+            except (TargetOutOfReach, NoSolutionFound):
+                continue
+            x = x + scale * step.shift
+            break
+        else:
+            blocked = True
+            continue
         predicted = np.interp(t, t[grid], coarse_zmp) + correction
         predicted_height = np.interp(t, t[grid], coarse_height) + height_correction
         exact = False

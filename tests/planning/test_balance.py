@@ -8,7 +8,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from stairs.exceptions import RequestError
+from stairs.exceptions import RequestError, TargetOutOfReach
 from stairs.planning.balance import BALANCE_MARGIN, balance_hip
 from stairs.planning.full_model import GRAVITY
 from stairs.planning.plan_result import Plan
@@ -123,6 +123,31 @@ def test_a_leg_at_its_reach_that_holds_the_hip_back_is_named() -> None:
     # the iteration, with the one evaluation on every sample that a result needs (without
     # the rule: 6 steps and 4 evaluations to the same margin).
     assert (report.iterations, report.evaluations) == (1, 2)
+
+
+def test_a_step_the_legs_cannot_follow_is_shortened_and_the_path_they_follow_returned() -> None:
+    t = np.arange(0.0, 2.0, 0.005)
+    x = np.full(t.size, 0.1)
+    cart = _cart_table(t, 0.8)
+    zmp, h = cart(x)
+    lo, hi = x + 0.02, x + 0.06  # the ZMP must move 3-5 cm forward ...
+    tried: list[float] = []
+
+    def evaluate(moved: np.ndarray, index: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        # ... but a leg the rows do not know of stops the hip 2 cm ahead (the IK says so).
+        ahead = float(np.max(moved - x))
+        tried.append(ahead)
+        if ahead > 0.02:
+            raise TargetOutOfReach(1, int(np.argmax(moved - x)), 0.8 + ahead, 0.82)
+        return cart(moved, index)
+
+    moved, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), zmp, h, _NAMES)
+    assert float(np.max(moved - x)) <= 0.02  # the returned path is one the legs follow
+    assert float(np.max(moved - x)) > 0.005  # after a shortened step, not the plan as it was
+    assert any(a > 0.02 for a in tried)  # a full step was tried and refused
+    final, _ = cart(moved)
+    assert report.margin == pytest.approx(float(np.min(np.minimum(final - lo, hi - final))), abs=1e-12)
+    assert report.residual > 0.0  # the margin needs 3 cm: short, and said so
 
 
 BALANCED_REQUEST = {
