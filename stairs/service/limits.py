@@ -82,6 +82,9 @@ class ServiceLimits:
             seed trains one and stores it), applied in every worker.
         workers: planning processes.
         queue: requests waiting beyond those being planned; more get "overload".
+        recent_s: how long [s] an answer is kept for the same request asked again (a client's
+            retry after its own timeout), instead of planning it twice; 0 keeps none.
+        recent_bytes: most bytes of answers kept so (the oldest go first).
     """
 
     max_payload_bytes: int = MAX_URDF_BYTES + 64 * 1024
@@ -93,6 +96,8 @@ class ServiceLimits:
     cache: CacheLimits = field(default_factory=CacheLimits.from_env)
     workers: int = 2
     queue: int = 8
+    recent_s: float = 30.0
+    recent_bytes: int = 64 * 1024 * 1024
 
     def estimate(self, request: PlanRequest) -> float:
         """Estimated planning time of ``request`` on this project's 2-core machine, in [s]."""

@@ -21,6 +21,7 @@ from stairs.planning.request import load_json, parse_request
 from stairs.robot.catalogue import REAL_ROBOTS, ROBOT_NAMES
 from stairs.service.dispatcher import Dispatcher, Job, WorkerDied
 from stairs.service.limits import LimitExceeded, ServiceLimits
+from stairs.service.recent_answers import Answer, RecentAnswers
 from stairs.service.writers.arrow_writer import ARROW_ENCODING
 
 __all__ = ["ARROW_ENCODING", "RRD_ENCODING", "PlanningServer", "default_replica_id"]
@@ -53,7 +54,9 @@ class PlanningServer:
     A request takes one of ``limits.workers + limits.queue`` slots (more get ``overload`` at
     once), is validated in the zenoh callback and planned by the :class:`Dispatcher`'s worker
     processes. A query whose payload is byte for byte that of a request still in flight (a
-    client's retry after its timeout) joins it instead of planning it again. After ``stop`` is
+    client's retry after its timeout) joins it instead of planning it again; one that arrives
+    within ``limits.recent_s`` after that request's answer gets the same answer (a retry whose
+    first query timed out as the answer was sent), not a second plan. After ``stop`` is
     set, :meth:`run` withdraws the liveliness token, answers new requests with
     ``shutting_down`` until every accepted one has had its final reply, then returns.
 
@@ -71,10 +74,15 @@ class PlanningServer:
     _in_flight: int = 0
     _served: int = 0
     _planned: int = 0
+    _replayed: int = 0
     _jobs: dict[str, Job] = field(default_factory=dict)
+    _recent: RecentAnswers = field(init=False)
     _lock: threading.Condition = field(default_factory=threading.Condition)
     _dispatcher: Dispatcher | None = None
     _closing: bool = False
+
+    def __post_init__(self) -> None:
+        self._recent = RecentAnswers(self.limits.recent_s, self.limits.recent_bytes)
 
     def preload(self) -> None:
         """Load every real robot's model now, so that no request waits for it in a callback."""
@@ -127,7 +135,7 @@ class PlanningServer:
         from stairs.ik import SOLVERS
 
         with self._lock:
-            in_flight, served, planned = self._in_flight, self._served, self._planned
+            in_flight, served, planned, replayed = self._in_flight, self._served, self._planned, self._replayed
         dispatcher = self._dispatcher
         stats = dispatcher.stats() if dispatcher is not None else {"queued": 0, "running": 0, "worker_restarts": 0}
         return {
@@ -143,6 +151,7 @@ class PlanningServer:
             "queue_depth": stats["queued"],
             "served": served,
             "planned": planned,
+            "replayed": replayed,
             "worker_restarts": stats["worker_restarts"],
             "closing": self._closing,
         }
@@ -159,7 +168,11 @@ class PlanningServer:
         with self._lock:
             capacity = self.limits.workers + self.limits.queue
             job = None if self._closing or key is None else self._jobs.get(key)
-            if job is not None:
+            replay = self._recent.get(key) if job is None and not self._closing and key is not None else None
+            if replay is not None:
+                self._served += 1
+                self._replayed += 1
+            elif job is not None:
                 job.queries.append(query)  # an identical request in flight: answer both with one plan
                 refused = None
             elif self._closing:
@@ -173,6 +186,9 @@ class PlanningServer:
                 if key is not None:
                     self._jobs[key] = job
             depth = max(0, self._in_flight - self.limits.workers)
+        if replay is not None:
+            _send(query, replay)
+            return
         if job is None:
             if refused == "shutting_down":
                 message = f"replica {self.replica} is shutting down; try another replica"
@@ -228,33 +244,24 @@ class PlanningServer:
 
     def _finish(self, job: Job, future: Future) -> None:
         """Answer every query of ``job`` with the worker's outcome (runs on the dispatcher's thread)."""
-        with self._lock:
-            if job.key is not None:
-                self._jobs.pop(job.key, None)  # later identical requests are planned afresh
-            queries = list(job.queries)
         error = future.exception()
         planned = error is None or isinstance(error, StairsError)  # a refusal is a plan's answer too
-        failure: bytes | None = None
         if isinstance(error, StairsError):
-            failure = _error_payload(error.code, error.reason, error.field)
+            answer = Answer(_error_payload(error.code, error.reason, error.field))
         elif isinstance(error, WorkerDied):
-            failure = _error_payload("internal", f"planning failed: {error}", None)
+            answer = Answer(_error_payload("internal", f"planning failed: {error}", None))
         elif error is not None:
-            failure = _error_payload("internal", f"planning failed: {type(error).__name__}: {error}", None)
-        result, recording, series = (None, None, None) if failure is not None else future.result()
+            answer = Answer(_error_payload("internal", f"planning failed: {type(error).__name__}: {error}", None))
+        else:
+            answer = Answer(None, *future.result())
+        with self._lock:
+            if job.key is not None:
+                self._jobs.pop(job.key, None)  # later identical requests are answered from here, then planned afresh
+                if planned:  # an internal failure is not the request's answer: a retry plans again
+                    self._recent.put(job.key, answer)
+            queries = list(job.queries)
         for query in queries:
-            try:
-                with query:
-                    if failure is not None:
-                        query.reply_err(failure, encoding=_JSON)
-                        continue
-                    if recording is not None:
-                        query.reply(query.key_expr, recording, encoding=zenoh.Encoding(RRD_ENCODING))
-                    if series is not None:
-                        query.reply(query.key_expr, series, encoding=zenoh.Encoding(ARROW_ENCODING))
-                    query.reply(query.key_expr, result, encoding=_JSON)
-            except zenoh.ZError:
-                continue  # that client is gone (timed out); the others still get the answer
+            _send(query, answer)
         self._release(len(queries), planned=planned)
 
     def _release(self, answered: int, planned: bool) -> None:
@@ -263,6 +270,22 @@ class PlanningServer:
             self._served += answered
             self._planned += int(planned)
             self._lock.notify_all()
+
+
+def _send(query: zenoh.Query, answer: Answer) -> None:
+    """Answer ``query`` with ``answer`` (recording and series before the result) and finish it."""
+    try:
+        with query:
+            if answer.failure is not None:
+                query.reply_err(answer.failure, encoding=_JSON)
+                return
+            if answer.recording is not None:
+                query.reply(query.key_expr, answer.recording, encoding=zenoh.Encoding(RRD_ENCODING))
+            if answer.series is not None:
+                query.reply(query.key_expr, answer.series, encoding=zenoh.Encoding(ARROW_ENCODING))
+            query.reply(query.key_expr, answer.result, encoding=_JSON)
+    except zenoh.ZError:
+        pass  # that client is gone (timed out); the others still get the answer
 
 
 class _NotJson(RequestError):

@@ -204,11 +204,13 @@ def test_overload_is_immediate_and_the_client_backs_off_until_a_slot_frees() -> 
 
 
 def _alpha_busy(s: zenoh.Session) -> bool:
-    """Whether replica alpha has a request in flight, by its own stairs/info."""
+    """Whether replica alpha has two requests in flight, by its own stairs/info: one of them
+    waits for its one worker, so it is still there when a kill lands (with one only, that one
+    could be answered between this query and the kill: seen once under load)."""
     for reply in s.get("stairs/info", consolidation=zenoh.ConsolidationMode.NONE, timeout=5):
         if reply.ok is not None:
             info = json.loads(reply.ok.payload.to_bytes())
-            if info.get("replica") == "alpha" and info.get("in_flight", 0) > 0:
+            if info.get("replica") == "alpha" and info.get("in_flight", 0) >= 2:
                 return True
     return False
 
@@ -238,7 +240,7 @@ def test_two_replicas_share_the_load_and_survive_a_kill() -> None:
         # has its own id (identical bytes would be one job), and alpha dies only once its own
         # info says it is planning one.
         heavier = {"stairs": {"steps": 2}, "rate_hz": 400}
-        with ThreadPoolExecutor(4) as pool:
+        with ThreadPoolExecutor(6) as pool:
             futures = [pool.submit(client.plan, {**heavier, "id": f"heavy-{k}"}) for k in range(12)]
             wait(futures, timeout=120, return_when=FIRST_COMPLETED)
             deadline = time.monotonic() + 60

@@ -106,6 +106,25 @@ def test_a_retry_after_the_clients_timeout_joins_the_running_plan() -> None:
     assert info["in_flight"] == 0
 
 
+def test_the_same_request_after_its_answer_gets_that_answer_not_a_second_plan() -> None:
+    # A client whose query timed out just as its answer went out asks again: it is answered
+    # from what the replica kept; another request (another id) is planned.
+    port = free_port()
+    request = {"stairs": {"steps": 1}, "rate_hz": 100, "strategies": ["circular"], "id": "again"}
+    with (
+        replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "kept", "--workers", "1"),
+        client_session(port) as s,
+        PlanClient(s, timeout=60) as client,
+    ):
+        first = client.plan(request)
+        second = client.plan(request)
+        other = client.plan({**request, "id": "another"})
+        info = info_of(s, "kept")
+    assert second.result == first.result
+    assert other.result["plans"]["circular"]["metrics"] == first.result["plans"]["circular"]["metrics"]
+    assert (info["planned"], info["served"], info["replayed"], info["in_flight"]) == (2, 3, 1, 0)
+
+
 def test_a_crashed_worker_fails_no_request() -> None:
     # Two workers plan two requests, a third waits. One worker is killed: its request is
     # planned again on a fresh worker; the one on the other worker and the queued one never notice.
