@@ -17,6 +17,10 @@ swing between the rows (its acceleration moves the ZMP): at 0.04 s the ZMP of a 
 default stairs), and the QP is 8x faster."""
 
 _SHIFT_ACCELERATION_WEIGHT = 0.1**2  # [s^4]: smoothness against size of each shift
+# [s^2]: the shift's speed costs too, so the hip does not run ahead and come back (paper robot,
+# nine stair sets: the hip's largest retreat 1.5-9.8 cm without, 1.0-7.9 cm with; margins and
+# times as before).
+_SHIFT_VELOCITY_WEIGHT = 1.0
 # Cost of each metre the margin rows fall short, linear and quadratic: large against the
 # shift's own cost (mean square metres), so they fall short only where the hard rows leave no way.
 _SHORT_LINEAR = 1e3
@@ -52,7 +56,7 @@ class HipShiftQP:
 
     The QP (CasADi ``conic`` with DAQP, a dual active-set method: 0.04-0.3 s a step on 1 kHz
     plans, where OSQP and HiGHS took 5-20 s on an earlier, larger form) minimises the shift's mean square plus its
-    acceleration's (weighted) under the cart-table response of the ZMP to a shift of the whole
+    velocity's and acceleration's (weighted) under the cart-table response of the ZMP to a shift of the whole
     body, ``dp = dx - h / g d2x/dt2``, at the rows given. The margin rows are soft (one slack,
     costed far above the shift) so that the QP always has an answer and says where and by how
     much the margin cannot be had; the limits (each leg's reach and joint angles, linearised
@@ -71,6 +75,16 @@ class HipShiftQP:
         u = (times - self.t[0]) / self.h
         j = np.clip(np.floor(u).astype(int), 0, self.count - 4)
         return j, u - j
+
+    def velocities(self, times: np.ndarray) -> np.ndarray:
+        """First derivatives [1/s] (m, count) of every basis function at ``times``."""
+        j, s = self._local(times)
+        out = np.zeros((times.size, self.count))
+        first = [-((1 - s) ** 2) / 2, (3 * s**2 - 4 * s) / 2, (-3 * s**2 + 2 * s + 1) / 2, s**2 / 2]
+        rows = np.arange(times.size)
+        for k in range(4):
+            out[rows, j + k] = first[k] / self.h
+        return out
 
     def matrices(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Values and second derivatives [1/s^2] (m, count) of every basis function at ``times``."""
@@ -150,7 +164,12 @@ class HipShiftQP:
         upper = np.r_[np.full(m, inf), hi, *[room[i, r] for i, r in enumerate(tight)], np.zeros(ends.shape[0])]
         reg_value, reg_acc = self.matrices(self.t[regular])
         hess = np.zeros((k + 1, k + 1))
-        hess[:k, :k] = (reg_value.T @ reg_value + _SHIFT_ACCELERATION_WEIGHT * reg_acc.T @ reg_acc) / regular.size
+        reg_vel = self.velocities(self.t[regular])
+        hess[:k, :k] = (
+            reg_value.T @ reg_value
+            + _SHIFT_VELOCITY_WEIGHT * reg_vel.T @ reg_vel
+            + _SHIFT_ACCELERATION_WEIGHT * reg_acc.T @ reg_acc
+        ) / regular.size
         hess[:k, :k] += 1e-9 * np.eye(k)
         hess[k, k] = _SHORT_QUADRATIC
         g = np.r_[np.zeros(k), _SHORT_LINEAR]
