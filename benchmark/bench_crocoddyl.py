@@ -55,9 +55,13 @@ def _peer(python: str | None) -> dict:
     if python is None:
         return {"who": "Crocoddyl FDDP", "outcome": "not run (no --peer-python)"}
     script = Path(__file__).with_name("peer_crocoddyl.py")
-    done = subprocess.run([python, str(script)], capture_output=True, text=True, timeout=900, check=False)
+    try:
+        done = subprocess.run([python, str(script)], capture_output=True, text=True, timeout=900, check=False)
+    except (OSError, subprocess.TimeoutExpired) as err:
+        return {"who": "Crocoddyl FDDP", "outcome": f"failed: {err}"}
     if done.returncode != 0:
-        return {"who": "Crocoddyl FDDP", "outcome": f"failed: {done.stderr.strip().splitlines()[-1:]}"}
+        last = done.stderr.strip().splitlines()[-1] if done.stderr.strip() else f"exit status {done.returncode}"
+        return {"who": "Crocoddyl FDDP", "outcome": f"failed: {last}"}
     found = json.loads(done.stdout.strip().splitlines()[-1])
     versions = found["versions"]
     who = f"Crocoddyl {versions['crocoddyl']} FDDP (pin {versions['pinocchio']}, {found['knots']} knots)"

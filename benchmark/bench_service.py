@@ -88,12 +88,12 @@ def main() -> None:
             ("default plan, metrics only", metrics_only),
         ):
             local, remote, size = [], [], 0
-            for _ in range(args.repeat):
+            for k in range(args.repeat):
                 start = time.perf_counter()
                 size = _in_process(data)
                 local.append(time.perf_counter() - start)
                 start = time.perf_counter()
-                _service(s, data)
+                _service(s, {**data, "id": f"bench-{k}"})  # its own id: not the last answer replayed
                 remote.append(time.perf_counter() - start)
             print(_row(f"{label} ({size / 1e6:.1f} MB): in-process", local))
             print(_row(f"{label}: through the service", remote))
@@ -108,7 +108,7 @@ def main() -> None:
                     wait_for_replicas(s, 2)
                 start = time.perf_counter()
                 with ThreadPoolExecutor(4) as pool:
-                    list(pool.map(lambda _: client.plan(small), range(40)))
+                    list(pool.map(lambda k, n=count: client.plan({**small, "id": f"load-{n}-{k}"}), range(40)))
                 throughput[count] = 40 / (time.perf_counter() - start)
     print(
         f"\nthroughput, small plan, 4 concurrent clients: 1 replica {throughput[1]:.1f} req/s, "

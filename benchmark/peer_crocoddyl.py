@@ -4,11 +4,12 @@ Crocoddyl 3.2.0 with pin 3.9.0 (crocoddyl 3.2.1 needs cmeel-boost 1.90, which pi
 not take, and crashes beside pin 4.1): the library's biped gait problem
 (``crocoddyl.utils.biped.SimpleBipedGaitProblem``: contact dynamics, CoM and swing-foot
 tracking costs, wrench cones, impulses at touch-down) over our gait on our stairs, every foot
-target a cost, solved by FDDP. Its solution is then measured as we measure ours: the combined
-ZMP from the base rows of RNEA (finite differences of the solved velocities) on the lowest
-sole in contact, its margin inside the span of the soles in contact, the swinging soles'
-clearance from the stairs (a sampled sole line against the stair outline), and how far a
-standing sole sinks below its tread. Prints one JSON object.
+target a cost, solved by FDDP. Its solution is then measured as we measure ours where we
+can: the combined ZMP from the base rows of RNEA (finite differences of the solved
+velocities) on the lowest sole in contact, its margin inside the span of the soles in
+contact; the swinging soles' clearance from the stairs and how far a standing sole sinks
+below its tread from the sole's bottom edge, its pitch included (a line in the sagittal plane,
+where ours measures the whole foot with coal). Prints one JSON object.
 
 Set up (example-robot-data 5's loaders need pin 4, so the URDF and SRDF are read directly):
 
@@ -151,21 +152,28 @@ def measure(model, xs, dt, rise, tread, steps, origin, down) -> dict:
         lo = min(soles[f][0] - SOLE_BACK for f in feet_down)
         hi = max(soles[f][0] + SOLE_FRONT for f in feet_down)
         margins.append(min(zmp - lo, hi - zmp))
-        for f in feet_down:
-            sinks.append(soles[f][2] - surface(soles[f][0]))
         for f in (rf, lf):
+            # The sole's bottom edge, heel to toe, its pitch included: below the surface it is
+            # in the stairs (its depth, negative); a swinging sole's clearance is else its
+            # exact distance from the nearest nosing (the treads it leaves and lands on are no
+            # obstacle). A line in the sagittal plane, not coal's whole foot as ours.
+            edge = [data.oMf[f].act(np.array([dx, 0.0, 0.0])) for dx in np.linspace(-SOLE_BACK, SOLE_FRONT, 41)]
+            depth = min(p[2] - surface(p[0]) for p in edge)
             if f in feet_down:
+                sinks.append(depth)
                 continue
-            # The sole's line, sampled: below the surface it is in the stairs (its depth,
-            # negative), else its distance from the nearest nosing (the treads it leaves and
-            # lands on are not obstacles).
-            line = np.column_stack([soles[f][0] + np.linspace(-SOLE_BACK, SOLE_FRONT, 41), np.full(41, soles[f][2])])
-            depth = min(z - surface(x) for x, z in line)
-            nosing = min(float(np.min(np.hypot(line[:, 0] - n, line[:, 1] + rise * i))) for i, n in enumerate(nosings))
-            best = depth if depth < 0 else nosing
-            clearances.append(best)
+            heel, toe = np.array([edge[0][0], edge[0][2]]), np.array([edge[-1][0], edge[-1][2]])
+            nosing = min(_to_segment(np.array([n, -rise * i]), heel, toe) for i, n in enumerate(nosings))
+            clearances.append(depth if depth < 0 else nosing)
     return {"zmp_margin_m": float(np.min(margins)), "swing_clearance_m": float(np.min(clearances)),
             "deepest_sink_m": float(-min(0.0, np.min(sinks)))}  # fmt: skip
+
+
+def _to_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    """Distance [m] from point ``p`` to the segment ``a``-``b`` (2-D)."""
+    ab = b - a
+    u = float(np.clip(np.dot(p - a, ab) / np.dot(ab, ab), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + u * ab)))
 
 
 def main() -> None:

@@ -117,7 +117,8 @@ def balance_hip(
     step: ShiftStep | None = None
     previous = -np.inf
     followed = x  # the last path evaluated on every sample
-    blocked = False  # the legs cannot follow even a short step: the iteration ends
+    blocked = False  # the legs cannot follow even a short step (or the QP failed): the iteration ends
+    refused: TargetOutOfReach | NoSolutionFound | None = None  # the IK's word when it stopped the iteration
     while True:
         least = float(np.minimum(predicted - lo, hi - predicted).min())
         met = least >= BALANCE_MARGIN
@@ -129,10 +130,10 @@ def balance_hip(
                 break
             try:
                 full_zmp, full_height = evaluate(x, None)
-            except (TargetOutOfReach, NoSolutionFound):
+            except (TargetOutOfReach, NoSolutionFound) as err:
                 # Between the coarse samples the legs cannot follow it: the last path that
                 # they follow on every sample is the answer.
-                x, exact = followed, True
+                x, exact, refused = followed, True, err
                 break
             followed = x
             correction = full_zmp - np.interp(t, t[grid], coarse_zmp)
@@ -150,18 +151,22 @@ def balance_hip(
         slope, room = limits(x)
         step = qp.solve(rows, base_rows, (lo + want - predicted, hi - want - predicted), predicted_height, slope,
                         room - allowance)  # fmt: skip
+        if not np.isfinite(step.short):  # the solver failed: its zero step is not evaluated
+            blocked = True
+            continue
         iterations += 1
         # A step the legs cannot follow (the rows are linearised: a leg at its reach, a knee
         # at its limit) is shortened, as a line search would.
         for scale in _BACKTRACK:
             try:
                 coarse_zmp, coarse_height = evaluate(x + scale * step.shift, grid)
-            except (TargetOutOfReach, NoSolutionFound):
+            except (TargetOutOfReach, NoSolutionFound) as err:
+                refused = err
                 continue
-            x = x + scale * step.shift
+            x, refused = x + scale * step.shift, None
             break
         else:
-            blocked = True
+            blocked, iterations = True, iterations - 1  # no step taken
             continue
         predicted = np.interp(t, t[grid], coarse_zmp) + correction
         predicted_height = np.interp(t, t[grid], coarse_height) + height_correction
@@ -178,6 +183,8 @@ def balance_hip(
         limit = names[step.limit - 1] if step is not None and step.limit else "support"
         if step is not None and not np.isfinite(step.short):
             limit = f"the QP solver ({step.status})"
+        elif refused is not None:
+            limit = _refusal(refused)
     residual = BALANCE_MARGIN - least if np.isfinite(least) else np.inf
     if least >= BALANCE_MARGIN and float(broken.min()) < -_LIMIT_TOLERANCE:
         family = int(np.argmin(broken))
@@ -187,6 +194,13 @@ def balance_hip(
         iterations, evaluations, least, max(0.0, residual), float(np.abs(x - hip_x).max()), worst, limit
     )
     return x, report
+
+
+def _refusal(err: TargetOutOfReach | NoSolutionFound) -> str:
+    """The limit the IK met, named as the report names limits."""
+    if isinstance(err, TargetOutOfReach):
+        return f"leg {err.leg} reach (the IK)"
+    return f"leg {err.leg} joint limits (the {err.solver} IK)"
 
 
 def _every(t: np.ndarray, spacing: float, jumps: np.ndarray) -> np.ndarray:

@@ -29,7 +29,8 @@ def exit_code(error: StairsError) -> int:
         return 4
     if error.code in ("infeasible", "ik"):
         return 3
-    if error.code in ("schema", "not_json", "error") or error.field in ("config", "file", "workers", "queue", "mode"):
+    usage = ("config", "file", "workers", "queue", "recent-s", "mode")  # the command line's own fields
+    if error.code in ("schema", "not_json", "error") or error.field in usage:
         return 2
     return 4
 
@@ -63,6 +64,10 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--replica", help="replica id (default <host>-<pid>)")
     s.add_argument("--workers", type=int, default=2, help="planning processes (default 2)")
     s.add_argument("--queue", type=int, default=8, help="requests queued beyond the workers (default 8)")
+    s.add_argument(
+        "--recent-s", type=float, default=30.0,
+        help="seconds an answer is kept for the same request asked again (default 30; 0 keeps none)",
+    )  # fmt: skip
 
     h = sub.add_parser("health", help="exit 0 if a replica on this host answers <prefix>/info (container health check)")
     h.add_argument(

@@ -24,6 +24,10 @@ def serve_command(args: argparse.Namespace) -> int:
         raise StairsError(
             "workers" if args.workers < 1 else "queue", "must be at least 1 worker and a queue of 0 or more"
         )
+    if not args.recent_s >= 0.0 or args.recent_s == float("inf"):
+        raise StairsError(
+            "recent-s", f"must be a finite number of seconds >= 0 (0 keeps no answer), got {args.recent_s}"
+        )
     try:
         topology = serve_topology(args.mode, args.listen, args.connect)
         config = topology.config()
@@ -35,7 +39,7 @@ def serve_command(args: argparse.Namespace) -> int:
         config,
         prefix=args.prefix,
         replica=args.replica or default_replica_id(),
-        limits=ServiceLimits(workers=args.workers, queue=args.queue),
+        limits=ServiceLimits(workers=args.workers, queue=args.queue, recent_s=args.recent_s),
     )
     record = ReplicaRecord.of(server.replica, args.prefix, topology)
     stop = threading.Event()

@@ -170,7 +170,8 @@ class PlanningServer:
             job = None if self._closing or key is None else self._jobs.get(key)
             replay = self._recent.get(key) if job is None and not self._closing and key is not None else None
             if replay is not None:
-                self._served += 1
+                # Counted in flight while it is sent: a replica shutting down waits for it.
+                self._in_flight += 1
                 self._replayed += 1
             elif job is not None:
                 job.queries.append(query)  # an identical request in flight: answer both with one plan
@@ -188,6 +189,7 @@ class PlanningServer:
             depth = max(0, self._in_flight - self.limits.workers)
         if replay is not None:
             _send(query, replay)
+            self._release(1, planned=False)
             return
         if job is None:
             if refused == "shutting_down":

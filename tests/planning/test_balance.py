@@ -147,7 +147,33 @@ def test_a_step_the_legs_cannot_follow_is_shortened_and_the_path_they_follow_ret
     assert any(a > 0.02 for a in tried)  # a full step was tried and refused
     final, _ = cart(moved)
     assert report.margin == pytest.approx(float(np.min(np.minimum(final - lo, hi - final))), abs=1e-12)
-    assert report.residual > 0.0  # the margin needs 3 cm: short, and said so
+    assert report.residual > 0.0  # the margin needs 3 cm: short, and said so ...
+    assert report.limit == "leg 1 reach (the IK)"  # ... naming what stopped it
+
+
+def test_a_path_the_legs_follow_on_the_coarse_samples_only_is_not_returned() -> None:
+    t = np.arange(0.0, 2.0, 0.005)
+    x = np.full(t.size, 0.1)
+    cart = _cart_table(t, 0.8)
+    zmp, h = cart(x)
+    lo, hi = x + 0.02, x + 0.06
+    full: list[float] = []
+
+    def evaluate(moved: np.ndarray, index: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        # The coarse samples never see the leg that cannot follow; every sample does.
+        if index is None:
+            full.append(float(np.max(moved - x)))
+            if full[-1] > 0.02:
+                raise TargetOutOfReach(2, int(np.argmax(moved - x)), 0.8 + full[-1], 0.82)
+        return cart(moved, index)
+
+    moved, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), zmp, h, _NAMES)
+    assert full  # the balanced path was evaluated on every sample, and refused there
+    assert max(full) > 0.02
+    np.testing.assert_array_equal(moved, x)  # the last path followed on every sample: the plan's own
+    assert report.evaluations == 1
+    assert report.margin == pytest.approx(float(np.min(np.minimum(zmp - lo, hi - zmp))), abs=1e-12)
+    assert report.limit == "leg 2 reach (the IK)"
 
 
 BALANCED_REQUEST = {

@@ -265,3 +265,16 @@ def test_exit_codes_are_documented() -> None:
     readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
     for status in EXIT_CODES:
         assert f"| {status} |" in readme
+
+
+@pytest.mark.parametrize(
+    ("flags", "field"),
+    [(["--workers", "0"], "workers"), (["--queue", "-1"], "queue"), (["--recent-s", "-1"], "recent-s"),
+     (["--recent-s", "nan"], "recent-s"), (["--recent-s", "inf"], "recent-s")],
+)  # fmt: skip
+def test_serve_refuses_pool_and_store_sizes_that_make_no_replica(
+    flags: list[str], field: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Refused before any session or worker exists: nothing listens, nothing is spawned.
+    assert main(["serve", "--listen", "tcp/127.0.0.1:1", *flags]) == 2
+    assert field in capsys.readouterr().err

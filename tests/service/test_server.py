@@ -229,7 +229,8 @@ def test_two_replicas_share_the_load_and_survive_a_kill() -> None:
         # The client's own liveliness subscriber may hear the tokens a moment later.
         assert client.wait_for_replicas(2, timeout=30) == ["alpha", "beta"]
         with ThreadPoolExecutor(4) as pool:
-            answers = list(pool.map(lambda _: client.plan(SMALL), range(40)))
+            # Each its own id: the same bytes again would be answered from the last answer.
+            answers = list(pool.map(lambda k: client.plan({**SMALL, "id": f"share-{k}"}), range(40)))
         assert len(answers) == 40
         assert all(x.result["final"] for x in answers)
         by_replica = {r: sum(x.replica == r for x in answers) for r in ("alpha", "beta")}

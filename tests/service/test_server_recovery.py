@@ -23,6 +23,7 @@ from tests.service.zenoh_helpers import (
     free_port,
     info_of,
     replica,
+    settled_info,
     worker_pids,
 )
 
@@ -97,7 +98,7 @@ def test_a_retry_after_the_clients_timeout_joins_the_running_plan() -> None:
         PlanClient(s, timeout=1.0) as client,
     ):
         answer = client.plan(request, attempts=60)
-        info = info_of(s, "once")
+        info = settled_info(s, "once")
     assert answer.replica == "once"
     assert answer.attempts >= 2
     assert answer.result["plans"]["circular"]["ik"]["solver"] == "neural"
@@ -119,7 +120,7 @@ def test_the_same_request_after_its_answer_gets_that_answer_not_a_second_plan() 
         first = client.plan(request)
         second = client.plan(request)
         other = client.plan({**request, "id": "another"})
-        info = info_of(s, "kept")
+        info = settled_info(s, "kept")
     assert second.result == first.result
     assert other.result["plans"]["circular"]["metrics"] == first.result["plans"]["circular"]["metrics"]
     assert (info["planned"], info["served"], info["replayed"], info["in_flight"]) == (2, 3, 1, 0)

@@ -162,6 +162,17 @@ def info_of(session: zenoh.Session, replica: str) -> dict:
     return json.loads(next(iter(session.get(f"stairs/replica/{replica}/info", timeout=10))).ok.payload.to_bytes())
 
 
+def settled_info(session: zenoh.Session, replica: str, timeout: float = 10.0) -> dict:
+    """``replica``'s info once nothing is in flight there (a replica counts a request as
+    served after its last reply is sent, which its client may hear first), or at ``timeout``."""
+    deadline = time.monotonic() + timeout
+    info = info_of(session, replica)
+    while info["in_flight"] and time.monotonic() < deadline:
+        time.sleep(0.02)
+        info = info_of(session, replica)
+    return info
+
+
 def worker_pids(pid: int) -> list[int]:
     """The spawned pool workers of replica process ``pid``."""
     children = [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
