@@ -9,7 +9,7 @@ import signal
 import subprocess
 import sys
 import time
-from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -204,13 +204,11 @@ def test_overload_is_immediate_and_the_client_backs_off_until_a_slot_frees() -> 
 
 
 def _alpha_busy(s: zenoh.Session) -> bool:
-    """Whether replica alpha has two requests in flight, by its own stairs/info: one of them
-    waits for its one worker, so it is still there when a kill lands (with one only, that one
-    could be answered between this query and the kill: seen once under load)."""
+    """Whether replica alpha has a request in flight, by its own stairs/info."""
     for reply in s.get("stairs/info", consolidation=zenoh.ConsolidationMode.NONE, timeout=5):
         if reply.ok is not None:
             info = json.loads(reply.ok.payload.to_bytes())
-            if info.get("replica") == "alpha" and info.get("in_flight", 0) >= 2:
+            if info.get("replica") == "alpha" and info.get("in_flight", 0) > 0:
                 return True
     return False
 
@@ -238,18 +236,20 @@ def test_two_replicas_share_the_load_and_survive_a_kill() -> None:
         assert min(by_replica.values()) >= 10
 
         # Kill alpha while requests are in flight: every request still completes. Each request
-        # has its own id (identical bytes would be one job), and alpha dies only once its own
-        # info says it is planning one.
-        heavier = {"stairs": {"steps": 2}, "rate_hz": 400}
-        with ThreadPoolExecutor(6) as pool:
-            futures = [pool.submit(client.plan, {**heavier, "id": f"heavy-{k}"}) for k in range(12)]
-            wait(futures, timeout=120, return_when=FIRST_COMPLETED)
-            deadline = time.monotonic() + 60
-            while time.monotonic() < deadline and not _alpha_busy(s):
+        # has its own id (identical bytes would be one job), and each takes seconds (the
+        # paper's per-instant networks, 0.9 ms a sample): alpha dies once its own info says it
+        # plans one, long before that one could be answered (with plans of 0.2 s the kill
+        # once landed after alpha's last answer: nothing to retry).
+        slow = {"stairs": {"steps": 1}, "rate_hz": 250, "strategies": ["circular"], "ik": "neural"}
+        with ThreadPoolExecutor(4) as pool:
+            futures = [pool.submit(client.plan, {**slow, "id": f"slow-{k}"}) for k in range(4)]
+            deadline, busy = time.monotonic() + 60, False
+            while time.monotonic() < deadline and not (busy := _alpha_busy(s)):
                 time.sleep(0.01)
             a.process.send_signal(signal.SIGKILL)
             done = [f.result(timeout=180) for f in futures]
-        assert len(done) == 12
+        assert busy  # alpha was planning when it died
+        assert len(done) == 4
         assert all(x.result["final"] for x in done)
         # alpha had requests in flight when it died: those were retried on beta.
         assert any(x.attempts > 1 and x.replica == "beta" for x in done)
