@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -38,6 +39,16 @@ _NAMES = ("leg 1 reach", "leg 2 reach")
 
 def _free_reach(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.zeros((2, x.size)), np.ones((2, x.size))
+
+
+def _standing() -> tuple[np.ndarray, np.ndarray, Any, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A cart-table walker standing at x = 0.1 m whose ZMP must move 3-5 cm forward: times,
+    hip x, its evaluation, ZMP, height, and the support band (lo, hi)."""
+    t = np.arange(0.0, 2.0, 0.005)
+    x = np.full(t.size, 0.1)
+    cart = _cart_table(t, 0.8)
+    zmp, h = cart(x)
+    return t, x, cart, zmp, h, x + 0.02, x + 0.06
 
 
 def test_a_cart_table_walker_is_brought_inside_its_support_with_the_margin() -> None:
@@ -81,11 +92,7 @@ def test_a_support_too_narrow_for_the_margin_is_reported_short() -> None:
 
 
 def test_a_path_that_passes_a_limit_the_rows_did_not_see_is_refused_naming_it() -> None:
-    t = np.arange(0.0, 2.0, 0.005)
-    x = np.full(t.size, 0.1)
-    evaluate = _cart_table(t, 0.8)
-    zmp, h = evaluate(x)
-    lo, hi = x + 0.02, x + 0.06  # the ZMP must move 3-5 cm forward
+    t, x, evaluate, zmp, h, lo, hi = _standing()  # the ZMP must move 3-5 cm forward
 
     def hidden(moved: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         # Leg 2 may move 5 mm forward at most, but its linearisation says it does not care.
@@ -101,11 +108,7 @@ def test_a_path_that_passes_a_limit_the_rows_did_not_see_is_refused_naming_it() 
 
 
 def test_a_leg_at_its_reach_that_holds_the_hip_back_is_named() -> None:
-    t = np.arange(0.0, 2.0, 0.005)
-    x = np.full(t.size, 0.1)
-    evaluate = _cart_table(t, 0.8)
-    zmp, h = evaluate(x)
-    lo, hi = x + 0.02, x + 0.06  # the ZMP must move 3-5 cm forward ...
+    t, x, evaluate, zmp, h, lo, hi = _standing()  # the ZMP must move 3-5 cm forward ...
 
     def leg_one_straight(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         # ... but leg 1 (its ankle behind the hip) may not stretch: dx <= 0 where t > 0.5 s.
@@ -126,11 +129,7 @@ def test_a_leg_at_its_reach_that_holds_the_hip_back_is_named() -> None:
 
 
 def test_a_step_the_legs_cannot_follow_is_shortened_and_the_path_they_follow_returned() -> None:
-    t = np.arange(0.0, 2.0, 0.005)
-    x = np.full(t.size, 0.1)
-    cart = _cart_table(t, 0.8)
-    zmp, h = cart(x)
-    lo, hi = x + 0.02, x + 0.06  # the ZMP must move 3-5 cm forward ...
+    t, x, cart, zmp, h, lo, hi = _standing()  # the ZMP must move 3-5 cm forward ...
     tried: list[float] = []
 
     def evaluate(moved: np.ndarray, index: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -152,11 +151,7 @@ def test_a_step_the_legs_cannot_follow_is_shortened_and_the_path_they_follow_ret
 
 
 def test_a_path_the_legs_follow_on_the_coarse_samples_only_is_not_returned() -> None:
-    t = np.arange(0.0, 2.0, 0.005)
-    x = np.full(t.size, 0.1)
-    cart = _cart_table(t, 0.8)
-    zmp, h = cart(x)
-    lo, hi = x + 0.02, x + 0.06
+    t, x, cart, zmp, h, lo, hi = _standing()
     full: list[float] = []
 
     def evaluate(moved: np.ndarray, index: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
