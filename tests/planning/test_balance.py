@@ -213,14 +213,15 @@ def test_the_returned_configuration_gives_the_returned_multibody_zmp_to_anyone(b
     assert doc["balance"]["evaluations"] >= 2
 
 
-def test_the_human_balanced_at_200_hz_gives_anyone_its_zmp_from_its_configuration() -> None:
-    """The human on the default stairs (at 200 Hz: at 1 kHz it is refused, 6.4 mm short), its
-    ZMP recomputed from the result document with the model example-robot-data loads."""
+@pytest.mark.parametrize(("rate_hz", "strategy"), [(200, "circular"), (500, "virtual_slope")])
+def test_the_human_balanced_gives_anyone_its_zmp_from_its_configuration(rate_hz: int, strategy: str) -> None:
+    """The human on the default stairs (at 200 and 500 Hz: at 1 kHz it is refused, 0.5-1.6 mm
+    short), its ZMP recomputed from the result document with the model example-robot-data loads."""
     import example_robot_data
 
-    request = {**BALANCED_REQUEST, "rate_hz": 200, "robot": {"name": "human"}}
+    request = {**BALANCED_REQUEST, "rate_hz": rate_hz, "robot": {"name": "human"}, "strategies": [strategy]}
     result = plan(parse_request(request).to_config())
-    doc = result_document(parse_request(request), result)["plans"]["circular"]
+    doc = result_document(parse_request(request), result)["plans"][strategy]
     assert doc["balance"]["residual"] == 0.0
     t, q = np.asarray(doc["t"]), np.asarray(doc["configuration"])
     model = example_robot_data.load("human").model
