@@ -154,7 +154,6 @@ def balance_hip(
         if not np.isfinite(step.short):  # the solver failed: its zero step is not evaluated
             blocked = True
             continue
-        iterations += 1
         # A step the legs cannot follow (the rows are linearised: a leg at its reach, a knee
         # at its limit) is shortened, as a line search would.
         for scale in _BACKTRACK:
@@ -163,10 +162,10 @@ def balance_hip(
             except (TargetOutOfReach, NoSolutionFound) as err:
                 refused = err
                 continue
-            x, refused = x + scale * step.shift, None
+            x, refused, iterations = x + scale * step.shift, None, iterations + 1
             break
         else:
-            blocked, iterations = True, iterations - 1  # no step taken
+            blocked = True  # no step taken
             continue
         predicted = np.interp(t, t[grid], coarse_zmp) + correction
         predicted_height = np.interp(t, t[grid], coarse_height) + height_correction

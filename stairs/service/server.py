@@ -237,11 +237,9 @@ class PlanningServer:
             if job.key is not None:
                 self._jobs.pop(job.key, None)
             queries = list(job.queries)
+        answer = Answer(_error_payload(code, message, field_name))
         for query in queries:
-            try:
-                _reply_error(query, code, message, field_name)
-            except zenoh.ZError:
-                continue  # that client is gone (timed out); the others still get the answer
+            _send(query, answer)
         self._release(len(queries), planned=False)
 
     def _finish(self, job: Job, future: Future) -> None:
