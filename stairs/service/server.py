@@ -75,6 +75,7 @@ class PlanningServer:
     _served: int = 0
     _planned: int = 0
     _replayed: int = 0
+    _sending: int = 0
     _jobs: dict[str, Job] = field(default_factory=dict)
     _recent: RecentAnswers = field(init=False)
     _lock: threading.Condition = field(default_factory=threading.Condition)
@@ -122,7 +123,7 @@ class PlanningServer:
                     self._closing = True
                 token.undeclare()
                 with self._lock:
-                    self._lock.wait_for(lambda: self._in_flight == 0)
+                    self._lock.wait_for(lambda: self._in_flight == 0 and self._sending == 0)
                 for q in queryables:
                     q.undeclare()
         finally:
@@ -170,8 +171,7 @@ class PlanningServer:
             job = None if self._closing or key is None else self._jobs.get(key)
             replay = self._recent.get(key) if job is None and not self._closing and key is not None else None
             if replay is not None:
-                # Counted in flight while it is sent: a replica shutting down waits for it.
-                self._in_flight += 1
+                self._in_flight += 1  # freed by _deliver, as every answer's slot
                 self._replayed += 1
             elif job is not None:
                 job.queries.append(query)  # an identical request in flight: answer both with one plan
@@ -188,8 +188,7 @@ class PlanningServer:
                     self._jobs[key] = job
             depth = max(0, self._in_flight - self.limits.workers)
         if replay is not None:
-            _send(query, replay)
-            self._release(1, planned=False)
+            self._deliver([query], replay, planned=False)
             return
         if job is None:
             if refused == "shutting_down":
@@ -237,10 +236,7 @@ class PlanningServer:
             if job.key is not None:
                 self._jobs.pop(job.key, None)
             queries = list(job.queries)
-        answer = Answer(_error_payload(code, message, field_name))
-        for query in queries:
-            _send(query, answer)
-        self._release(len(queries), planned=False)
+        self._deliver(queries, Answer(_error_payload(code, message, field_name)), planned=False)
 
     def _finish(self, job: Job, future: Future) -> None:
         """Answer every query of ``job`` with the worker's outcome (runs on the dispatcher's thread)."""
@@ -260,16 +256,27 @@ class PlanningServer:
                 if planned:  # an internal failure is not the request's answer: a retry plans again
                     self._recent.put(job.key, answer)
             queries = list(job.queries)
-        for query in queries:
-            _send(query, answer)
-        self._release(len(queries), planned=planned)
+        self._deliver(queries, answer, planned=planned)
 
-    def _release(self, answered: int, planned: bool) -> None:
+    def _deliver(self, queries: list[zenoh.Query], answer: Answer, planned: bool) -> None:
+        """Free the request's slot, count it, then send ``answer`` to each of ``queries``.
+
+        Counted before the first reply goes out, so that a client holding its answer reads
+        ``stairs/info`` with it counted and its slot free; ``run``'s drain still waits for the
+        sends (``_sending``) before it closes the session.
+        """
         with self._lock:
             self._in_flight -= 1
-            self._served += answered
+            self._served += len(queries)
             self._planned += int(planned)
-            self._lock.notify_all()
+            self._sending += 1
+        try:
+            for query in queries:
+                _send(query, answer)
+        finally:
+            with self._lock:
+                self._sending -= 1
+                self._lock.notify_all()
 
 
 def _send(query: zenoh.Query, answer: Answer) -> None:

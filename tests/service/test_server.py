@@ -18,6 +18,7 @@ import zenoh
 
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.service.client import NoFinalReply, PlanClient, ServiceError
+from stairs.service.limits import LimitExceeded
 from stairs.service.server import ARROW_ENCODING, RRD_ENCODING, PlanningServer
 from stairs.service.zenoh_config import Topology
 from tests.service.zenoh_helpers import (
@@ -348,3 +349,32 @@ def test_a_bug_in_validation_is_an_internal_error_and_frees_its_slot(monkeypatch
          "field": None}
     ]  # fmt: skip
     assert server._in_flight == 0
+
+
+class _WatchedQuery(_FakeQuery):
+    """Records the server's counts at the moment the query is finished (its final reply)."""
+
+    def __init__(self, server: PlanningServer) -> None:
+        super().__init__()
+        self.server = server
+        self.at_final: tuple[int, int, int] | None = None
+
+    def __exit__(self, *exc: object) -> None:
+        self.at_final = (self.server._in_flight, self.server._served, self.server._sending)
+
+
+def test_a_client_holding_its_answer_reads_its_slot_freed_and_the_drain_waits_for_the_send(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # The CI race: a client read stairs/info right after its `limits` error and saw in_flight 1.
+    server = PlanningServer(zenoh.Config(), replica="unit")
+
+    def refused(raw: bytes) -> dict:
+        raise LimitExceeded("rate_hz", "too many samples")
+
+    monkeypatch.setattr(server, "_validate", refused)
+    query = _WatchedQuery(server)
+    server._on_plan(query)  # type: ignore[arg-type]
+    assert query.errors == [{"code": "limits", "message": "too many samples", "field": "rate_hz"}]
+    assert query.at_final == (0, 1, 1)  # counted and freed before it went out, and still being sent
+    assert (server._in_flight, server._served, server._sending) == (0, 1, 0)
