@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -106,7 +107,6 @@ class PlanningServer:
         self._closing = False
         try:
             with zenoh.open(self.config) as session:
-                token = session.liveliness().declare_token(f"{self.prefix}/alive/{self.replica}")
                 queryables = [
                     session.declare_queryable(f"{self.prefix}/plan", self._on_plan, complete=True),
                     session.declare_queryable(
@@ -115,6 +115,8 @@ class PlanningServer:
                     session.declare_queryable(f"{self.prefix}/info", self._on_info),
                     session.declare_queryable(f"{self.prefix}/replica/{self.replica}/info", self._on_info),
                 ]
+                # The token last: a client that sees it finds the replica's queryables there.
+                token = session.liveliness().declare_token(f"{self.prefix}/alive/{self.replica}")
                 if on_ready is not None:
                     on_ready()
                 stop.wait()
@@ -199,7 +201,9 @@ class PlanningServer:
             return
         progress = {"stage": "accepted", "replica": self.replica, "queue_depth": depth}
         if len(job.queries) > 1:
-            query.reply(query.key_expr, json.dumps({**progress, "joined": True}).encode(), encoding=_JSON)
+            # The plan it joined may end meanwhile and finish this query with its answer first.
+            with contextlib.suppress(zenoh.ZError):
+                query.reply(query.key_expr, json.dumps({**progress, "joined": True}).encode(), encoding=_JSON)
             return
         try:
             data, estimate = self._validate(raw)

@@ -50,6 +50,8 @@ def test_sigterm_finishes_the_request_answers_new_ones_shutting_down_then_exits_
         worker, got = accepted_slow_request(s)
         r.process.send_signal(signal.SIGTERM)
         assert gone.wait(30)  # the replica withdrew its token: it is draining
+        info = info_of(s, "term")
+        assert (info["closing"], info["in_flight"]) == (True, 1)  # the slow plan is still running
         # A request now is answered at once with a coded error, not silence.
         late = ask(s, "stairs/replica/term/plan", SMALL)
         assert len(late) == 1
@@ -57,7 +59,7 @@ def test_sigterm_finishes_the_request_answers_new_ones_shutting_down_then_exits_
             "code": "shutting_down", "message": "replica term is shutting down; try another replica", "field": None
         }  # fmt: skip
         worker.join(60)
-        assert r.process.wait(60) == 0
+        assert r.wait(60) == 0
         tokens.undeclare()
         assert got[-1].ok is not None
         assert json.loads(got[-1].ok.payload.to_bytes())["final"] is True
@@ -172,7 +174,8 @@ def test_real_robots_are_loaded_before_the_replica_is_ready(monkeypatch: pytest.
         monkeypatch.setattr(example_robot_data, "load", no_loading)
         with client_session(port) as s:
             replies = ask(s, "stairs/plan", {"robot": {"name": "human"}, "stairs": {"steps": 1}, "rate_hz": 50,
-                                             "strategies": ["circular"], "outputs": {"joints": False}})  # fmt: skip
+                                             "strategies": ["circular"], "outputs": {"joints": False}},
+                          timeout=150)  # the human's leg seed networks may be trained first  # fmt: skip
         assert json.loads(replies[0].ok.payload.to_bytes())["stage"] == "accepted"
         assert json.loads(replies[-1].ok.payload.to_bytes())["final"] is True
     finally:

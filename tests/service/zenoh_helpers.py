@@ -54,6 +54,12 @@ class Replica:
             self.stop()
             raise TimeoutError(f"replica not ready after {timeout} s: {''.join(self.lines)}")
 
+    def wait(self, timeout: float) -> int:
+        """The exit status, once the process has ended and every line it wrote is in ``lines``."""
+        code = self.process.wait(timeout)
+        self._reader.join(timeout)  # it ends at the pipe's end, after the last line
+        return code
+
     def stop(self) -> int:
         if self.process.poll() is None:
             self.process.terminate()
@@ -106,9 +112,20 @@ def wait_for_replicas(session: zenoh.Session, count: int, prefix: str = "stairs"
     return sorted(seen)
 
 
+SLOW = {"stairs": {"steps": 1}, "rate_hz": 500, "strategies": ["circular"], "ik": "neural"}
+"""A request that plans for seconds (the paper's networks, 4251 samples) and answers 3 MB: one a
+test can act on while it is planned, where the default plan (1-2 s) may be answered first."""
+
+
 def ask(session: zenoh.Session, key: str, payload: object, timeout: float = 60.0) -> list[zenoh.Reply]:
+    """Every reply to one query; ``BLOCK`` as :class:`~stairs.service.client.PlanClient` asks:
+    replies take the query's congestion control, and zenoh's default drops them on a stall."""
     body = payload if isinstance(payload, bytes) else json.dumps(payload).encode()
-    return list(session.get(key, payload=body, consolidation=zenoh.ConsolidationMode.NONE, timeout=timeout))
+    replies = session.get(
+        key, payload=body, consolidation=zenoh.ConsolidationMode.NONE, timeout=timeout,
+        congestion_control=zenoh.CongestionControl.BLOCK,
+    )  # fmt: skip
+    return list(replies)
 
 
 def elapsed(start: float) -> float:
@@ -139,7 +156,7 @@ def listening_sockets(pid: int) -> set[tuple[str, str, int]]:
 def accepted_slow_request(
     session: zenoh.Session, request_id: str = "slow", key: str = "stairs/plan"
 ) -> tuple[threading.Thread, list[zenoh.Reply]]:
-    """Start the default 1 kHz plan in a thread; return once the replica has accepted it.
+    """Start a :data:`SLOW` plan in a thread; return once the replica has accepted it.
 
     Requests with the same id are the same bytes, which a replica plans once for all askers.
     """
@@ -147,8 +164,12 @@ def accepted_slow_request(
     got: list[zenoh.Reply] = []
 
     def request() -> None:
-        payload = json.dumps({"id": request_id, "rate_hz": 1000}).encode()
-        for reply in session.get(key, payload=payload, consolidation=zenoh.ConsolidationMode.NONE, timeout=60):
+        payload = json.dumps({"id": request_id, **SLOW}).encode()
+        replies = session.get(
+            key, payload=payload, consolidation=zenoh.ConsolidationMode.NONE, timeout=120,
+            congestion_control=zenoh.CongestionControl.BLOCK,
+        )  # fmt: skip
+        for reply in replies:
             got.append(reply)
             accepted.set()
 
@@ -163,8 +184,8 @@ def info_of(session: zenoh.Session, replica: str) -> dict:
 
 
 def settled_info(session: zenoh.Session, replica: str, timeout: float = 10.0) -> dict:
-    """``replica``'s info once nothing is in flight there (a replica counts a request as
-    served after its last reply is sent, which its client may hear first), or at ``timeout``."""
+    """``replica``'s info once nothing is in flight there, or at ``timeout`` (for requests
+    whose answers the caller has not waited for itself)."""
     deadline = time.monotonic() + timeout
     info = info_of(session, replica)
     while info["in_flight"] and time.monotonic() < deadline:
