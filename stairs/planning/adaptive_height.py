@@ -30,7 +30,8 @@ def adaptive_pose(
     """Hip rest pose between steps, from the 4-link chain toe, sole, ankle, knee, hip.
 
     At touch-down the landing foot has its toe tip on the new tread and its sole and toe
-    links at their lift-off angles (sole level, toe link at theta_b); its knee is at
+    links at their landing angles (sole level, toe link at theta_b; a rigid foot at theta_l
+    where given); its knee is at
     :data:`KNEE_LIMIT`, the most a knee stretches. The hip x comes from the one-mass model:
     the ZMP of the rest-to-rest pendulum must stay on the stance foot at the end of double
     support (x = half a tread ahead) and as it stops the hip (it leads the hip's rest point by
@@ -49,7 +50,7 @@ def adaptive_pose(
         forward = 0.5 * (0.5 * d + foot_length - lead)
         heights = []
         for i, leg in enumerate(legs, start=1):
-            offset = lift_off(np.array([timing.t2]), leg, foot, timing)[0][0]
+            offset = lift_off(np.array([timing.t2]), leg, foot.landing(), timing)[0][0]
             reach = leg.reach_at_knee(KNEE_LIMIT)
             dx = forward - d - float(offset[0])
             if abs(dx) >= reach:

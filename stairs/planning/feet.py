@@ -10,7 +10,7 @@ from stairs.exceptions import InfeasiblePlan
 from stairs.planning.gait import Step
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.stairs import Stairs
-from stairs.planning.swing import SwingPath, lift_off
+from stairs.planning.swing import SwingPath, lift_off, swing_angles
 from stairs.planning.swing_fit import SwingShape, fit_swing
 from stairs.planning.time_law import smoothstep
 from stairs.robot.parameters import LegGeometry
@@ -85,16 +85,16 @@ class FeetTrajectory:
         # The same lift-off (and, reversed in time, landing) for every step of a leg: sample it
         # once per leg over the whole time grid and pick the rows each step needs.
         lifts = [lift_off(tau, leg, foot, timing) for leg in legs]
-        lands = [lift_off(timing.t2 - tau, leg, foot, timing) for leg in legs]
+        lands = [lift_off(timing.t2 - tau, leg, foot.landing(), timing) for leg in legs]
         if foot.rigid:
             # A rigid foot pivots on its toe tip as soon as it leaves flat.
-            contact_lift = np.where(tau > 0.0, TOE_PIVOT, FLAT)
-            contact_land = np.where(timing.t2 - tau > 0.0, TOE_PIVOT, FLAT)
+            contact_lift = np.where(tau > foot.heel_hold, TOE_PIVOT, FLAT)
+            contact_land = np.where(timing.t2 - tau > foot.heel_hold, TOE_PIVOT, FLAT)
         else:
             contact_lift = np.where(tau < timing.t1, SOLE_PIVOT, TOE_PIVOT)
             contact_land = np.where(timing.t2 - tau < timing.t1, SOLE_PIVOT, TOE_PIVOT)
-        # The foot keeps its lift-off link angles through the swing.
-        _, sole_swing, toe_swing = lift_off(np.array([timing.t2]), legs[0], foot, timing)
+        # The foot turns from its lift-off link angles to its landing ones through the swing.
+        sole_swing, toe_swing = swing_angles(swing_s, foot, timing)
         # Steps are contiguous in time: rows [begin, split) lift off, [split, end) swing.
         begins = np.searchsorted(index, np.arange(len(steps) + 1), side="left")
         ends = np.searchsorted(index, np.arange(len(steps) + 1), side="right")
@@ -124,8 +124,8 @@ class FeetTrajectory:
             contact[w, lift] = contact_lift[lift]
             fly = slice(splits[k], ends[k])
             ankle[w, fly] = path.ankle(swing_s[fly])
-            sole[w, fly] = sole_swing[0]
-            toe[w, fly] = toe_swing[0]
+            sole[w, fly] = sole_swing[fly]
+            toe[w, fly] = toe_swing[fly]
             contact[w, fly] = AIRBORNE
             # From the next step on, until the foot moves again, it stands on its target; the
             # landing double support takes the next step's first t2 seconds.
@@ -143,7 +143,7 @@ class FeetTrajectory:
             t_blend = timing.t2 + (timing.t3 - timing.t2) * float(np.interp(path.blend, smoothstep(s_grid), s_grid))
             if foot.rigid:
                 turns = [
-                    PhaseEvent(t0, step.swing_leg, "lift-off: foot rotation about T"),
+                    PhaseEvent(t0 + foot.heel_hold, step.swing_leg, "lift-off: foot rotation about T"),
                     PhaseEvent(t0 + period, step.swing_leg, "landing: foot rotation about T"),
                 ]
             else:
@@ -157,7 +157,7 @@ class FeetTrajectory:
                 *turns,
                 PhaseEvent(t0 + timing.t2, step.swing_leg, "swing: Bezier bridge"),
                 PhaseEvent(t0 + t_blend, step.swing_leg, "swing: cycloid"),
-                PhaseEvent(t0 + period + timing.t2, step.swing_leg, "stance: foot flat"),
+                PhaseEvent(t0 + period + timing.t2 - foot.heel_hold, step.swing_leg, "stance: foot flat"),
             ]
         events.sort(key=lambda e: (e.time, e.leg))
         return cls(ankle, sole, toe, contact, tuple(swings), tuple(events), tuple(shapes))

@@ -4,11 +4,18 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from stairs.exceptions import RequestError
 
-__all__ = ["FootParameters", "Timing"]
+__all__ = ["RIGID_HEEL_HOLD", "FootParameters", "Timing"]
+
+RIGID_HEEL_HOLD = 0.2
+"""A rigid foot's default ``heel_hold`` [s]: long enough that the support runs from the rear
+heel to the front toe when the front foot lands (TALOS and the human balance on their default
+stairs with it; without it the support jumps toe to toe and the multibody ZMP cannot stay 1 cm
+inside both sides), short enough that the rear ankle, flat while the hip moves ahead, stays
+inside its dorsiflexion limit (the human's passes it with 1.0 s; measured 2026-12-16)."""
 
 # tp as a fraction of [t1, t2]: the warp u = a s + b s^2 through u(s_p) = 1/2 is monotone
 # exactly for s_p in (1 - 1/sqrt 2, 1/sqrt 2).
@@ -69,14 +76,25 @@ class FootParameters:
         theta_c0: cycloid parameter where the swing leaves the Bezier bridge, in [pi, 2 pi);
             None derives it from the stairs (docs/model.md).
         rigid: the foot has no toe joint (a real robot's): sole and toe links turn together
-            about T, from flat at the start of double support to theta_b at lift-off (and
-            back on landing), so the heel rises while the hip moves ahead; theta_a must be 0.
+            about T, from flat ``heel_hold`` after the start of double support to theta_b at
+            lift-off (and back on landing), so the heel rises while the hip moves ahead;
+            theta_a must be 0.
+        theta_l: a rigid foot's pitch at touch-down (it lands on T and turns flat about it), in
+            [rad]; None lands as it lifted off, at theta_b. Its pitch turns from theta_b to
+            theta_l over the swing. A toe-foot lands as it lifted off (None).
+        heel_hold: [s] a rigid foot stays flat this long after double support begins before
+            it rolls about T (landing, it is flat this long before the other foot lifts off):
+            meanwhile the support runs from the rear heel to the front toe, so it never jumps
+            from one foot's toe to the other's (where no ZMP stays inside both with a margin).
+            A toe-foot's is 0 (its sole turns about S from the start).
     """
 
     theta_a: float = math.pi / 3.0
     theta_b: float = math.pi / 3.0
     theta_c0: float | None = math.pi + 0.01
     rigid: bool = False
+    theta_l: float | None = None
+    heel_hold: float = 0.0
 
     def __post_init__(self) -> None:
         if self.rigid and self.theta_a != 0.0:
@@ -84,10 +102,22 @@ class FootParameters:
                 "foot.theta_a",
                 f"a rigid foot (no toe joint) cannot turn about S: must be 0, got {self.theta_a!r}",
             )
-        for name in ("theta_a", "theta_b"):
+        if not self.rigid:
+            for name, value, none in (("theta_l", self.theta_l, None), ("heel_hold", self.heel_hold, 0.0)):
+                if value != none:
+                    raise RequestError(
+                        f"foot.{name}",
+                        f"a toe-foot lands as it lifts off and turns about S from the start: must be {none}, "
+                        f"got {value!r}",
+                    )
+        for name in ("theta_a", "theta_b", "theta_l"):
             value = getattr(self, name)
+            if value is None:
+                continue
             if not math.isfinite(value) or not 0.0 <= value < 0.5 * math.pi:
                 raise RequestError(f"foot.{name}", f"must be in [0, pi/2) rad, got {value!r}")
+        if not math.isfinite(self.heel_hold) or self.heel_hold < 0.0:
+            raise RequestError("foot.heel_hold", f"must be a finite time >= 0 s, got {self.heel_hold!r}")
         c0 = self.theta_c0
         if c0 is not None and (not math.isfinite(c0) or not math.pi <= c0 < 2.0 * math.pi):
             raise RequestError(
@@ -95,3 +125,7 @@ class FootParameters:
                 f"must be in [pi, 2 pi) rad so that the cycloid starts at or after its top, got {c0!r}; "
                 "use null to derive it from the stairs",
             )
+
+    def landing(self) -> FootParameters:
+        """The foot as it lands (its lift-off reversed in time): at theta_l where given."""
+        return self if self.theta_l is None else replace(self, theta_b=self.theta_l, theta_l=None)

@@ -48,14 +48,14 @@ def planning_context(config: PlannerConfig) -> PlanningContext:
     clock.lap("setup")
     initial_pose = rest_pose(
         adaptive_pose(stairs, legs, config.foot, config.timing), stairs, legs, config.foot, config.timing,
-        robot.joint_geometry,
+        robot.joint_geometry, over_foot=config.rest_over_foot,
     )  # fmt: skip
     clock.lap("curves")
     feet = FeetTrajectory.plan(t, steps, stairs, legs, config.foot, config.timing)
     clock.lap("sampling")
     solver = make_solver(config.ik or config.robot.default_ik, config.ik_seed)
     clock.lap("ik")  # building a neural solver imports torch: count it as IK time
-    warnings = robot.notes(config.foot.theta_b) + swing_notes(feet, steps)
+    warnings = robot.notes(config.foot.theta_b, config.foot.theta_l, config.foot.heel_hold) + swing_notes(feet, steps)
     clock.lap("setup")
     return PlanningContext(
         config, model, legs, stairs, steps, t, dt, feet, initial_pose, solver, robot, warnings, clock

@@ -10,6 +10,7 @@ from stairs.ik import SOLVERS, make_solver
 from stairs.planning.balance import BALANCE_MODES
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip import STRATEGIES
+from stairs.planning.rest_pose import BALANCED_FOOT_MARGIN
 from stairs.planning.stairs import Stairs
 from stairs.robot.paper_robot import PaperRobot
 from stairs.robot.robot import Robot
@@ -88,6 +89,13 @@ class PlannerConfig:
             raise RequestError(
                 "foot", f"{self.robot.name} has no toe joint: its foot must be rigid (FootParameters.rigid)"
             )
+        roll = self.timing.t2 - self.foot.heel_hold  # [s] the rigid foot's roll about its toe
+        if self.foot.heel_hold > 0.0 and roll * self.rate_hz < MIN_PHASE_SAMPLES:
+            raise RequestError(
+                "foot.heel_hold",
+                f"must end {MIN_PHASE_SAMPLES} samples before lift-off (timing.t2 = {self.timing.t2:g} s) so that the "
+                f"foot has time to roll, got {self.foot.heel_hold:g} s",
+            )
         if not 0 <= self.ik_seed < 2**63:
             raise RequestError("ik_seed", f"must be within [0, 2^63), got {self.ik_seed}")
         t = self.timing
@@ -106,6 +114,12 @@ class PlannerConfig:
                 f"the plan would hold {samples:.0f} samples over all strategies, over the limit of {MAX_SAMPLES}; "
                 "shorten the steps, lower rate_hz or plan fewer strategies",
             )
+
+    @property
+    def rest_over_foot(self) -> float | None:
+        """How far [m] the hip at rest stays inside the stance foot beyond what the paper's rule
+        asks (:func:`~stairs.planning.rest_pose.rest_pose`): set for the ``multibody`` balance."""
+        return BALANCED_FOOT_MARGIN if self.balance == "multibody" else None
 
     def stairs(self) -> Stairs:
         """The stairs, sized for the longer foot."""

@@ -16,7 +16,7 @@ from pydantic import (
 
 from stairs.exceptions import RequestError
 from stairs.ik import SOLVERS
-from stairs.planning.gait_parameters import FootParameters, Timing
+from stairs.planning.gait_parameters import RIGID_HEEL_HOLD, FootParameters, Timing
 from stairs.planning.hip import STRATEGIES, choices_text
 from stairs.planning.planner import LIMITS, PlannerConfig
 from stairs.planning.request_json import load_json, short
@@ -103,6 +103,11 @@ class FootSpec(_Strict):
     theta_a: Angle = _DEFAULT_FOOT.theta_a
     theta_b: Angle = _DEFAULT_FOOT.theta_b
     theta_c0: Angle | None = _DEFAULT_FOOT.theta_c0
+    theta_l: Angle | None = _DEFAULT_FOOT.theta_l
+    """A rigid foot's pitch at touch-down [rad]; null lands at theta_b (the robot's default)."""
+    heel_hold: Annotated[float, Field(ge=0.0, le=MAX_SECONDS, allow_inf_nan=False)] = _DEFAULT_FOOT.heel_hold
+    """[s] a rigid foot stays flat this long into double support before it rolls about its toe
+    (the robot's default: 0.2 s without a toe joint, 0 with one)."""
 
 
 class OutputsSpec(_Strict):
@@ -185,9 +190,13 @@ class PlanRequest(_Strict):
                 f"{self.robot.name} has no toe joint, so its foot cannot turn about S: must be 0, "
                 f"got {self.foot.theta_a!r}",
             )
-        update: dict[str, float] = {"theta_a": 0.0}
+        update: dict[str, float | None] = {"theta_a": 0.0}
         if "theta_b" not in self.foot.model_fields_set:
             update["theta_b"] = self.robot.default_toe_off()
+        if "theta_l" not in self.foot.model_fields_set:
+            update["theta_l"] = self.robot.default_landing()
+        if "heel_hold" not in self.foot.model_fields_set:
+            update["heel_hold"] = RIGID_HEEL_HOLD
         object.__setattr__(self, "foot", self.foot.model_copy(update=update))  # frozen: set once, here
         return self
 

@@ -16,7 +16,7 @@ from stairs.planning.swing import lift_off
 from stairs.robot.parameters import LegGeometry
 from stairs.robot.sagittal_geometry import SagittalGeometry
 
-__all__ = ["ANKLE_MARGIN", "FOOT_MARGIN", "rest_pose"]
+__all__ = ["ANKLE_MARGIN", "BALANCED_FOOT_MARGIN", "FOOT_MARGIN", "rest_pose"]
 
 ANKLE_MARGIN = 0.05
 """[rad] the rest pose keeps the stance ankle this far inside its dorsiflexion limit (the
@@ -26,12 +26,20 @@ FOOT_MARGIN = 0.02
 """[m] the hip at rest stays this far inside the stance foot's length (heel to toe), so that
 the standing robot's weight is over its foot."""
 
+BALANCED_FOOT_MARGIN = 0.045
+"""[m] where the plan is balanced for the full body (``multibody``), the hip at rest stays this
+far inside the stance foot's heel and toe, even where the paper's rule holds the ankle (its hip
+may rest ahead of the toe): at rest the swinging leg, reaching for the next tread, carries the
+CoM ahead of the hip (3.1 cm on TALOS's default stairs), and the ZMP must stay 1 cm inside.
+TALOS's default stairs balance with it in 11 s, without it in 26 s and only with a steeper
+lift-off (measured 2026-12-16)."""
+
 _GRID = 0.002  # [m] spacing of the exhaustive grid over (forward, height) that IPOPT starts from
 
 
 def rest_pose(
     rule: HipPose, stairs: Stairs, legs: tuple[LegGeometry, LegGeometry], foot: FootParameters, timing: Timing,
-    geometry: SagittalGeometry | None, ceiling: float = math.inf,
+    geometry: SagittalGeometry | None, ceiling: float = math.inf, over_foot: float | None = None,
 ) -> HipPose:  # fmt: skip
     """The paper's adaptive rest pose ``rule`` where the robot's stance leg can hold it, else
     the pose nearest to it that the leg can.
@@ -54,14 +62,18 @@ def rest_pose(
     - the hip over the stance foot (:data:`FOOT_MARGIN` inside heel and toe), above the squat
       limit and at most ``ceiling`` [m] (where the strategy's path had to be lowered).
 
+    With ``over_foot`` [m] (the ``multibody`` balance: :data:`BALANCED_FOOT_MARGIN`) the rule
+    is kept only where its hip is that far inside the stance foot too, and the NLP keeps it so.
+
     Raises RestPoseInfeasible where no pose of the grid meets them and IPOPT (from the rule)
     finds none either, with its status and each constraint's value at the grid's least
     violating pose: the proof, to the grid's 2 mm, that this gait cannot hold the robot on
     these stairs.
     """
-    if geometry is None or (rule.height <= ceiling and _holds(rule, geometry)):
+    if geometry is None or (rule.height <= ceiling and _holds(rule, geometry, over_foot)):
         return rule
-    problem = _RestProblem(stairs, legs, foot, timing, geometry, ceiling)
+    margin = FOOT_MARGIN if over_foot is None else max(FOOT_MARGIN, over_foot)
+    problem = _RestProblem(stairs, legs, foot, timing, geometry, ceiling, margin)
     start, worst = problem.grid_start(rule)
     pose, status = problem.solve(rule, start)
     if pose is None:
@@ -74,15 +86,15 @@ class _RestProblem:
 
     def __init__(
         self, stairs: Stairs, legs: tuple[LegGeometry, LegGeometry], foot: FootParameters, timing: Timing,
-        geometry: SagittalGeometry, ceiling: float,
+        geometry: SagittalGeometry, ceiling: float, foot_margin: float,
     ) -> None:  # fmt: skip
         self.g = geometry
         self.d, self.rise = stairs.tread, stairs.rise
         self.landing = []
         for leg in legs:
-            offset = lift_off(np.array([timing.t2]), leg, foot, timing)[0][0]
+            offset = lift_off(np.array([timing.t2]), leg, foot.landing(), timing)[0][0]
             self.landing.append((float(offset[0]), float(offset[1]), leg.reach_at_knee(KNEE_LIMIT)))
-        self.forward = (-geometry.foot_back + FOOT_MARGIN, geometry.foot_front - FOOT_MARGIN)
+        self.forward = (-geometry.foot_back + foot_margin, geometry.foot_front - foot_margin)
         self.height = (SQUAT_LIMIT * min(leg.reach for leg in legs), min(ceiling, geometry.hip_height_max))
 
     def values(self, f: np.ndarray, h: np.ndarray) -> dict[str, tuple[np.ndarray, float, float]]:
@@ -172,10 +184,13 @@ class _RestProblem:
         return {k: float(v) for k, (v, _, _) in values.items()}, {k: (lo, hi) for k, (_, lo, hi) in values.items()}
 
 
-def _holds(pose: HipPose, g: SagittalGeometry) -> bool:
+def _holds(pose: HipPose, g: SagittalGeometry, inside: float | None) -> bool:
     """Whether the stance leg holds ``pose`` with its ankle ANKLE_MARGIN inside dorsiflexion:
     the one constraint the paper's rule does not know (it meets the landing reach and the knee
     by construction; its hip may rest ahead of the toe, the one-mass pendulum's dynamic rest,
-    which a moved pose is not allowed)."""
+    which a moved pose is not allowed); with ``inside`` [m], also whether its hip is that far
+    inside the stance foot."""
+    if inside is not None and not -g.foot_back + inside <= pose.forward <= g.foot_front - inside:
+        return False
     lean, _ = thigh_shank_angles(np.array(pose.forward), np.array(pose.height - g.ankle_height), g)
     return bool(lean <= g.ankle_dorsiflexion - ANKLE_MARGIN)  # False where the leg cannot reach (NaN)

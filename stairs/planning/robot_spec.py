@@ -154,6 +154,10 @@ class RobotSpec(_Strict):
             return REAL_ROBOTS[self.name].toe_off
         return self.toe_off if self.toe_off is not None else DEFAULT_URDF_TOE_OFF
 
+    def default_landing(self) -> float | None:
+        """The robot's default ``foot.theta_l`` [rad] (None: it lands at ``foot.theta_b``)."""
+        return REAL_ROBOTS[self.name].landing if self.name in REAL_ROBOTS else None
+
     def resolve(self) -> Robot:
         """The robot itself, built once per request; errors of the robot layer name their
         request field (``robot.links.l1``, ``robot.urdf``, ``robot.legs.0.knee``)."""

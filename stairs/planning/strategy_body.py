@@ -92,7 +92,8 @@ def _held(ctx: PlanningContext, pose: HipPose) -> HipPose:
     InfeasiblePlan below the squat limit or where none is held."""
     check_height(pose.height, ctx.legs, ctx.stairs.rise)
     held = rest_pose(
-        pose, ctx.stairs, ctx.legs, ctx.config.foot, ctx.config.timing, ctx.robot.joint_geometry, ceiling=pose.height
+        pose, ctx.stairs, ctx.legs, ctx.config.foot, ctx.config.timing, ctx.robot.joint_geometry, ceiling=pose.height,
+        over_foot=ctx.config.rest_over_foot,
     )  # fmt: skip
     check_height(held.height, ctx.legs, ctx.stairs.rise)
     return held

@@ -17,7 +17,7 @@ from stairs.robot.parameters import LegGeometry
 
 __all__ = [
     "BRIDGE_LIFT", "DEGREE", "MIN_BRIDGE", "SwingPath", "bridge_control", "derive_theta_c0", "foot_points", "lift_off",
-    "sole_return",
+    "sole_return", "swing_angles",
 ]  # fmt: skip
 
 MIN_BRIDGE = 1e-3
@@ -47,7 +47,7 @@ def lift_off(
     level, halfway back at tp. Each angle follows a quintic with zero end velocity and
     acceleration (the sole's return through the time warp of :func:`sole_return`). The ankle
     follows from eq. 1-2 with absolute link angles. A rigid foot (``foot.rigid``) turns as one
-    body about T, from flat at 0 to theta_b at t2, on one quintic.
+    body about T, from flat at ``foot.heel_hold`` to theta_b at t2, on one quintic.
 
     Args:
         tau: times in [s] from the step's start, within [0, t2].
@@ -57,7 +57,7 @@ def lift_off(
     """
     tau = np.asarray(tau, dtype=float)
     if foot.rigid:
-        theta_toe = foot.theta_b * smoothstep_between(tau, 0.0, timing.t2)
+        theta_toe = foot.theta_b * smoothstep_between(tau, foot.heel_hold, timing.t2)
         theta_sole = theta_toe
     else:
         rise = smoothstep_between(tau, 0.0, timing.t1)
@@ -68,6 +68,23 @@ def lift_off(
     ankle[:, 0] = leg.foot - leg.toe * np.cos(theta_toe) - leg.sole * np.cos(theta_sole)
     ankle[:, 1] = leg.toe * np.sin(theta_toe) + leg.sole * np.sin(theta_sole)
     return ankle, theta_sole, theta_toe
+
+
+def swing_angles(s: np.ndarray, foot: FootParameters, timing: Timing) -> tuple[np.ndarray, np.ndarray]:
+    """Absolute sole and toe link angles (n,) [rad] of a swinging foot at path parameters ``s``
+    in [0, 1]: its lift-off angles, turned to its landing angles (``foot.theta_l``) on a
+    quintic of ``s``, which is flat at both ends: at touch-down the toe's drop from the turn,
+    O((1 - s)^3), stays under the ankle's rise above its landing, O((1 - s)^2) on the
+    cycloid's cusp (a linear turn put the toe into the tread just before touch-down)."""
+    (sole0, toe0), (sole1, toe1) = _lifted(foot), _lifted(foot.landing())
+    w = smoothstep(np.asarray(s, dtype=float))
+    return sole0 + (sole1 - sole0) * w, toe0 + (toe1 - toe0) * w
+
+
+def _lifted(foot: FootParameters) -> tuple[float, float]:
+    """Sole and toe link angles [rad] at the end of :func:`lift_off` (t2): a rigid foot turned
+    as one to theta_b; a toe-foot's sole back to level, its toe at theta_b."""
+    return (foot.theta_b if foot.rigid else 0.0), foot.theta_b
 
 
 def sole_return(tau: np.ndarray, timing: Timing) -> np.ndarray:
@@ -204,7 +221,7 @@ class SwingPath:
         """
         offset, _, _ = lift_off(np.array([timing.t2]), leg, foot, timing)
         p0 = start + offset[0]
-        landing = end + offset[0]
+        landing = end + lift_off(np.array([timing.t2]), leg, foot.landing(), timing)[0][0]
         distance = float(end[0] - start[0])
         r = 0.5 * float(start[1] - end[1]) if radius is None else radius
         c0 = foot.theta_c0

@@ -24,6 +24,7 @@ from stairs.planning.swing import (
     derive_theta_c0,
     foot_points,
     lift_off,
+    swing_angles,
 )  # fmt: skip
 from stairs.robot.parameters import LegGeometry
 
@@ -66,24 +67,25 @@ class SwingShape:
 
 
 def swing_clearance(
-    path: SwingPath, leg: LegGeometry, angles: tuple[float, float], stairs: Stairs, ignore: np.ndarray,
+    path: SwingPath, leg: LegGeometry, foot: FootParameters, timing: Timing, stairs: Stairs, ignore: np.ndarray,
     s: np.ndarray | None = None, need: float = math.inf,
 ) -> float:  # fmt: skip
-    """Least signed clearance [m] of the foot (sole and toe links at ``angles`` [rad]) over the
-    whole swing, not only at samples: the planner's planar check at path parameters ``s``
-    (2001 over [0, 1] by default), then a bound between them. The foot translates rigidly in
-    the swing, so its distance from the stairs changes no faster than the ankle moves: between
-    samples ``d_i``, ``d_j`` a chord ``L`` apart it is at least ``(d_i + d_j - L) / 2``. Where
+    """Least signed clearance [m] of the foot (its links at :func:`~stairs.planning.swing.swing_angles`)
+    over the whole swing, not only at samples: the planner's planar check at path parameters
+    ``s`` (2001 over [0, 1] by default), then a bound between them. No point of the foot moves
+    farther than its ankle's chord ``L`` plus each link's length times the angle it turns
+    (zero where the foot keeps its angles), so between samples ``d_i``, ``d_j`` its distance
+    from the stairs is at least ``(d_i + d_j - L) / 2`` with that ``L``. Where
     that bound falls below the least sampled value the interval is split, a few rounds, and
     what remains of the bound is returned (a sparse grid let an ankle cut a nosing between two
     samples). ``ignore`` marks the outline segments it may touch. With ``need`` [m] the answer
     is exact only below it: intervals bound to stay above ``need`` are not split (a yes/no
     question costs less); the value returned is a lower bound of the clearance either way."""
     s = np.linspace(0.0, 1.0, 2001) if s is None else np.asarray(s, dtype=float)
-    ankle, d = _clearance_at(path, leg, angles, stairs, ignore, s)
+    ankle, d = _clearance_at(path, leg, foot, timing, stairs, ignore, s)
     ends = np.stack([s[:-1], s[1:]], axis=1)  # open intervals, (k, 2) path parameters
     da, db = d[:-1], d[1:]
-    chord = np.hypot(*(ankle[1:] - ankle[:-1]).T)
+    chord = _travel(ankle[1:] - ankle[:-1], s[:-1], s[1:], leg, foot, timing)
     least = float(d.min())
     for _ in range(_REFINE_ROUNDS):
         bound = 0.5 * (da + db - chord)
@@ -92,24 +94,37 @@ def swing_clearance(
             return min(least, float(bound.min()))
         ends, bound = ends[split], bound[split]
         sub = ends[:, :1] + (ends[:, 1:] - ends[:, :1]) * np.linspace(0.0, 1.0, _SPLIT + 1)  # (k, _SPLIT + 1)
-        ankle, d = _clearance_at(path, leg, angles, stairs, ignore, sub.ravel())
+        ankle, d = _clearance_at(path, leg, foot, timing, stairs, ignore, sub.ravel())
         ankle, d = ankle.reshape(*sub.shape, 2), d.reshape(sub.shape)
         least = min(least, float(d.min()))
         ends = np.stack([sub[:, :-1], sub[:, 1:]], axis=-1).reshape(-1, 2)
         da, db = d[:, :-1].ravel(), d[:, 1:].ravel()
-        chord = np.hypot(*(ankle[:, 1:] - ankle[:, :-1]).reshape(-1, 2).T)
+        moved = (ankle[:, 1:] - ankle[:, :-1]).reshape(-1, 2)
+        chord = _travel(moved, sub[:, :-1].ravel(), sub[:, 1:].ravel(), leg, foot, timing)
     return min(least, float((0.5 * (da + db - chord)).min()))
 
 
+def _travel(
+    moved: np.ndarray, s0: np.ndarray, s1: np.ndarray, leg: LegGeometry, foot: FootParameters, timing: Timing
+) -> np.ndarray:
+    """The most any point of the foot moves [m] between path parameters ``s0`` and ``s1``
+    (``moved``: the ankle's displacement, (k, 2)): the ankle's chord, plus each link's length
+    times its turn (the toe tip's bound; the angles are monotone in ``s``, so a turn is their
+    difference)."""
+    sole0, toe0 = swing_angles(s0, foot, timing)
+    sole1, toe1 = swing_angles(s1, foot, timing)
+    return np.hypot(*moved.T) + leg.sole * np.abs(sole1 - sole0) + leg.toe * np.abs(toe1 - toe0)
+
+
 def _clearance_at(
-    path: SwingPath, leg: LegGeometry, angles: tuple[float, float], stairs: Stairs, ignore: np.ndarray,
+    path: SwingPath, leg: LegGeometry, foot: FootParameters, timing: Timing, stairs: Stairs, ignore: np.ndarray,
     s: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
     """Ankle positions (n, 2) [m] and the foot's signed clearance (n,) [m] at path parameters ``s``."""
     ankle = path.ankle(s)
-    foot = foot_points(ankle, np.full(s.size, angles[0]), np.full(s.size, angles[1]), leg)
-    mask = np.broadcast_to(ignore, (foot.shape[0], ignore.size))
-    return ankle, foot_clearance(foot, stairs.profile(), stairs.surface(foot[..., 0]), mask)
+    points = foot_points(ankle, *swing_angles(s, foot, timing), leg)
+    mask = np.broadcast_to(ignore, (points.shape[0], ignore.size))
+    return ankle, foot_clearance(points, stairs.profile(), stairs.surface(points[..., 0]), mask)
 
 
 def fit_swing(
@@ -145,8 +160,8 @@ def _fit_swing(
         InfeasiblePlan: on ``stairs`` when no shape clears the stairs, with the best clearance.
     """
     start, end = np.array(start_xz), np.array(end_xz)
-    offset, sole, toe = lift_off(np.array([timing.t2]), leg, foot, timing)
-    angles = (float(sole[0]), float(toe[0]))
+    offset = lift_off(np.array([timing.t2]), leg, foot, timing)[0]
+    landing = lift_off(np.array([timing.t2]), leg, foot.landing(), timing)[0]
     drop, distance = float(start[1] - end[1]), float(end[0] - start[0])
     r_ref = 0.5 * drop
     c0_ref = foot.theta_c0 if foot.theta_c0 is not None else derive_theta_c0(r_ref, distance - float(offset[0, 0]))
@@ -156,7 +171,7 @@ def _fit_swing(
     reference = None
     try:
         path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0_ref), timing)
-        reference = swing_clearance(path, leg, angles, stairs, ignore, need=CLEARANCE_MARGIN)
+        reference = swing_clearance(path, leg, foot, timing, stairs, ignore, need=CLEARANCE_MARGIN)
     except InfeasiblePlan:  # Table III's theta_c0 leaves no room for the bridge here
         pass
     if reference is not None and reference >= CLEARANCE_MARGIN - _TOLERANCE:
@@ -165,12 +180,14 @@ def _fit_swing(
     # between them, ask the NLP for that much more.
     ask = CLEARANCE_MARGIN + 5e-4
     bridge = max(MIN_BRIDGE, float(offset[0, 0])) + 1e-6  # the bridge covers at least the ankle's own lift-off travel
-    guess = _scan(start, end, leg, foot, timing, stairs, ignore, angles, (c0_ref, r_ref), distance - bridge)
-    nlp = _SwingNLP(start + offset[0], end + offset[0], leg, angles, stairs, ignore, (c0_ref, r_ref), distance - bridge)
+    guess = _scan(start, end, leg, foot, timing, stairs, ignore, (c0_ref, r_ref), distance - bridge)
+    nlp = _SwingNLP(
+        start + offset[0], end + landing[0], leg, foot, timing, stairs, ignore, (c0_ref, r_ref), distance - bridge
+    )
     for _ in range(4):
         c0, r = nlp.solve(guess, ask)
         path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0), timing, radius=r)
-        clearance = swing_clearance(path, leg, angles, stairs, ignore, need=CLEARANCE_MARGIN)
+        clearance = swing_clearance(path, leg, foot, timing, stairs, ignore, need=CLEARANCE_MARGIN)
         if clearance >= CLEARANCE_MARGIN - _TOLERANCE:
             break
         ask += CLEARANCE_MARGIN - clearance + 2e-4
@@ -179,7 +196,7 @@ def _fit_swing(
         # it clears at the full check, is the answer (not the nearest, but clear).
         c0, r = guess
         path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0), timing, radius=r)
-        clearance = swing_clearance(path, leg, angles, stairs, ignore, need=CLEARANCE_MARGIN)
+        clearance = swing_clearance(path, leg, foot, timing, stairs, ignore, need=CLEARANCE_MARGIN)
         if clearance < CLEARANCE_MARGIN - _TOLERANCE:
             raise InfeasiblePlan(
                 "stairs",
@@ -202,7 +219,7 @@ def _point_segment_sq(px: ca.SX, pz: ca.SX, ax: ca.SX, az: ca.SX, bx: ca.SX, bz:
 
 def _scan(
     start: np.ndarray, end: np.ndarray, leg: LegGeometry, foot: FootParameters, timing: Timing, stairs: Stairs,
-    ignore: np.ndarray, angles: tuple[float, float], ref: tuple[float, float], reach: float,
+    ignore: np.ndarray, ref: tuple[float, float], reach: float,
 ) -> tuple[float, float]:  # fmt: skip
     """IPOPT is local and the clearance constraints are not convex: start it from the shape
     nearest ``ref`` on a grid that clears the stairs by the margin (a coarse grid first, a fine
@@ -221,7 +238,7 @@ def _scan(
                 if r * (TWO_PI - c0 + math.sin(c0)) > reach:
                     continue
                 path = SwingPath.between(start, end, leg, replace(foot, theta_c0=float(c0)), timing, radius=float(r))
-                clearance = swing_clearance(path, leg, angles, stairs, ignore, _GRID_SAMPLES, CLEARANCE_MARGIN)
+                clearance = swing_clearance(path, leg, foot, timing, stairs, ignore, _GRID_SAMPLES, CLEARANCE_MARGIN)
                 cost = (c0 - c0_ref) ** 2 + ((r - r_ref) / r_ref) ** 2
                 if clearance > best[0]:
                     best = (clearance, (float(c0), float(r)))
@@ -249,11 +266,13 @@ class _SwingNLP:
     the foot's links (vectorised over the samples)."""
 
     def __init__(
-        self, p0: np.ndarray, landing: np.ndarray, leg: LegGeometry, angles: tuple[float, float], stairs: Stairs,
-        ignore: np.ndarray, ref: tuple[float, float], reach: float,
+        self, p0: np.ndarray, landing: np.ndarray, leg: LegGeometry, foot: FootParameters, timing: Timing,
+        stairs: Stairs, ignore: np.ndarray, ref: tuple[float, float], reach: float,
     ) -> None:  # fmt: skip
         c0, r = ca.SX.sym("c0"), ca.SX.sym("r")
-        control, _ = bridge_control((float(p0[0]), float(p0[1])), (float(landing[0]), float(landing[1])), c0, r, ca)
+        control, blend = bridge_control(
+            (float(p0[0]), float(p0[1])), (float(landing[0]), float(landing[1])), c0, r, ca
+        )  # fmt: skip
         u = np.linspace(0.0, 1.0, _SAMPLES)[1:]  # the bridge's start is the lift-off end, at rest
         bernstein = np.array([math.comb(DEGREE, i) * (1 - u) ** (DEGREE - i) * u**i for i in range(DEGREE + 1)]).T
         cx = ca.vertcat(*[p[0] for p in control])
@@ -264,9 +283,15 @@ class _SwingNLP:
         az = ca.vertcat(ca.mtimes(ca.DM(bernstein), cz), landing[1] + r * (1 - ca.cos(tc)))
         # Samples beside a touch by design (the toe 1 cm from a nosing at lift-off and landing).
         self.near_end = np.concatenate([u < 0.15, v > 0.85])
-        sole, toe = angles
-        ds = (leg.sole * math.cos(sole), -leg.sole * math.sin(sole))
-        dt = (ds[0] + leg.toe * math.cos(toe), ds[1] - leg.toe * math.sin(toe))
+        # The links' angles at each sample's path parameter (the bridge's u and the cycloid's v
+        # mapped through the blend, which moves with the shape): swing_angles, in CasADi.
+        path_s = ca.vertcat(ca.DM(u) * blend, blend + ca.DM(v) * (1 - blend))
+        turn = path_s**3 * (10 + path_s * (-15 + 6 * path_s))
+        (sole0, sole1), (toe0, toe1) = swing_angles(np.array([0.0, 1.0]), foot, timing)
+        sole = float(sole0) + float(sole1 - sole0) * turn
+        toe = float(toe0) + float(toe1 - toe0) * turn
+        ds = (leg.sole * ca.cos(sole), -leg.sole * ca.sin(sole))
+        dt = (ds[0] + leg.toe * ca.cos(toe), ds[1] - leg.toe * ca.sin(toe))
         points = ((ax, az), (ax + ds[0], az + ds[1]), (ax + dt[0], az + dt[1]))
         profile = stairs.profile()
         lo, hi = float(p0[0]) - 0.05, float(landing[0]) + leg.foot + 0.05

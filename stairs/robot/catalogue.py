@@ -33,6 +33,7 @@ REAL_ROBOTS: dict[str, RobotDescription] = {
             for side in ("left", "right")
         ),
         toe_off=0.5,
+        landing=0.3,
     ),
     "romeo": RobotDescription(
         "romeo",

@@ -208,8 +208,8 @@ class RealRobot(Robot):
         targets = sole_targets(points, self.geometry.leg_y, self.sole_offsets)
         return BatchedWholeBodyIK(self).solve(base, targets, t)
 
-    def notes(self, theta_b: float) -> list[str]:
-        notes = super().notes(theta_b)
+    def notes(self, theta_b: float, theta_l: float | None = None, heel_hold: float = 0.0) -> list[str]:
+        notes = super().notes(theta_b, theta_l, heel_hold)
         if self.source is not None and self.source.left_out:
             notes.append(
                 f"robot.urdf: mesh geometry left out of {len(self.source.left_out)} links (a request reads no "

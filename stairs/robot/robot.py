@@ -134,14 +134,16 @@ class Robot(ABC):
         robot has it cheaper than Pinocchio per sample; None (the default): it has not."""
         return None
 
-    def notes(self, theta_b: float) -> list[str]:
-        """What a plan for this robot should say in its warnings; ``theta_b`` [rad] is the plan's
-        lift-off pitch."""
+    def notes(self, theta_b: float, theta_l: float | None = None, heel_hold: float = 0.0) -> list[str]:
+        """What a plan for this robot should say in its warnings: the plan's lift-off pitch
+        ``theta_b`` and landing pitch ``theta_l`` [rad] (None: theta_b), its ``heel_hold`` [s]."""
         if self.toe_joint:
             return []
+        landing = theta_b if theta_l is None else theta_l
         return [
-            f"{self.name} has no toe joint: its rigid foot rolls about its toe tip from the start of double "
-            f"support to foot.theta_b = {theta_b:.4f} rad at lift-off (foot.theta_a = 0)"
+            f"{self.name} has no toe joint: its rigid foot stays flat {heel_hold:g} s into double support, then "
+            f"rolls about its toe tip to foot.theta_b = {theta_b:.4f} rad at lift-off, and lands on its toe at "
+            f"foot.theta_l = {landing:.4f} rad (foot.theta_a = 0)"
         ]
 
     def describe(self) -> dict[str, Any]:

@@ -43,6 +43,9 @@ class RobotDescription:
             reaches its dorsiflexion limit in double support, too much and the swing ankle its
             plantar-flexion limit (docs/robots.md gives the window measured on the default stairs).
         toe_joint: whether the feet have a toe joint (none of the listed robots does).
+        landing: the foot's pitch at touch-down (the default ``foot.theta_l``), in [rad]; None
+            lands at ``toe_off``. Less than ``toe_off`` where the landing ankle, its leg reaching
+            forward and down, meets its plantar-flexion limit (TALOS).
     """
 
     name: str
@@ -50,6 +53,7 @@ class RobotDescription:
     legs: tuple[LegChain, LegChain]
     toe_off: float
     toe_joint: bool = False
+    landing: float | None = None
 
     def check(self, model: pin.Model) -> None:
         """Raise InvalidRobotModel (``legs.<side>.<what>``, with the valid names) unless every

@@ -151,8 +151,8 @@ class WholeBodyIK:
                 " (its dorsiflexion limit: the shank leans too far forward over the foot; in double support a "
                 "larger foot.theta_b lifts the heel further)"
                 if lifted > 0
-                else " (its plantar-flexion limit: the foot points down too far; a smaller foot.theta_b keeps it "
-                "flatter)"
+                else " (its plantar-flexion limit: the foot points down too far; a smaller foot.theta_l (its pitch "
+                "at touch-down) or foot.theta_b (at lift-off) keeps it flatter)"
             )
         return (
             f"the {self.robot.name} sole stays {position:.3g} m and {rotation:.3g} rad from its target "

@@ -213,18 +213,19 @@ def test_the_returned_configuration_gives_the_returned_multibody_zmp_to_anyone(b
     assert doc["balance"]["evaluations"] >= 2
 
 
-@pytest.mark.parametrize(("rate_hz", "strategy"), [(200, "circular"), (500, "virtual_slope")])
-def test_the_human_balanced_gives_anyone_its_zmp_from_its_configuration(rate_hz: int, strategy: str) -> None:
-    """The human on the default stairs (at 200 and 500 Hz: at 1 kHz it is refused, 0.5-1.6 mm
-    short), its ZMP recomputed from the result document with the model example-robot-data loads."""
+@pytest.mark.parametrize(("robot", "strategy"), [("human", "circular"), ("talos_legs", "virtual_slope")])
+def test_a_real_robot_balanced_gives_anyone_its_zmp_from_its_configuration(robot: str, strategy: str) -> None:
+    """The human and TALOS on the default stairs at 1 kHz, their ZMP recomputed from the result
+    document with the model example-robot-data loads (TALOS was 26 mm short before its rigid
+    feet held their heels down as the other foot lands, and landed at their own pitch)."""
     import example_robot_data
 
-    request = {**BALANCED_REQUEST, "rate_hz": rate_hz, "robot": {"name": "human"}, "strategies": [strategy]}
+    request = {**BALANCED_REQUEST, "rate_hz": 1000, "robot": {"name": robot}, "strategies": [strategy]}
     result = plan(parse_request(request).to_config())
     doc = result_document(parse_request(request), result)["plans"][strategy]
     assert doc["balance"]["residual"] == 0.0
     t, q = np.asarray(doc["t"]), np.asarray(doc["configuration"])
-    model = example_robot_data.load("human").model
+    model = example_robot_data.load(robot).model
     assert q.shape == (t.size, model.nq)  # base position, quaternion, then every joint
     zmp = centroidal_zmp(model, t, q, np.asarray(doc["zmp"]["plane_z"]))
     inner = slice(3, -3)

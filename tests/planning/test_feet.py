@@ -2,19 +2,24 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from stairs.planning.feet import FLAT, TOE_PIVOT, FeetTrajectory
 from stairs.planning.gait import step_sequence
 from stairs.planning.gait_parameters import FootParameters, Timing
+from stairs.planning.metrics import support_interval
 from stairs.planning.stairs import Stairs
+from stairs.planning.swing import foot_points
 from stairs.robot.parameters import LegGeometry
 from tests.planning.one_sided import acceleration_jump
 
 LEG = LegGeometry(0.40, 0.40, 0.08, 0.04)
 TIMING = Timing()
 RIGID = FootParameters(theta_a=0.0, theta_b=0.5, rigid=True)
+HELD = FootParameters(theta_a=0.0, theta_b=0.5, rigid=True, theta_l=0.3, heel_hold=0.2)
 
 
 def _feet(foot: FootParameters) -> tuple[np.ndarray, FeetTrajectory]:
@@ -55,18 +60,23 @@ def test_a_rigid_foot_names_its_turns_about_the_toe_tip() -> None:
     assert sum("about S" in e.name for e in paper.events) == 2 * len(paper.swings)
 
 
-@pytest.mark.parametrize("rigid", [False, True])
+@pytest.mark.parametrize("kind", ["toe-foot", "rigid", "held"])
 @pytest.mark.parametrize(("rise", "tread"), [(0.17, 0.29), (0.15, 0.30), (0.12, 0.34)])
-def test_the_feet_have_no_acceleration_jump_at_any_knot(rise: float, tread: float, rigid: bool) -> None:
+def test_the_feet_have_no_acceleration_jump_at_any_knot(rise: float, tread: float, kind: str) -> None:
     """Lift-off, bridge, cycloid and landing join with continuous acceleration: at every phase
-    change of either foot the jump is under 1e-3 of that coordinate's largest acceleration."""
-    foot = FootParameters(theta_a=0.0, rigid=True) if rigid else FootParameters()
+    change of either foot the jump (of its ankle and its link angles) is under 1e-3 of that
+    coordinate's largest acceleration; a held rigid foot's hold and landing pitch too."""
+    foot = {
+        "toe-foot": FootParameters(),
+        "rigid": FootParameters(theta_a=0.0, rigid=True),
+        "held": replace(HELD, theta_b=FootParameters().theta_b),
+    }[kind]
     stairs = Stairs(rise, tread, 3, LEG.foot)
     steps = step_sequence(3)
 
     def ankles(t: np.ndarray) -> np.ndarray:
         f = FeetTrajectory.plan(t, steps, stairs, (LEG, LEG), foot, TIMING)
-        return np.concatenate([f.ankle[0], f.ankle[1]], axis=1)
+        return np.concatenate([f.ankle[0], f.ankle[1], f.sole.T, f.toe.T], axis=1)
 
     t = np.arange(0.0, 4 * TIMING.t3 + TIMING.t2, 5e-4)
     largest = np.abs(np.gradient(np.gradient(ankles(t), t, axis=0), t, axis=0)).max(axis=0)
@@ -75,3 +85,63 @@ def test_the_feet_have_no_acceleration_jump_at_any_knot(rise: float, tread: floa
     for event in events:
         jump = acceleration_jump(ankles, event.time)
         assert np.all(jump <= 1e-3 * largest), (event, jump, largest)
+
+
+def test_a_held_rigid_foot_stays_flat_then_rolls_and_lands_at_its_own_pitch() -> None:
+    t, feet = _feet(HELD)
+    tau = t - TIMING.t3  # leg 2 lifts off in step 2 and lands at the start of step 3
+    hold = (tau >= -1e-9) & (tau < HELD.heel_hold - 1e-9)
+    assert hold.sum() == 20  # 0.2 s at 100 Hz
+    assert np.all(feet.sole[1, hold] == 0.0)
+    assert np.all(feet.contact[1, hold] == FLAT)
+    rolling = (tau > HELD.heel_hold + 1e-9) & (tau < TIMING.t2 - 1e-9)
+    assert np.all(feet.sole[1, rolling] > 0.0)
+    assert np.all(feet.contact[1, rolling] == TOE_PIVOT)
+    lift_end = int(np.argmin(np.abs(tau - TIMING.t2)))
+    touch = int(np.argmin(np.abs(tau - TIMING.t3)))
+    assert feet.sole[1, lift_end] == pytest.approx(HELD.theta_b, abs=1e-12)
+    assert feet.sole[1, touch] == pytest.approx(HELD.theta_l, abs=1e-12)
+    # Landing, the foot turns flat by t2 - heel_hold and stays flat while the other lifts off.
+    landed = tau - TIMING.t3
+    flat = (landed >= TIMING.t2 - HELD.heel_hold + 1e-9) & (landed <= TIMING.t3)
+    assert np.all(feet.sole[1, flat] == 0.0)
+    assert np.all(feet.contact[1, flat] == FLAT)
+    assert np.all(feet.contact[1, (landed > 1e-9) & (landed < TIMING.t2 - HELD.heel_hold - 1e-9)] == TOE_PIVOT)
+    # Over the swing the pitch turns from theta_b to theta_l, monotone.
+    swing = (tau > TIMING.t2) & (tau < TIMING.t3)
+    assert np.all(np.diff(feet.sole[1, swing]) <= 1e-12)
+    np.testing.assert_array_equal(feet.sole, feet.toe)
+    names = [(round(e.time, 9), e.name) for e in feet.events if e.leg == 2][:5]
+    assert names[0] == (TIMING.t3 + HELD.heel_hold, "lift-off: foot rotation about T")
+    assert names[-1] == (2 * TIMING.t3 + TIMING.t2 - HELD.heel_hold, "stance: foot flat")
+
+
+def _support(feet: FeetTrajectory) -> tuple[np.ndarray, np.ndarray]:
+    points = {}
+    for k in (0, 1):
+        chain = foot_points(feet.ankle[k], feet.sole[k], feet.toe[k], LEG)
+        for i, name in enumerate("AST"):
+            points[f"{name}{k + 1}"] = chain[:, i]
+    return support_interval(points, feet.contact, heel=0.06)
+
+
+@pytest.mark.parametrize("foot", [RIGID, HELD])
+def test_with_a_heel_hold_the_support_holds_both_sides_of_the_rear_toe_while_the_front_foot_lands(
+    foot: FootParameters,
+) -> None:
+    """A ZMP continuous in time passes from the rear foot to the front one over the rear toe
+    tip; it can stay 1 cm inside the support only while the support reaches 1 cm past that
+    toe on both sides. Without a hold a rigid rear foot rolls onto its toe as the front one
+    lands on its own: the two polygons meet at the rear toe for one sample only."""
+    t, feet = _feet(foot)
+    lo, hi = _support(feet)
+    for step in (2, 3):  # leg 2 then leg 1 is the rear foot as the other lands
+        rear = 2 - step % 2
+        start = int(np.argmin(np.abs(t - (step - 1) * TIMING.t3)))
+        toe = foot_points(feet.ankle[rear - 1, start : start + 1], np.zeros(1), np.zeros(1), LEG)[0, 2, 0]
+        window = slice(start - 50, start + 50)
+        both = (lo[window] <= toe - 0.01) & (hi[window] >= toe + 0.01)
+        if foot.heel_hold == 0.0:
+            assert both.sum() == 1, step  # the touch-down sample
+        else:
+            assert both.sum() >= round(foot.heel_hold * 100), step  # the whole hold, 100 Hz

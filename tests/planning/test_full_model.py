@@ -119,7 +119,10 @@ def test_each_plannable_robot_plans_the_default_stairs(real_plan: Plan) -> None:
     feet = real_plan.feet
     assert np.array_equal(feet.sole, feet.toe)
     assert np.any(feet.contact == TOE_PIVOT)
-    assert f"{robot.name} has no toe joint: its rigid foot rolls about its toe tip" in real_plan.warnings[0]
+    assert (
+        f"{robot.name} has no toe joint: its rigid foot stays flat 0.2 s into double support, then rolls"
+        in (real_plan.warnings[0])
+    )
 
 
 def test_forward_kinematics_of_the_real_joints_reaches_the_planned_feet(real_plan: Plan) -> None:
@@ -242,19 +245,21 @@ def test_the_real_broad_phase_bound_holds_and_keeps_every_near_sample(real_plan:
             np.testing.assert_array_equal(checked, near)
 
 
-def test_a_toe_off_too_large_for_talos_is_refused_at_its_plantar_flexion_limit() -> None:
+def test_a_landing_pitch_too_large_for_talos_is_refused_at_its_plantar_flexion_limit() -> None:
     from stairs.exceptions import RobotCannotFollow
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request
 
-    request = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100, "foot": {"theta_b": 0.55}}
+    # The landing leg reaches forward and down, its foot pointing down at theta_l: 0.5 lands.
+    request = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100, "foot": {"theta_l": 0.55}}
     with pytest.raises(RobotCannotFollow) as err:
         plan(parse_request(request).to_config())
     assert err.value.leg == 1
     assert 2.5 < err.value.time < 3.5  # in the swing of step 1 (t2 = 1.5 s to t3 = 3.5 s)
     assert "leg_left_5_joint (0.768 rad, limits [-1.309, 0.768])" in str(err.value)
     assert str(err.value).endswith(
-        "(its plantar-flexion limit: the foot points down too far; a smaller foot.theta_b keeps it flatter)"
+        "(its plantar-flexion limit: the foot points down too far; a smaller foot.theta_l (its pitch at touch-down) "
+        "or foot.theta_b (at lift-off) keeps it flatter)"
     )
 
 

@@ -79,13 +79,15 @@ def test_a_hip_path_that_asks_an_ankle_past_its_joint_is_one_the_whole_body_ik_c
     # The balance skips the whole-body IK on such a path (the lower rests it tries): sound
     # only if the IK indeed fails there (the IK names the first leg it fails, ankle_passed
     # the worst ankle: they may differ).
-    config = parse_request({"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100}).to_config()
-    ctx = planning_context(config)
+    # A lift-off pitch of 0.45 rad (0.5 by default) leaves the rear ankle near its dorsiflexion
+    # limit, so that shifts of centimetres pass it.
+    request = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100, "foot": {"theta_b": 0.45}}
+    ctx = planning_context(parse_request(request).to_config())
     motion, _ = hip_path("circular", ctx)
     limits = LegLimits(ctx.feet, ctx.legs, motion.hip[:, 1], ctx.robot.ankle_height, ctx.robot.joint_geometry)
     assert limits.ankle_passed(motion.hip[:, 0]) is None  # the plan's own path: followed
     verdicts, failures = [], []
-    for dx in (-0.08, -0.04, 0.04, 0.08):
+    for dx in (-0.04, 0.02, 0.04, 0.08):
         moved = replace(motion, hip=np.column_stack([motion.hip[:, 0] + dx, motion.hip[:, 1]]))
         passed = limits.ankle_passed(moved.hip[:, 0])
         try:
@@ -93,7 +95,8 @@ def test_a_hip_path_that_asks_an_ankle_past_its_joint_is_one_the_whole_body_ik_c
             followed = True
         except RobotCannotFollow as err:
             followed = False
-            failures.append((moved.hip[:, 0], err.leg, err.index))
+            if "_5_joint" in str(err):  # stopped at its ankle (not, say, its knee straight: the reach)
+                failures.append((moved.hip[:, 0], err.leg, err.index))
         except TargetOutOfReach:
             continue
         if passed is not None:
@@ -101,7 +104,8 @@ def test_a_hip_path_that_asks_an_ankle_past_its_joint_is_one_the_whole_body_ik_c
         verdicts.append(passed is None)
     assert True in verdicts  # both kinds of path were tried
     assert False in verdicts
-    # Where the IK gives up, its leg's ankle is asked to reach or pass its limit.
+    # Where the IK gives up at an ankle, that ankle is asked to reach or pass its limit.
+    assert failures
     g = ctx.robot.joint_geometry
     for x, leg, index in failures:
         angle = limits.ankle(x)[leg - 1, index]

@@ -6,7 +6,8 @@ import math
 
 import pytest
 
-from stairs.planning.gait_parameters import FootParameters, Timing
+from stairs.exceptions import RequestError
+from stairs.planning.gait_parameters import RIGID_HEEL_HOLD, FootParameters, Timing
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.planner_config import PlannerConfig
 from stairs.planning.request import PlanRequest, parse_request
@@ -79,6 +80,40 @@ def test_a_real_robot_plans_with_a_rigid_foot_and_its_toe_off_angle() -> None:
     # An explicit angle is the caller's; the paper's robot keeps its toe-foot.
     assert parse_request({"robot": {"name": "talos_legs"}, "foot": {"theta_b": 0.45}}).to_config().foot.theta_b == 0.45
     assert not parse_request({}).to_config().foot.rigid
+    # Its landing pitch and heel hold: the robot's defaults, or the caller's.
+    assert (config.foot.theta_l, config.foot.heel_hold) == (REAL_ROBOTS["talos_legs"].landing, RIGID_HEEL_HOLD)
+    human = parse_request({"robot": {"name": "human"}, "foot": {"heel_hold": 0.3}}).to_config().foot
+    assert (human.theta_l, human.heel_hold) == (None, 0.3)  # the human lands at its toe-off pitch
+    paper = parse_request({}).to_config().foot
+    assert (paper.theta_l, paper.heel_hold) == (None, 0.0)
+
+
+@pytest.mark.parametrize(
+    ("foot", "field", "message"),
+    [
+        ({"theta_l": 0.3}, "foot.theta_l", "a toe-foot lands as it lifts off and turns about S from the start: must be None, got 0.3"),
+        ({"heel_hold": 0.2}, "foot.heel_hold", "a toe-foot lands as it lifts off and turns about S from the start: must be 0.0, got 0.2"),
+    ],
+)  # fmt: skip
+def test_the_paper_robots_toe_foot_has_no_landing_pitch_or_heel_hold(foot: dict, field: str, message: str) -> None:
+    with pytest.raises(RequestError) as err:
+        parse_request({"foot": foot}).to_config()
+    assert (err.value.field, err.value.reason) == (field, message)
+
+
+@pytest.mark.parametrize(
+    ("foot", "field", "message"),
+    [
+        ({"theta_l": 1.6}, "foot.theta_l", "must be in [0, pi/2) rad, got 1.6"),
+        ({"heel_hold": -0.1}, "foot.heel_hold", "Input should be greater than or equal to 0 (got -0.1)"),
+        ({"heel_hold": 1.45}, "foot.heel_hold",
+         "must end 5 samples before lift-off (timing.t2 = 1.5 s) so that the foot has time to roll, got 1.45 s"),
+    ],
+)  # fmt: skip
+def test_a_rigid_foots_landing_pitch_and_heel_hold_are_checked(foot: dict, field: str, message: str) -> None:
+    with pytest.raises(RequestError) as err:
+        parse_request({"robot": {"name": "talos_legs"}, "foot": foot, "rate_hz": 50}).to_config()
+    assert (err.value.field, err.value.reason) == (field, message)
 
 
 def test_a_real_robots_normalised_request_round_trips_with_the_angles_planned() -> None:
@@ -86,7 +121,7 @@ def test_a_real_robots_normalised_request_round_trips_with_the_angles_planned() 
     request = parse_request({"robot": {"name": "human"}})
     doc = request.model_dump(mode="json")
     assert doc["robot"] == {"name": "human"}  # no links or masses: they are not the human's
-    assert (doc["foot"]["theta_a"], doc["foot"]["theta_b"]) == (0.0, 0.8)
+    assert (doc["foot"]["theta_a"], doc["foot"]["theta_b"], doc["foot"]["heel_hold"]) == (0.0, 0.8, RIGID_HEEL_HOLD)
     again = parse_request(doc)
     assert again == request
     assert again.to_config() == request.to_config()

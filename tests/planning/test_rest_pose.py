@@ -9,7 +9,7 @@ from stairs.exceptions import RestPoseInfeasible
 from stairs.planning.adaptive_height import KNEE_LIMIT, SQUAT_LIMIT, adaptive_pose
 from stairs.planning.planner_config import PlannerConfig
 from stairs.planning.request import parse_request
-from stairs.planning.rest_pose import ANKLE_MARGIN, FOOT_MARGIN, rest_pose
+from stairs.planning.rest_pose import ANKLE_MARGIN, BALANCED_FOOT_MARGIN, FOOT_MARGIN, rest_pose
 from stairs.planning.swing import lift_off
 
 
@@ -39,14 +39,17 @@ def _stance_poses(config: PlannerConfig, step: float = 0.002) -> tuple[np.ndarra
     return f[ok], h[ok]
 
 
-def _meets_the_rest(config: PlannerConfig, f: np.ndarray, h: np.ndarray, slack: float = 0.0) -> np.ndarray:
-    """Whether hip poses (f, h) meet the landing reach, the foot and the squat limit."""
+def _meets_the_rest(
+    config: PlannerConfig, f: np.ndarray, h: np.ndarray, slack: float = 0.0, inside: float = FOOT_MARGIN
+) -> np.ndarray:
+    """Whether hip poses (f, h) meet the landing reach (its foot at its landing pitch), the foot
+    (``inside`` [m] inside heel and toe) and the squat limit."""
     _, stairs, legs, foot, timing = _problem(config)
     g = config.robot.joint_geometry
-    ok = (f >= -g.foot_back + FOOT_MARGIN - slack) & (f <= g.foot_front - FOOT_MARGIN + slack)
+    ok = (f >= -g.foot_back + inside - slack) & (f <= g.foot_front - inside + slack)
     ok &= h >= SQUAT_LIMIT * min(leg.reach for leg in legs) - slack
     for leg in legs:
-        offset = lift_off(np.array([timing.t2]), leg, foot, timing)[0][0]
+        offset = lift_off(np.array([timing.t2]), leg, foot.landing(), timing)[0][0]
         distance = np.hypot(f - stairs.tread - offset[0], h + stairs.rise - offset[1])
         ok &= distance <= leg.reach_at_knee(KNEE_LIMIT) + slack
     return ok
@@ -57,6 +60,27 @@ def test_a_rest_pose_the_robot_holds_is_the_papers_rule_unchanged() -> None:
     rule, *rest = _problem(config)
     assert rest_pose(rule, *rest, config.robot.joint_geometry) == rule
     assert rest_pose(rule, *rest, None) == rule  # the paper's robot: no joint limits but the knee
+
+
+def test_a_balanced_plans_rest_pose_has_its_hip_over_the_stance_foot() -> None:
+    """TALOS's rule rests the hip ahead of its toe (the one-mass pendulum's dynamic rest); for
+    the multibody balance the rest is moved to the nearest pose BALANCED_FOOT_MARGIN inside
+    the foot that meets everything else, and a rule already inside is kept."""
+    config = _config("talos_legs", 0.17, 0.29)
+    rule, *rest = _problem(config)
+    g = config.robot.joint_geometry
+    assert rule.forward > g.foot_front - BALANCED_FOOT_MARGIN
+    pose = rest_pose(rule, *rest, g, over_foot=BALANCED_FOOT_MARGIN)
+    assert pose.forward <= g.foot_front - BALANCED_FOOT_MARGIN + 1e-6
+    f, h = _stance_poses(config)
+    inside = {"inside": BALANCED_FOOT_MARGIN}
+    assert _meets_the_rest(config, np.array([pose.forward]), np.array([pose.height]), slack=1e-6, **inside)[0]
+    assert np.hypot(f - pose.forward, h - pose.height).min() < 0.002  # the stance leg holds it
+    ok = _meets_the_rest(config, f, h, **inside)
+    nearest = np.hypot(f[ok] - rule.forward, h[ok] - rule.height).min()
+    assert np.hypot(pose.forward - rule.forward, pose.height - rule.height) <= nearest + 0.002
+    held = type(rule)(g.foot_front - BALANCED_FOOT_MARGIN - 0.01, pose.height)
+    assert rest_pose(held, *rest, g, over_foot=BALANCED_FOOT_MARGIN) == held
 
 
 def test_a_rest_pose_past_the_ankle_is_moved_to_the_nearest_one_the_leg_holds() -> None:

@@ -10,11 +10,12 @@ import pytest
 
 from stairs.exceptions import InfeasiblePlan, StairsError
 from stairs.planning.feet import AIRBORNE
+from stairs.planning.gait_parameters import FootParameters
 from stairs.planning.planar_clearance import foot_clearance
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.planning.stairs import Stairs
-from stairs.planning.swing import SwingPath, foot_points, lift_off
-from stairs.planning.swing_fit import CLEARANCE_MARGIN, fit_swing, swing_clearance
+from stairs.planning.swing import SwingPath, foot_points, lift_off, swing_angles
+from stairs.planning.swing_fit import CLEARANCE_MARGIN, _travel, fit_swing, swing_clearance
 from stairs.robot.paper_robot import PaperRobot
 from stairs.robot.parameters import BipedParameters
 
@@ -68,7 +69,7 @@ def test_an_adapted_swing_is_the_nearest_one_that_clears(rise: float, tread: flo
     # slack between its samples is 0.5 mm) is nearer Table III's.
     c0_ref, r_ref = CONFIG.foot.theta_c0, 0.5 * rise
     stairs = Stairs(rise, tread, 3, LEG.foot)
-    angles, ignore = _angles(), _first_swing_touches(stairs)
+    ignore = _first_swing_touches(stairs)
     cost = (shape.theta_c0 - c0_ref) ** 2 + ((shape.radius - r_ref) / r_ref) ** 2
     for c0 in np.linspace(math.pi, 2 * math.pi - 0.05, 20):
         for r in r_ref * np.linspace(0.5, 3.0, 20):
@@ -79,46 +80,65 @@ def test_an_adapted_swing_is_the_nearest_one_that_clears(rise: float, tread: flo
                                          CONFIG.timing, radius=float(r))  # fmt: skip
             except InfeasiblePlan:
                 continue  # no room for the bridge
-            assert _clear_inside(path, angles, stairs, ignore) < CLEARANCE_MARGIN + 1e-3, (c0, r)
+            assert _clear_inside(path, stairs, ignore) < CLEARANCE_MARGIN + 1e-3, (c0, r)
 
 
-def _clear_inside(path: SwingPath, angles: tuple[float, float], stairs: Stairs, ignore: np.ndarray) -> float:
+def _clear_inside(path: SwingPath, stairs: Stairs, ignore: np.ndarray) -> float:
     """The least clearance away from the swing's two touches by design (its first and last 15 %)."""
     s = np.linspace(0.15 * path.blend, 1.0 - 0.15 * (1.0 - path.blend), 501)
-    return swing_clearance(path, LEG, angles, stairs, ignore, s)
+    return swing_clearance(path, LEG, CONFIG.foot, CONFIG.timing, stairs, ignore, s)
 
 
-def test_the_clearance_bounds_the_whole_swing_not_only_its_samples() -> None:
+# A rigid foot that lands at another pitch than it lifts off with: it turns over the swing.
+TURNING = FootParameters(theta_a=0.0, theta_b=0.9, rigid=True, theta_l=0.1, heel_hold=0.2)
+
+
+@pytest.mark.parametrize("foot", [CONFIG.foot, TURNING], ids=["toe-foot", "turning rigid foot"])
+def test_the_clearance_bounds_the_whole_swing_not_only_its_samples(foot: FootParameters) -> None:
     """A shape on a refused steep stair whose 301 samples all keep 1 cm while its ankle cuts the
     nosing between two of them: the bound sees it. Over a spread of shapes the clearance from
     301 samples, where positive, is a lower bound of a 40,001-sample look, and within 10 um of it
-    where the foot is clear."""
+    where the foot is clear; for a foot that turns over the swing too (its points move faster
+    than its ankle), its angles here written out from the quintic, not from the planner."""
     stairs = Stairs(0.20, 0.22, 3, LEG.foot)
-    angles, ignore = _angles(), _first_swing_touches(stairs)
+    ignore = _first_swing_touches(stairs)
     coarse, dense = np.linspace(0.0, 1.0, 301), np.linspace(0.0, 1.0, 40001)
+    sole0, toe0 = (foot.theta_b if foot.rigid else 0.0), foot.theta_b
+    sole1, toe1 = (foot.theta_l, foot.theta_l) if foot.theta_l is not None else (sole0, toe0)
 
     def sampled(path: SwingPath, s: np.ndarray) -> float:
         ankle = path.ankle(s)
-        feet = foot_points(ankle, np.full(s.size, angles[0]), np.full(s.size, angles[1]), LEG)
+        turn = 10 * s**3 - 15 * s**4 + 6 * s**5
+        feet = foot_points(ankle, sole0 + (sole1 - sole0) * turn, toe0 + (toe1 - toe0) * turn, LEG)
         mask = np.broadcast_to(ignore, (s.size, ignore.size))
         return float(foot_clearance(feet, stairs.profile(), stairs.surface(feet[..., 0]), mask).min())
 
-    cutting = SwingPath.between(stairs.ankle(0), stairs.ankle(1), LEG, replace(CONFIG.foot, theta_c0=6.2332),
-                                CONFIG.timing, radius=0.15)  # fmt: skip
-    assert sampled(cutting, coarse) >= CLEARANCE_MARGIN - 1e-9  # what the samples alone said
-    assert sampled(cutting, dense) < 0.0
-    assert swing_clearance(cutting, LEG, angles, stairs, ignore, coarse) < 0.0
+    def bound_of(path: SwingPath) -> float:
+        return swing_clearance(path, LEG, foot, CONFIG.timing, stairs, ignore, coarse)
+
+    if foot is CONFIG.foot:
+        cutting = SwingPath.between(stairs.ankle(0), stairs.ankle(1), LEG, replace(foot, theta_c0=6.2332),
+                                    CONFIG.timing, radius=0.15)  # fmt: skip
+        assert sampled(cutting, coarse) >= CLEARANCE_MARGIN - 1e-9  # what the samples alone said
+        assert sampled(cutting, dense) < 0.0
+        assert bound_of(cutting) < 0.0
+    checked = 0
     for c0 in np.linspace(4.0, 6.2, 6):
         for r in (0.1, 0.2, 0.3, 0.45):
             if r * (2 * math.pi - c0 + math.sin(c0)) > 0.19:
                 continue  # the cycloid alone would be longer than the swing
-            path = SwingPath.between(stairs.ankle(0), stairs.ankle(1), LEG, replace(CONFIG.foot, theta_c0=float(c0)),
-                                     CONFIG.timing, radius=r)  # fmt: skip
-            bound, look = swing_clearance(path, LEG, angles, stairs, ignore, coarse), sampled(path, dense)
+            try:
+                path = SwingPath.between(stairs.ankle(0), stairs.ankle(1), LEG, replace(foot, theta_c0=float(c0)),
+                                         CONFIG.timing, radius=r)  # fmt: skip
+            except InfeasiblePlan:
+                continue  # no room for the bridge
+            checked += 1
+            bound, look = bound_of(path), sampled(path, dense)
             if bound > 0.0:  # clear: by no more than the foot is (inside, both are negative depths)
                 assert bound <= look + 1e-12, (c0, r)
             if look > 0.0:
                 assert bound >= look - 1e-5, (c0, r)
+    assert checked >= 10
 
 
 # A sample of the envelope (rise 0.10-0.22 m, tread 0.22-0.36 m, 2 rise + tread 0.55-0.70 m);
@@ -169,3 +189,23 @@ def test_a_taller_robot_plans_where_its_feet_fit_and_is_told_why_elsewhere() -> 
     with pytest.raises(StairsError) as short_tread:
         plan(PlannerConfig(robot=tall, rise=0.18, tread=0.22, rate_hz=100.0))
     assert short_tread.value.field == "stairs.tread"
+
+
+@pytest.mark.parametrize("foot", [CONFIG.foot, TURNING], ids=["toe-foot", "turning rigid foot"])
+def test_no_point_of_the_foot_moves_farther_between_samples_than_the_bound_allows(foot: FootParameters) -> None:
+    """The bound's premise: between two path parameters every foot point (A, S, T) moves at
+    most the travel the bound uses (the ankle's chord, plus each link's length times its turn);
+    a turning foot's toe moves farther than its ankle."""
+    stairs = Stairs(0.17, 0.29, 3, LEG.foot)
+    path = SwingPath.between(
+        stairs.ankle(0), stairs.ankle(1), LEG, replace(foot, theta_c0=5.0), CONFIG.timing, radius=0.1
+    )
+    s0 = np.random.default_rng(3).uniform(0.0, 1.0, 400)
+    s1 = np.clip(s0 + np.random.default_rng(4).uniform(0.0, 0.05, 400), 0.0, 1.0)
+    before = foot_points(path.ankle(s0), *swing_angles(s0, foot, CONFIG.timing), LEG)
+    after = foot_points(path.ankle(s1), *swing_angles(s1, foot, CONFIG.timing), LEG)
+    moved = np.linalg.norm(after - before, axis=-1)  # (n, 3): A, S, T
+    travel = _travel(after[:, 0] - before[:, 0], s0, s1, LEG, foot, CONFIG.timing)
+    assert np.all(moved <= travel[:, None] + 1e-12)
+    if foot.theta_l is not None:
+        assert np.any(moved[:, 2] > moved[:, 0] + 1e-3)  # the toe outruns the ankle: the turn counts
