@@ -145,10 +145,12 @@ class PlanRequest(_Strict):
     """The leg IK solver (:data:`~stairs.ik.SOLVERS`); unset, the robot's default:
     ``neural-amortised`` for the paper's robot, ``analytic`` (the closed form) for the others."""
     ik_seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
-    balance: Literal["lipm", "multibody"] = "lipm"
+    balance: Literal["lipm", "multibody"] | None = None
     """``lipm``: the paper's one-mass plan; ``multibody``: its hip x moved until the full
     model's ZMP is 1 cm inside the feet at every sample, or the request is refused
-    (``infeasible`` on ``balance``; stairs/planning/balance.py)."""
+    (``infeasible`` on ``balance``; stairs/planning/balance.py). Unset, the robot's default:
+    ``lipm`` for the paper's robot (its Table IV), ``multibody`` for every real one;
+    validation fills it in."""
     outputs: OutputsSpec = Field(default_factory=OutputsSpec)
 
     @field_validator("ik")
@@ -176,6 +178,17 @@ class PlanRequest(_Strict):
     def solver(self) -> str:
         """The IK solver's name: ``ik``, which validation fills in with the robot's default."""
         return self.ik or self.robot.default_ik()
+
+    @property
+    def balance_mode(self) -> str:
+        """The balance planned: ``balance``, which validation fills in with the robot's default."""
+        return self.balance or self.robot.default_balance()
+
+    @model_validator(mode="after")
+    def _the_robots_balance(self) -> PlanRequest:
+        if self.balance is None:
+            object.__setattr__(self, "balance", self.robot.default_balance())  # frozen: set once, here
+        return self
 
     @model_validator(mode="after")
     def _a_real_foot_is_rigid(self) -> PlanRequest:

@@ -61,7 +61,7 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
         if wanted.ik:
             out["ik"]["iterations"] = {f"leg{k + 1}": _series(sp.ik_iterations[k]) for k in range(2)}
             out["ik"]["residual"] = {f"leg{k + 1}": _series(sp.ik_residual[k]) for k in range(2)}
-    out["balance"] = {"mode": request.balance}
+    out["balance"] = {"mode": request.balance_mode}
     if sp.balance is not None:
         out["balance"].update(
             iterations=sp.balance.iterations,

@@ -32,7 +32,7 @@ REAL_ROBOTS: dict[str, RobotDescription] = {
             )
             for side in ("left", "right")
         ),
-        toe_off=0.5,
+        toe_off=0.6,
         landing=0.3,
     ),
     "romeo": RobotDescription(
@@ -88,7 +88,8 @@ REAL_ROBOTS: dict[str, RobotDescription] = {
             )
             for s in ("left", "right")
         ),
-        toe_off=0.8,
+        toe_off=1.0,
+        landing=0.8,
     ),
 }
 """Loader name -> description; leg 1 is the left leg."""

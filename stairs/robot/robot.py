@@ -88,7 +88,7 @@ class Robot(ABC):
     @property
     def default_balance(self) -> str:
         """The balance mode a request gets when it names none (``stairs.planning.balance``):
-        ``lipm``, the paper's one-mass plan (a real robot defaults to ``multibody``)."""
+        ``lipm``, the paper's one-mass plan (a real robot overrides it: ``multibody``)."""
         return "lipm"
 
     @property

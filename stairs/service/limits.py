@@ -48,10 +48,13 @@ BALANCE_SECONDS_PER_SAMPLE = 4.6e-4
 full-model evaluations (measured 2026-12-16: 30-228 us per sample over ten stair sets,
 benchmark/bench_balance.py; set at twice the most)."""
 
-REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE = 3.6e-3
+REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE = 4e-4
 """The same for a real robot [s]: its whole-body IK in every evaluation, and the rest-height
-retries before a refusal (measured up to 1.8 ms per sample: the human refused after 27.9 s;
-set at twice that)."""
+retries before a refusal (measured 2026-12-16 with the held heels and landing pitch over 32
+stair sets of TALOS and the human, benchmark/bench_balance.py: 0.04-0.08 ms per sample beyond
+the one-mass plan where balanced, under 0.01 ms where refused; set at five times the most, as
+a refusal that lowers the rest runs the filter up to five times; it was 3.6 ms when refusals
+retried lower rests for up to 26 s)."""
 
 FIXED_SECONDS = {"neural-amortised": 5.0}
 """Time [s] a request may pay once whatever its size: ``neural-amortised`` trains a network
@@ -102,7 +105,7 @@ class ServiceLimits:
     def estimate(self, request: PlanRequest) -> float:
         """Estimated planning time of ``request`` on this project's 2-core machine, in [s]."""
         real = request.robot.whole_body
-        per_sample = _per_sample(request.solver, real, request.balance)
+        per_sample = _per_sample(request.solver, real, request.balance_mode)
         fixed = FIXED_SECONDS.get(request.solver, 0.0) + (REAL_ROBOT_FIXED_SECONDS if real else 0.0)
         return self.samples(request) * per_sample + fixed
 
@@ -148,17 +151,17 @@ class ServiceLimits:
         estimate = self.estimate(request)
         if estimate > self.max_request_s:
             real = request.robot.whole_body
-            most = self.max_samples_for(request.solver, real, request.balance)
+            most = self.max_samples_for(request.solver, real, request.balance_mode)
             if request.solver in ("neural-paper", "neural"):
                 where, hint = "ik", "use 'neural-amortised' or 'analytic', or lower rate_hz"
                 if request.solver == "neural-paper":
                     hint = "use 'neural' (the same networks, batched) or lower rate_hz"
             else:
                 where, hint = "rate_hz", "lower rate_hz or plan fewer strategies or steps"
-                if request.balance == "multibody":
+                if request.balance_mode == "multibody":
                     hint += ', or use "balance": "lipm"'
             who = f"{request.robot.name} with ik '{request.solver}'" if real else f"ik '{request.solver}'"
-            if request.balance == "multibody":
+            if request.balance_mode == "multibody":
                 who += " balanced for the full body"
             raise LimitExceeded(
                 where,

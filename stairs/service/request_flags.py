@@ -48,8 +48,8 @@ def add_request_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--balance",
         choices=("lipm", "multibody"),
-        help="lipm: the paper's one-mass plan (default); multibody: the hip moved until the full model's ZMP "
-        "is 1 cm inside the feet, or refused",
+        help="lipm: the paper's one-mass plan (the paper robot's default); multibody: the hip moved until the "
+        "full model's ZMP is 1 cm inside the feet, or refused (every real robot's default)",
     )
     p.add_argument(
         "--theta-c0",

@@ -79,9 +79,10 @@ def test_a_hip_path_that_asks_an_ankle_past_its_joint_is_one_the_whole_body_ik_c
     # The balance skips the whole-body IK on such a path (the lower rests it tries): sound
     # only if the IK indeed fails there (the IK names the first leg it fails, ankle_passed
     # the worst ankle: they may differ).
-    # A lift-off pitch of 0.45 rad (0.5 by default) leaves the rear ankle near its dorsiflexion
+    # A lift-off pitch of 0.45 rad (0.6 by default) leaves the rear ankle near its dorsiflexion
     # limit, so that shifts of centimetres pass it.
-    request = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100, "foot": {"theta_b": 0.45}}
+    request = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100, "foot": {"theta_b": 0.45},
+               "balance": "lipm"}  # fmt: skip
     ctx = planning_context(parse_request(request).to_config())
     motion, _ = hip_path("circular", ctx)
     limits = LegLimits(ctx.feet, ctx.legs, motion.hip[:, 1], ctx.robot.ankle_height, ctx.robot.joint_geometry)

@@ -82,8 +82,8 @@ def test_a_real_robot_plans_with_a_rigid_foot_and_its_toe_off_angle() -> None:
     assert not parse_request({}).to_config().foot.rigid
     # Its landing pitch and heel hold: the robot's defaults, or the caller's.
     assert (config.foot.theta_l, config.foot.heel_hold) == (REAL_ROBOTS["talos_legs"].landing, RIGID_HEEL_HOLD)
-    human = parse_request({"robot": {"name": "human"}, "foot": {"heel_hold": 0.3}}).to_config().foot
-    assert (human.theta_l, human.heel_hold) == (None, 0.3)  # the human lands at its toe-off pitch
+    g1 = parse_request({"robot": {"name": "g1"}, "foot": {"heel_hold": 0.3}}).to_config().foot
+    assert (g1.theta_l, g1.heel_hold) == (None, 0.3)  # G1 lands at its toe-off pitch
     paper = parse_request({}).to_config().foot
     assert (paper.theta_l, paper.heel_hold) == (None, 0.0)
 
@@ -117,11 +117,16 @@ def test_a_rigid_foots_landing_pitch_and_heel_hold_are_checked(foot: dict, field
 
 
 def test_a_real_robots_normalised_request_round_trips_with_the_angles_planned() -> None:
+    from stairs.robot.catalogue import REAL_ROBOTS
+
     # The service hands the normalised request to its workers, and results carry it.
     request = parse_request({"robot": {"name": "human"}})
     doc = request.model_dump(mode="json")
     assert doc["robot"] == {"name": "human"}  # no links or masses: they are not the human's
-    assert (doc["foot"]["theta_a"], doc["foot"]["theta_b"], doc["foot"]["heel_hold"]) == (0.0, 0.8, RIGID_HEEL_HOLD)
+    human = REAL_ROBOTS["human"]
+    assert (doc["foot"]["theta_a"], doc["foot"]["theta_b"]) == (0.0, human.toe_off)
+    assert (doc["foot"]["theta_l"], doc["foot"]["heel_hold"]) == (human.landing, RIGID_HEEL_HOLD)
+    assert doc["balance"] == "multibody"  # a real robot's default, filled in
     again = parse_request(doc)
     assert again == request
     assert again.to_config() == request.to_config()

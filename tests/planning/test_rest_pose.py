@@ -13,8 +13,10 @@ from stairs.planning.rest_pose import ANKLE_MARGIN, BALANCED_FOOT_MARGIN, FOOT_M
 from stairs.planning.swing import lift_off
 
 
-def _config(name: str, rise: float, tread: float) -> PlannerConfig:
-    return parse_request({"robot": {"name": name}, "stairs": {"rise": rise, "tread": tread}}).to_config()
+def _config(name: str, rise: float, tread: float, balance: str = "lipm") -> PlannerConfig:
+    """The one-mass plan's configuration by default: the rule's rest as the paper has it."""
+    request = {"robot": {"name": name}, "stairs": {"rise": rise, "tread": tread}, "balance": balance}
+    return parse_request(request).to_config()
 
 
 def _problem(config: PlannerConfig) -> tuple:

@@ -13,6 +13,7 @@ import pytest
 
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.robot import POINTS
+from stairs.robot.catalogue import REAL_ROBOTS
 from stairs.service.cli import main
 
 FAST = ["--steps", "1", "--rate", "100"]
@@ -218,7 +219,9 @@ def test_a_real_robot_plans_from_the_cli_with_its_meshes_and_plots(tmp_path: Pat
     assert sorted(p.name for p in figures.iterdir()) == sorted(p.name for p in (tmp_path / "paper").iterdir())
     doc = json.loads(out.read_text())
     assert doc["robot"]["name"] == "human"
-    assert doc["request"]["foot"]["theta_b"] == 0.8  # the human's toe-off angle
+    human = REAL_ROBOTS["human"]
+    assert (doc["request"]["foot"]["theta_b"], doc["request"]["foot"]["theta_l"]) == (human.toe_off, human.landing)
+    assert doc["request"]["balance"] == "multibody"  # a real robot's default
     assert doc["plans"]["circular"]["foot_distance"]["leg1"]["min_distance"] > 0.0
     assert rrd.stat().st_size > 1_000_000  # the human's meshes are in it
 

@@ -79,21 +79,22 @@ def test_the_full_body_balance_is_charged_its_measured_cost() -> None:
     lipm = parse_request({})
     multibody = parse_request({"balance": "multibody"})
     assert limits.check(lipm) < limits.check(multibody) <= limits.max_request_s  # served, and dearer
-    # TALOS's three strategies balanced would outlast the client's timeout: refused, with the way out.
-    talos = parse_request({"robot": {"name": "talos_legs"}, "balance": "multibody"})
-    with pytest.raises(LimitExceeded) as err:
-        limits.check(talos)
-    assert err.value.field == "rate_hz"
-    assert "talos_legs with ik 'analytic' balanced for the full body would take about" in err.value.reason
-    assert err.value.reason.endswith('or use "balance": "lipm"')
-    # One strategy at 500 Hz is served, at its measured cost.
-    one = parse_request(
-        {"robot": {"name": "talos_legs"}, "balance": "multibody", "strategies": ["circular"], "rate_hz": 500}
-    )
-    assert limits.check(one) == pytest.approx(
-        limits.samples(one) * (SECONDS_PER_SAMPLE["analytic"] + REAL_ROBOT_SECONDS_PER_SAMPLE
-                               + REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE) + REAL_ROBOT_FIXED_SECONDS
+    # A real robot's default request is balanced, and served at its measured cost.
+    talos = parse_request({"robot": {"name": "talos_legs"}})
+    assert talos.balance == "multibody"
+    assert limits.check(talos) == pytest.approx(
+        limits.samples(talos) * (SECONDS_PER_SAMPLE["analytic"] + REAL_ROBOT_SECONDS_PER_SAMPLE
+                                 + REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE) + REAL_ROBOT_FIXED_SECONDS
     )  # fmt: skip
+    assert limits.check(talos) <= limits.max_request_s
+    # The human's three strategies balanced at 2 kHz would outlast the limit: refused, with the way out.
+    human = parse_request({"robot": {"name": "human"}, "rate_hz": 2000})
+    with pytest.raises(LimitExceeded) as err:
+        limits.check(human)
+    assert err.value.field == "rate_hz"
+    assert "human with ik 'analytic' balanced for the full body would take about" in err.value.reason
+    assert err.value.reason.endswith('or use "balance": "lipm"')
+    limits.check(parse_request({"robot": {"name": "human"}, "rate_hz": 2000, "balance": "lipm"}))  # served
 
 
 def test_info_lists_the_cache_bounds_and_the_caps_per_solver() -> None:
