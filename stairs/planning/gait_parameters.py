@@ -87,6 +87,10 @@ class FootParameters:
             meanwhile the support runs from the rear heel to the front toe, so it never jumps
             from one foot's toe to the other's (where no ZMP stays inside both with a margin).
             A toe-foot's is 0 (its sole turns about S from the start).
+
+    A request fills a real robot's rigid foot, its landing pitch and heel hold in
+    (:class:`~stairs.planning.request.PlanRequest`); built by hand they are the defaults
+    below (no hold: the support jumps toe to toe, see ``heel_hold``).
     """
 
     theta_a: float = math.pi / 3.0

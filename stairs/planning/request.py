@@ -104,7 +104,8 @@ class FootSpec(_Strict):
     theta_b: Angle = _DEFAULT_FOOT.theta_b
     theta_c0: Angle | None = _DEFAULT_FOOT.theta_c0
     theta_l: Angle | None = _DEFAULT_FOOT.theta_l
-    """A rigid foot's pitch at touch-down [rad]; null lands at theta_b (the robot's default)."""
+    """A rigid foot's pitch at touch-down [rad]; unset, the robot's own landing pitch (whatever
+    theta_b is), or theta_b where the robot has none; null lands at theta_b."""
     heel_hold: Annotated[float, Field(ge=0.0, le=MAX_SECONDS, allow_inf_nan=False)] = _DEFAULT_FOOT.heel_hold
     """[s] a rigid foot stays flat this long into double support before it rolls about its toe
     (the robot's default: 0.2 s without a toe joint, 0 with one)."""

@@ -27,10 +27,11 @@ FOOT_MARGIN = 0.02
 the standing robot's weight is over its foot."""
 
 BALANCED_FOOT_MARGIN = 0.045
-"""[m] where the plan is balanced for the full body (``multibody``), the hip at rest stays this
-far inside the stance foot's heel and toe, even where the paper's rule holds the ankle (its hip
-may rest ahead of the toe): at rest the swinging leg, reaching for the next tread, carries the
-CoM ahead of the hip (3.1 cm on TALOS's default stairs), and the ZMP must stay 1 cm inside.
+"""[m] where a real robot's plan is balanced for the full body (``multibody``), its hip at rest
+stays this far inside the stance foot's heel and toe, even where the paper's rule holds the
+ankle (its hip may rest ahead of the toe; the paper robot keeps its rule): at rest the
+swinging leg, reaching for the next tread, carries the CoM ahead of the hip (3.1 cm on TALOS's
+default stairs), and the ZMP must stay 1 cm inside.
 TALOS's default stairs balance with it in 11 s, without it in 26 s and only with a steeper
 lift-off (measured 2026-12-16)."""
 

@@ -222,17 +222,19 @@ class SwingPath:
         offset, _, _ = lift_off(np.array([timing.t2]), leg, foot, timing)
         p0 = start + offset[0]
         landing = end + lift_off(np.array([timing.t2]), leg, foot.landing(), timing)[0][0]
-        distance = float(end[0] - start[0])
+        # The ankle's own travel: the feet's distance where the foot lands at its lift-off
+        # pitch, less what a flatter landing pitch puts its ankle back.
+        travel = float(landing[0] - p0[0])
         r = 0.5 * float(start[1] - end[1]) if radius is None else radius
         c0 = foot.theta_c0
         if c0 is None:
-            c0 = derive_theta_c0(r, distance - float(offset[0, 0]))
+            c0 = derive_theta_c0(r, travel - float(offset[0, 0]))
         covered = r * (TWO_PI - c0 + math.sin(c0))
-        if distance - covered < MIN_BRIDGE:
+        if travel - covered < MIN_BRIDGE:
             raise InfeasiblePlan(
                 "foot.theta_c0",
                 f"the cycloid from theta_c0 = {c0:.4f} rad covers {covered:.4f} m but the swing is only "
-                f"{distance:.4f} m long, leaving no room for the Bezier bridge; use a larger theta_c0 "
+                f"{travel:.4f} m long, leaving no room for the Bezier bridge; use a larger theta_c0 "
                 "or null to derive it from the stairs",
             )
         control, blend = bridge_control(tuple(p0), tuple(landing), c0, r, math)

@@ -162,9 +162,10 @@ def _fit_swing(
     start, end = np.array(start_xz), np.array(end_xz)
     offset = lift_off(np.array([timing.t2]), leg, foot, timing)[0]
     landing = lift_off(np.array([timing.t2]), leg, foot.landing(), timing)[0]
-    drop, distance = float(start[1] - end[1]), float(end[0] - start[0])
+    drop = float(start[1] - end[1])
+    travel = float(end[0] + landing[0, 0] - start[0] - offset[0, 0])  # the ankle's, as SwingPath.between has it
     r_ref = 0.5 * drop
-    c0_ref = foot.theta_c0 if foot.theta_c0 is not None else derive_theta_c0(r_ref, distance - float(offset[0, 0]))
+    c0_ref = foot.theta_c0 if foot.theta_c0 is not None else derive_theta_c0(r_ref, travel - float(offset[0, 0]))
     segments = stairs.profile().shape[0] - 1
     ignore = np.zeros(segments, dtype=bool)
     ignore[[2 * treads[0], 2 * treads[1]]] = True
@@ -180,9 +181,9 @@ def _fit_swing(
     # between them, ask the NLP for that much more.
     ask = CLEARANCE_MARGIN + 5e-4
     bridge = max(MIN_BRIDGE, float(offset[0, 0])) + 1e-6  # the bridge covers at least the ankle's own lift-off travel
-    guess = _scan(start, end, leg, foot, timing, stairs, ignore, (c0_ref, r_ref), distance - bridge)
+    guess = _scan(start, end, leg, foot, timing, stairs, ignore, (c0_ref, r_ref), travel - bridge)
     nlp = _SwingNLP(
-        start + offset[0], end + landing[0], leg, foot, timing, stairs, ignore, (c0_ref, r_ref), distance - bridge
+        start + offset[0], end + landing[0], leg, foot, timing, stairs, ignore, (c0_ref, r_ref), travel - bridge
     )
     for _ in range(4):
         c0, r = nlp.solve(guess, ask)

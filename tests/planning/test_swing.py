@@ -162,3 +162,33 @@ def test_a_rigid_foot_cannot_turn_about_its_sole_point() -> None:
     with pytest.raises(RequestError) as err:
         FootParameters(theta_a=0.3, rigid=True)
     assert str(err.value) == "foot.theta_a: a rigid foot (no toe joint) cannot turn about S: must be 0, got 0.3"
+
+
+def test_a_flatter_landing_keeps_the_bridge_its_own_travel() -> None:
+    """A rigid foot landing flatter than it lifted off puts its landing ankle further back: the
+    bridge is measured on the ankle's own travel, not on the feet's distance (a first version
+    let the cycloid start behind the lift-off end)."""
+    from dataclasses import replace
+
+    from stairs.exceptions import InfeasiblePlan
+
+    held = FootParameters(theta_a=0.0, theta_b=0.6, rigid=True, theta_l=0.1, heel_hold=0.2, theta_c0=None)
+    start, end = np.array([0.0, 0.0]), np.array([0.29, -0.17])
+    lifted = lift_off(np.array([TIMING.t2]), LEG, held, TIMING)[0][0]
+    landed = lift_off(np.array([TIMING.t2]), LEG, held.landing(), TIMING)[0][0]
+    assert landed[0] < lifted[0]  # the flatter foot's ankle sits further back on its toe
+    path = SwingPath.between(start, end, LEG, held, TIMING)
+    p0, cycloid_start = path.control[0], path.control[-1]
+    np.testing.assert_allclose(p0, start + lifted, atol=1e-15)
+    np.testing.assert_allclose(path.landing, end + landed, atol=1e-15)
+    # The derived cycloid leaves the bridge the lift-off's own travel, ahead of its start.
+    assert cycloid_start[0] - p0[0] == pytest.approx(lifted[0], abs=1e-9)
+    # A cycloid that covers the ankle's travel but not the feet's distance leaves no bridge.
+    travel = float(path.landing[0] - p0[0])
+    r = path.radius
+    grid = np.linspace(math.pi, 2 * math.pi, 20001)
+    covers = r * (2 * math.pi - grid + np.sin(grid))  # decreasing in theta_c0
+    c0 = float(np.interp(travel + 0.5 * (lifted[0] - landed[0]), covers[::-1], grid[::-1]))
+    assert r * (2 * math.pi - c0 + math.sin(c0)) > travel
+    with pytest.raises(InfeasiblePlan):
+        SwingPath.between(start, end, LEG, replace(held, theta_c0=c0), TIMING, radius=r)
