@@ -51,7 +51,7 @@ benchmark/bench_balance.py; set at twice the most)."""
 REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE = 4e-4
 """The same for a real robot [s]: its whole-body IK in every evaluation, and the rest-height
 retries before a refusal (measured 2026-12-16 with the held heels and landing pitch over 32
-stair sets of TALOS and the human, benchmark/bench_balance.py: 0.04-0.08 ms per sample beyond
+stair sets of TALOS and the human, benchmark/bench_balance.py: 0.03-0.08 ms per sample beyond
 the one-mass plan where balanced, under 0.01 ms where refused; set at five times the most, as
 a refusal that lowers the rest runs the filter up to five times; it was 3.6 ms when refusals
 retried lower rests for up to 26 s)."""
