@@ -94,7 +94,7 @@ class FeetTrajectory:
             contact_lift = np.where(tau < timing.t1, SOLE_PIVOT, TOE_PIVOT)
             contact_land = np.where(timing.t2 - tau < timing.t1, SOLE_PIVOT, TOE_PIVOT)
         # The foot turns from its lift-off link angles to its landing ones through the swing.
-        sole_swing, toe_swing = swing_angles(swing_s, foot, timing)
+        sole_swing, toe_swing = swing_angles(swing_s, foot)
         # Steps are contiguous in time: rows [begin, split) lift off, [split, end) swing.
         begins = np.searchsorted(index, np.arange(len(steps) + 1), side="left")
         ends = np.searchsorted(index, np.arange(len(steps) + 1), side="right")

@@ -70,7 +70,7 @@ def lift_off(
     return ankle, theta_sole, theta_toe
 
 
-def swing_angles(s: np.ndarray, foot: FootParameters, timing: Timing) -> tuple[np.ndarray, np.ndarray]:
+def swing_angles(s: np.ndarray, foot: FootParameters) -> tuple[np.ndarray, np.ndarray]:
     """Absolute sole and toe link angles (n,) [rad] of a swinging foot at path parameters ``s``
     in [0, 1]: its lift-off angles, turned to its landing angles (``foot.theta_l``) on a
     quintic of ``s``, which is flat at both ends: at touch-down the toe's drop from the turn,

@@ -67,7 +67,7 @@ class SwingShape:
 
 
 def swing_clearance(
-    path: SwingPath, leg: LegGeometry, foot: FootParameters, timing: Timing, stairs: Stairs, ignore: np.ndarray,
+    path: SwingPath, leg: LegGeometry, foot: FootParameters, stairs: Stairs, ignore: np.ndarray,
     s: np.ndarray | None = None, need: float = math.inf,
 ) -> float:  # fmt: skip
     """Least signed clearance [m] of the foot (its links at :func:`~stairs.planning.swing.swing_angles`)
@@ -82,10 +82,10 @@ def swing_clearance(
     is exact only below it: intervals bound to stay above ``need`` are not split (a yes/no
     question costs less); the value returned is a lower bound of the clearance either way."""
     s = np.linspace(0.0, 1.0, 2001) if s is None else np.asarray(s, dtype=float)
-    ankle, d = _clearance_at(path, leg, foot, timing, stairs, ignore, s)
+    ankle, d = _clearance_at(path, leg, foot, stairs, ignore, s)
     ends = np.stack([s[:-1], s[1:]], axis=1)  # open intervals, (k, 2) path parameters
     da, db = d[:-1], d[1:]
-    chord = _travel(ankle[1:] - ankle[:-1], s[:-1], s[1:], leg, foot, timing)
+    chord = _travel(ankle[1:] - ankle[:-1], s[:-1], s[1:], leg, foot)
     least = float(d.min())
     for _ in range(_REFINE_ROUNDS):
         bound = 0.5 * (da + db - chord)
@@ -94,35 +94,32 @@ def swing_clearance(
             return min(least, float(bound.min()))
         ends, bound = ends[split], bound[split]
         sub = ends[:, :1] + (ends[:, 1:] - ends[:, :1]) * np.linspace(0.0, 1.0, _SPLIT + 1)  # (k, _SPLIT + 1)
-        ankle, d = _clearance_at(path, leg, foot, timing, stairs, ignore, sub.ravel())
+        ankle, d = _clearance_at(path, leg, foot, stairs, ignore, sub.ravel())
         ankle, d = ankle.reshape(*sub.shape, 2), d.reshape(sub.shape)
         least = min(least, float(d.min()))
         ends = np.stack([sub[:, :-1], sub[:, 1:]], axis=-1).reshape(-1, 2)
         da, db = d[:, :-1].ravel(), d[:, 1:].ravel()
         moved = (ankle[:, 1:] - ankle[:, :-1]).reshape(-1, 2)
-        chord = _travel(moved, sub[:, :-1].ravel(), sub[:, 1:].ravel(), leg, foot, timing)
+        chord = _travel(moved, sub[:, :-1].ravel(), sub[:, 1:].ravel(), leg, foot)
     return min(least, float((0.5 * (da + db - chord)).min()))
 
 
-def _travel(
-    moved: np.ndarray, s0: np.ndarray, s1: np.ndarray, leg: LegGeometry, foot: FootParameters, timing: Timing
-) -> np.ndarray:
+def _travel(moved: np.ndarray, s0: np.ndarray, s1: np.ndarray, leg: LegGeometry, foot: FootParameters) -> np.ndarray:
     """The most any point of the foot moves [m] between path parameters ``s0`` and ``s1``
     (``moved``: the ankle's displacement, (k, 2)): the ankle's chord, plus each link's length
     times its turn (the toe tip's bound; the angles are monotone in ``s``, so a turn is their
     difference)."""
-    sole0, toe0 = swing_angles(s0, foot, timing)
-    sole1, toe1 = swing_angles(s1, foot, timing)
+    sole0, toe0 = swing_angles(s0, foot)
+    sole1, toe1 = swing_angles(s1, foot)
     return np.hypot(*moved.T) + leg.sole * np.abs(sole1 - sole0) + leg.toe * np.abs(toe1 - toe0)
 
 
 def _clearance_at(
-    path: SwingPath, leg: LegGeometry, foot: FootParameters, timing: Timing, stairs: Stairs, ignore: np.ndarray,
-    s: np.ndarray,
+    path: SwingPath, leg: LegGeometry, foot: FootParameters, stairs: Stairs, ignore: np.ndarray, s: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
     """Ankle positions (n, 2) [m] and the foot's signed clearance (n,) [m] at path parameters ``s``."""
     ankle = path.ankle(s)
-    points = foot_points(ankle, *swing_angles(s, foot, timing), leg)
+    points = foot_points(ankle, *swing_angles(s, foot), leg)
     mask = np.broadcast_to(ignore, (points.shape[0], ignore.size))
     return ankle, foot_clearance(points, stairs.profile(), stairs.surface(points[..., 0]), mask)
 
@@ -172,7 +169,7 @@ def _fit_swing(
     reference = None
     try:
         path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0_ref), timing)
-        reference = swing_clearance(path, leg, foot, timing, stairs, ignore, need=CLEARANCE_MARGIN)
+        reference = swing_clearance(path, leg, foot, stairs, ignore, need=CLEARANCE_MARGIN)
     except InfeasiblePlan:  # Table III's theta_c0 leaves no room for the bridge here
         pass
     if reference is not None and reference >= CLEARANCE_MARGIN - _TOLERANCE:
@@ -182,13 +179,11 @@ def _fit_swing(
     ask = CLEARANCE_MARGIN + 5e-4
     bridge = max(MIN_BRIDGE, float(offset[0, 0])) + 1e-6  # the bridge covers at least the ankle's own lift-off travel
     guess = _scan(start, end, leg, foot, timing, stairs, ignore, (c0_ref, r_ref), travel - bridge)
-    nlp = _SwingNLP(
-        start + offset[0], end + landing[0], leg, foot, timing, stairs, ignore, (c0_ref, r_ref), travel - bridge
-    )
+    nlp = _SwingNLP(start + offset[0], end + landing[0], leg, foot, stairs, ignore, (c0_ref, r_ref), travel - bridge)
     for _ in range(4):
         c0, r = nlp.solve(guess, ask)
         path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0), timing, radius=r)
-        clearance = swing_clearance(path, leg, foot, timing, stairs, ignore, need=CLEARANCE_MARGIN)
+        clearance = swing_clearance(path, leg, foot, stairs, ignore, need=CLEARANCE_MARGIN)
         if clearance >= CLEARANCE_MARGIN - _TOLERANCE:
             break
         ask += CLEARANCE_MARGIN - clearance + 2e-4
@@ -197,7 +192,7 @@ def _fit_swing(
         # it clears at the full check, is the answer (not the nearest, but clear).
         c0, r = guess
         path = SwingPath.between(start, end, leg, replace(foot, theta_c0=c0), timing, radius=r)
-        clearance = swing_clearance(path, leg, foot, timing, stairs, ignore, need=CLEARANCE_MARGIN)
+        clearance = swing_clearance(path, leg, foot, stairs, ignore, need=CLEARANCE_MARGIN)
         if clearance < CLEARANCE_MARGIN - _TOLERANCE:
             raise InfeasiblePlan(
                 "stairs",
@@ -239,7 +234,7 @@ def _scan(
                 if r * (TWO_PI - c0 + math.sin(c0)) > reach:
                     continue
                 path = SwingPath.between(start, end, leg, replace(foot, theta_c0=float(c0)), timing, radius=float(r))
-                clearance = swing_clearance(path, leg, foot, timing, stairs, ignore, _GRID_SAMPLES, CLEARANCE_MARGIN)
+                clearance = swing_clearance(path, leg, foot, stairs, ignore, _GRID_SAMPLES, CLEARANCE_MARGIN)
                 cost = (c0 - c0_ref) ** 2 + ((r - r_ref) / r_ref) ** 2
                 if clearance > best[0]:
                     best = (clearance, (float(c0), float(r)))
@@ -267,8 +262,8 @@ class _SwingNLP:
     the foot's links (vectorised over the samples)."""
 
     def __init__(
-        self, p0: np.ndarray, landing: np.ndarray, leg: LegGeometry, foot: FootParameters, timing: Timing,
-        stairs: Stairs, ignore: np.ndarray, ref: tuple[float, float], reach: float,
+        self, p0: np.ndarray, landing: np.ndarray, leg: LegGeometry, foot: FootParameters, stairs: Stairs,
+        ignore: np.ndarray, ref: tuple[float, float], reach: float,
     ) -> None:  # fmt: skip
         c0, r = ca.SX.sym("c0"), ca.SX.sym("r")
         control, blend = bridge_control(
@@ -288,7 +283,7 @@ class _SwingNLP:
         # mapped through the blend, which moves with the shape): swing_angles, in CasADi.
         path_s = ca.vertcat(ca.DM(u) * blend, blend + ca.DM(v) * (1 - blend))
         turn = path_s**3 * (10 + path_s * (-15 + 6 * path_s))
-        (sole0, sole1), (toe0, toe1) = swing_angles(np.array([0.0, 1.0]), foot, timing)
+        (sole0, sole1), (toe0, toe1) = swing_angles(np.array([0.0, 1.0]), foot)
         sole = float(sole0) + float(sole1 - sole0) * turn
         toe = float(toe0) + float(toe1 - toe0) * turn
         ds = (leg.sole * ca.cos(sole), -leg.sole * ca.sin(sole))

@@ -86,7 +86,7 @@ def test_an_adapted_swing_is_the_nearest_one_that_clears(rise: float, tread: flo
 def _clear_inside(path: SwingPath, stairs: Stairs, ignore: np.ndarray) -> float:
     """The least clearance away from the swing's two touches by design (its first and last 15 %)."""
     s = np.linspace(0.15 * path.blend, 1.0 - 0.15 * (1.0 - path.blend), 501)
-    return swing_clearance(path, LEG, CONFIG.foot, CONFIG.timing, stairs, ignore, s)
+    return swing_clearance(path, LEG, CONFIG.foot, stairs, ignore, s)
 
 
 # A rigid foot that lands at another pitch than it lifts off with: it turns over the swing.
@@ -114,7 +114,7 @@ def test_the_clearance_bounds_the_whole_swing_not_only_its_samples(foot: FootPar
         return float(foot_clearance(feet, stairs.profile(), stairs.surface(feet[..., 0]), mask).min())
 
     def bound_of(path: SwingPath) -> float:
-        return swing_clearance(path, LEG, foot, CONFIG.timing, stairs, ignore, coarse)
+        return swing_clearance(path, LEG, foot, stairs, ignore, coarse)
 
     if foot is CONFIG.foot:
         cutting = SwingPath.between(stairs.ankle(0), stairs.ankle(1), LEG, replace(foot, theta_c0=6.2332),
@@ -202,10 +202,10 @@ def test_no_point_of_the_foot_moves_farther_between_samples_than_the_bound_allow
     )
     s0 = np.random.default_rng(3).uniform(0.0, 1.0, 400)
     s1 = np.clip(s0 + np.random.default_rng(4).uniform(0.0, 0.05, 400), 0.0, 1.0)
-    before = foot_points(path.ankle(s0), *swing_angles(s0, foot, CONFIG.timing), LEG)
-    after = foot_points(path.ankle(s1), *swing_angles(s1, foot, CONFIG.timing), LEG)
+    before = foot_points(path.ankle(s0), *swing_angles(s0, foot), LEG)
+    after = foot_points(path.ankle(s1), *swing_angles(s1, foot), LEG)
     moved = np.linalg.norm(after - before, axis=-1)  # (n, 3): A, S, T
-    travel = _travel(after[:, 0] - before[:, 0], s0, s1, LEG, foot, CONFIG.timing)
+    travel = _travel(after[:, 0] - before[:, 0], s0, s1, LEG, foot)
     assert np.all(moved <= travel[:, None] + 1e-12)
     if foot.theta_l is not None:
         assert np.any(moved[:, 2] > moved[:, 0] + 1e-3)  # the toe outruns the ankle: the turn counts
