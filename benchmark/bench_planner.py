@@ -113,9 +113,12 @@ def main() -> None:
         f"arrow {sizes['arrow'] / 1e6:.2f} MB + json {sizes['json'] / 1e3:.1f} kB "
         f"(format json: {plain_json / 1e6:.1f} MB)"
     )
-    # The real robots' default request, end to end alike (their seed networks cached first).
-    for name in ("talos_legs", "human"):
-        robot_request = parse_request({"robot": {"name": name}, "outputs": {"format": "arrow"}})
+    # The real robots' default request (balanced for the full body), end to end alike (their
+    # seed networks cached first), beside their one-mass plan.
+    for name, balance in (("talos_legs", "multibody"), ("talos_legs", "lipm"), ("human", "multibody"),
+                          ("human", "lipm")):  # fmt: skip
+        request = {"robot": {"name": name}, "outputs": {"format": "arrow"}, "balance": balance}
+        robot_request = parse_request(request)
         robot_config = robot_request.to_config()
         render([JsonWriter(final=True), ArrowWriter()], robot_request, plan(robot_config))
         times = []
@@ -124,7 +127,7 @@ def main() -> None:
             render([JsonWriter(final=True), ArrowWriter()], robot_request, plan(robot_config))
             times.append(time.perf_counter() - start)
         print(
-            f"{name} default request end to end in-process (the same, whole-body IK and coal): "
+            f"{name} default request ({balance}) end to end in-process (the same, whole-body IK and coal): "
             f"{statistics.median(times) * 1e3:.0f} ms (median of 5, best {min(times) * 1e3:.0f} ms)"
         )
     print(
