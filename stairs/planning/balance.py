@@ -27,7 +27,7 @@ MAX_ITERATIONS = 12
 _QP_MARGIN = 0.0015  # [m] asked beyond BALANCE_MARGIN of each linearised step
 _JUMP = 0.005  # [m] between neighbouring samples: the support changed (a foot landed or left)
 _ROW_S = 0.02  # [s] between the QP's rows (besides the support's jumps and the worst samples)
-_EVALUATIONS = 3  # full evaluations (the plan's own counted) after which a short one ends the iteration
+_EVALUATIONS = 2  # the balance's own full evaluations that, short of the margin, let the steps go on
 _LIMIT_TOLERANCE = 1e-6  # [m] or [rad] a limit may be passed by on the accepted path (round-off)
 _PROGRESS = 0.0005  # [m]: two steps running that gain less margin than this end the iteration
 # A step that moves the hip less than _STILL [m] while its QP falls _FAR [m] short has found
@@ -44,7 +44,8 @@ class BalanceReport:
 
     Attributes:
         iterations: QP steps taken (0: the plan was balanced as it was).
-        evaluations: full-model evaluations on every sample (the first, the plan's own, counted).
+        evaluations: full-model evaluations on every sample (the plan's own counted where the
+            caller made it: a real robot's plan saves it, 0.2 s on TALOS at 1 kHz).
         margin: least distance [m] of the multibody ZMP inside the support at the end.
         residual: how far [m] the margin falls short of :data:`BALANCE_MARGIN` (0: met; inf:
             the margin is met but the path passes one of the limits, named in ``limit``).
@@ -76,24 +77,27 @@ ankle angle inside its range [rad])."""
 
 def balance_hip(
     t: np.ndarray, hip_x: np.ndarray, evaluate: Evaluate, limits: Limits, support: tuple[np.ndarray, np.ndarray],
-    zmp: np.ndarray, height: np.ndarray, names: tuple[str, ...],
+    zmp: np.ndarray | None, height: np.ndarray | None, names: tuple[str, ...],
 ) -> tuple[np.ndarray, BalanceReport]:  # fmt: skip
     """The hip x (n,) [m] whose multibody ZMP stays :data:`BALANCE_MARGIN` inside ``support``
-    (lo, hi (n,) [m]), from the one-mass plan's ``hip_x`` and its ZMP ``zmp`` and CoM height,
-    within ``limits`` (called ``names``).
+    (lo, hi (n,) [m]), from the one-mass plan's ``hip_x`` and its ZMP ``zmp`` and CoM height
+    (None, None: not evaluated on every sample yet; the steps then start from the coarse
+    samples), within ``limits`` (called ``names``).
 
     A dynamics filter: each step solves a QP (:class:`~stairs.planning.hip_shift_qp.HipShiftQP`)
     for a C2 shift of the hip under the cart-table model; then the full model is evaluated again
     on the shifted hip, which corrects the model's error (legs that do not move with the hip,
     angular momentum), until the margin holds or the steps run out. The steps evaluate the
     model every :data:`COARSE_S` only, corrected by the difference between the coarse and the
-    full evaluation last made (what the coarse samples miss: the ZMP between them); a path that
+    full evaluation last made, if any (what the coarse samples miss: the ZMP between them); a path that
     meets the margin there is evaluated on every sample before it is accepted. The caller's
     last evaluation is always one on every sample. The caller refuses the plan when
     ``residual`` > 0.
     """
     lo, hi = support
     if t.size < 4:  # too short for a spline or a difference: only the plan as it is
+        if zmp is None:
+            zmp, height = evaluate(hip_x, None)
         least = float(np.min(np.minimum(zmp - lo, hi - zmp), initial=np.inf))
         short = BALANCE_MARGIN - least if np.isfinite(least) else np.inf
         worst = int(np.argmin(np.minimum(zmp - lo, hi - zmp))) if t.size else 0
@@ -110,10 +114,19 @@ def balance_hip(
     x = hip_x.copy()
     full_zmp, full_height = zmp, height
     coarse_zmp, coarse_height = evaluate(x, grid)
-    correction = full_zmp - np.interp(t, t[grid], coarse_zmp)
-    height_correction = full_height - np.interp(t, t[grid], coarse_height)
-    exact, evaluations, iterations, stuck = True, 1, 0, 0
-    predicted, predicted_height = full_zmp, full_height
+    if full_zmp is None or full_height is None:
+        # No correction yet: the first full evaluation, of the first path that meets the margin
+        # on the coarse samples, makes one.
+        correction, height_correction = np.zeros(t.size), np.zeros(t.size)
+        predicted = np.interp(t, t[grid], coarse_zmp)
+        predicted_height = np.interp(t, t[grid], coarse_height)
+        exact, evaluations = False, 0
+    else:
+        correction = full_zmp - np.interp(t, t[grid], coarse_zmp)
+        height_correction = full_height - np.interp(t, t[grid], coarse_height)
+        predicted, predicted_height = full_zmp, full_height
+        exact, evaluations = True, 1
+    own, iterations, stuck = 0, 0, 0
     step: ShiftStep | None = None
     previous = -np.inf
     followed = x  # the last path evaluated on every sample
@@ -132,18 +145,23 @@ def balance_hip(
                 full_zmp, full_height = evaluate(x, None)
             except (TargetOutOfReach, NoSolutionFound) as err:
                 # Between the coarse samples the legs cannot follow it: the last path that
-                # they follow on every sample is the answer.
+                # they follow on every sample is the answer (the plan's own, evaluated on
+                # every sample now if it was not: where its legs cannot follow it either,
+                # that is the refusal).
                 x, exact, refused = followed, True, err
+                if full_zmp is None:
+                    full_zmp, full_height = evaluate(x, None)
+                    evaluations += 1
                 break
             followed = x
             correction = full_zmp - np.interp(t, t[grid], coarse_zmp)
             height_correction = full_height - np.interp(t, t[grid], coarse_height)
             predicted, predicted_height, exact = full_zmp, full_height, True
-            evaluations += 1
+            evaluations, own = evaluations + 1, own + 1
             # Short on every sample although the coarse steps met it or stalled: with this
             # correction the steps may gain again.
             short = float(np.minimum(full_zmp - lo, hi - full_zmp).min()) < BALANCE_MARGIN
-            if short and not still and iterations < MAX_ITERATIONS and evaluations <= _EVALUATIONS:
+            if short and not still and iterations < MAX_ITERATIONS and own <= _EVALUATIONS:
                 previous, stuck = -np.inf, 0
             continue
         want = BALANCE_MARGIN + _QP_MARGIN

@@ -28,6 +28,10 @@ _SHORT_QUADRATIC = 1e6
 _TIGHT_SHIFT = 0.02  # [m]: a limit is a row where a shift this large could use up its room
 _LIMIT_S = 0.002  # [s] between the rows of a limit near its bound
 _LIMIT_ROUNDS = 4  # QPs at most per step, each with the limit rows the one before passed
+# [m] DAQP's primal tolerance, and how far a row may be passed before it counts as passed: at
+# DAQP's default (1e-6) the rows it meets within 3e-7 counted as passed and each step ran all
+# _LIMIT_ROUNDS QPs for the same answer (TALOS, default stairs: 10 QPs for 3 steps, now 6).
+_SOLVER_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -133,7 +137,7 @@ class HipShiftQP:
                 return step
             # ... and on every sample where the step passes one as linearised (a large step
             # reaches limits that were not near): those rows added, the QP solved again.
-            passed = [np.flatnonzero(slope[i] * step.shift > room[i] + 1e-9) for i in range(room.shape[0])]
+            passed = [np.flatnonzero(slope[i] * step.shift > room[i] + _SOLVER_TOLERANCE) for i in range(room.shape[0])]
             if not any(p.size for p in passed):
                 break
             tight = [np.union1d(r, p) for r, p in zip(tight, passed, strict=True)]
@@ -176,7 +180,8 @@ class HipShiftQP:
         r_, c_ = np.nonzero(a)
         a_dm = ca.DM.triplet(r_.tolist(), c_.tolist(), a[r_, c_], a.shape[0], k + 1)
         h_dm = ca.sparsify(ca.DM(hess))
-        solver = ca.conic("balance", "daqp", {"h": h_dm.sparsity(), "a": a_dm.sparsity()}, {"error_on_fail": False})
+        options = {"error_on_fail": False, "daqp": {"primal_tol": _SOLVER_TOLERANCE}}
+        solver = ca.conic("balance", "daqp", {"h": h_dm.sparsity(), "a": a_dm.sparsity()}, options)
         lbx = np.r_[np.full(k, -inf), 0.0]
         out = solver(h=h_dm, g=g, a=a_dm, lba=lower, uba=upper, lbx=lbx, ubx=np.full(k + 1, inf))
         stats = solver.stats()

@@ -15,7 +15,7 @@ from stairs.planning.hip_motion import HipMotion, HipPose
 from stairs.planning.leg_limits import LegLimits
 from stairs.planning.metrics import support_interval
 from stairs.planning.planning_context import PlanningContext
-from stairs.planning.strategy_body import StrategyBody, hip_path, multibody, strategy_body
+from stairs.planning.strategy_body import StrategyBody, hip_path, multibody, planar_points, strategy_body
 
 __all__ = ["BALANCE_LOWERING", "balanced"]
 
@@ -25,19 +25,19 @@ BALANCE_LOWERING = 0.06
 _LOWERING_STEP = 0.015  # [m] per try
 
 
+_Balanced = tuple[HipMotion, StrategyBody, np.ndarray, np.ndarray, BalanceReport]
+
+
 def balanced(
-    name: str,
-    ctx: PlanningContext,
-    motion: HipMotion,
-    pose: HipPose,
-    body: StrategyBody,
-    com: np.ndarray,
-    zmp: np.ndarray,
+    name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose
 ) -> tuple[HipMotion, HipPose, StrategyBody, np.ndarray, np.ndarray, BalanceReport]:
-    """The strategy's path balanced (:func:`_balance`), and where the legs' reach or joints
-    stop it, again with the hip's rest height lowered (the strategy's curve kept: it is the
-    adaptive height's lever, and a lower hip leaves the legs room to move forward and back), up
-    to BALANCE_LOWERING in all."""
+    """The one-mass plan ``motion`` balanced (:func:`_balance`), and where the legs' reach or
+    joints stop it, again with the hip's rest height lowered (the strategy's curve kept: it is
+    the adaptive height's lever, and a lower hip leaves the legs room to move forward and back),
+    up to BALANCE_LOWERING in all: the path, rest, body, CoM (n, 3) and multibody ZMP x (n,) [m]
+    and the report. Raises where the legs cannot follow the one-mass plan itself (as ``lipm``
+    refuses it), or the refusal of the attempt that came closest."""
+    attempt = _first(name, ctx, motion)
     lowered = 0.0
     # What to refuse with when no height works: the attempt that came closest to the margin
     # (its constraint named), else the first failure.
@@ -45,21 +45,21 @@ def balanced(
     first: InfeasiblePlan | None = None
     shift = np.zeros(ctx.t.size)  # the last attempt's hip shift [m], where each lower one starts
     start, lipm = pose, motion
-    found: tuple[HipMotion, StrategyBody] | None = (motion, body)
     while True:
         try:
             if lowered > 0.0:
                 lipm, pose = hip_path(name, ctx, HipPose(start.forward, start.height - lowered))
                 # None: this rest's own path turns an ankle past its joint; the next lower one is tried.
                 found = _shifted(name, ctx, lipm, shift)
-                if found is not None:
-                    com, zmp = multibody(ctx, found[1])
-            if found is None:
+                attempt = None if found is None else _balance(name, ctx, *found, *multibody(ctx, found[1]))
+            elif isinstance(attempt, InfeasiblePlan):
+                raise attempt
+            if attempt is None:
                 first = first or InfeasiblePlan(
                     "balance", f"{name}: with the hip's rest {lowered:.3f} m lower an ankle turns past its joint"
                 )
             else:
-                moved, moved_body, moved_com, moved_zmp, report = _balance(name, ctx, *found, com, zmp)
+                moved, moved_body, moved_com, moved_zmp, report = attempt
                 shift = moved.hip[:, 0] - lipm.hip[:, 0]
                 if report.residual == 0.0:
                     report = replace(report, shift=float(np.abs(shift).max()))
@@ -78,6 +78,24 @@ def balanced(
         if lowered + _LOWERING_STEP > BALANCE_LOWERING + 1e-12:
             raise (closest or first) from None
         lowered += _LOWERING_STEP
+
+
+def _first(name: str, ctx: PlanningContext, motion: HipMotion) -> _Balanced | InfeasiblePlan:
+    """The balance at the strategy's own rest, started from the coarse samples (the one-mass
+    plan's whole body on every sample is not evaluated: 0.2 s of a TALOS plan at 1 kHz), or
+    what stopped the legs in it. Where they cannot follow the one-mass plan even there, its
+    whole body on every sample raises the refusal, naming the sample and the joint (at once
+    where the path asks an ankle past its joint: the coarse samples would fail there first)."""
+    if _limits(ctx, motion).ankle_passed(motion.hip[:, 0]) is None:
+        try:
+            return _balance(name, ctx, motion, None)
+        except (TargetOutOfReach, RobotCannotFollow):
+            pass
+    body = strategy_body(name, ctx, motion)  # raises where the one-mass plan fails
+    try:
+        return _balance(name, ctx, motion, body, *multibody(ctx, body))
+    except (TargetOutOfReach, RobotCannotFollow) as err:
+        return err
 
 
 def _shifted(
@@ -106,14 +124,17 @@ def _limits(ctx: PlanningContext, motion: HipMotion) -> LegLimits:
 
 
 def _balance(
-    name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBody, com: np.ndarray, zmp: np.ndarray
-) -> tuple[HipMotion, StrategyBody, np.ndarray, np.ndarray, BalanceReport]:
+    name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBody | None,
+    com: np.ndarray | None = None, zmp: np.ndarray | None = None,
+) -> _Balanced:  # fmt: skip
     """The hip path moved until the multibody ZMP is BALANCE_MARGIN inside the feet
-    (:func:`~stairs.planning.balance.balance_hip`): the last path evaluated on every sample,
-    its body, CoM, multibody ZMP and the report (``residual`` > 0: not balanced)."""
-    plane = ground_plane(body.points, ctx.feet.contact)
-    support = support_interval(body.points, ctx.feet.contact, ctx.robot.heel)  # the feet do not move
-    latest: dict[str, tuple[HipMotion, StrategyBody, np.ndarray, np.ndarray]] = {"path": (motion, body, com, zmp)}
+    (:func:`~stairs.planning.balance.balance_hip`), from ``motion`` and its ``body``, CoM and
+    multibody ZMP (None: not evaluated yet): the last path evaluated on every sample, its body,
+    CoM, multibody ZMP and the report (``residual`` > 0: not balanced)."""
+    points = body.points if body is not None else planar_points(name, ctx, motion)
+    plane = ground_plane(points, ctx.feet.contact)
+    support = support_interval(points, ctx.feet.contact, ctx.robot.heel)  # the feet do not move
+    latest: dict[str, tuple] = {"path": (motion, body, com, zmp)}
 
     def evaluate(x: np.ndarray, index: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
         moved = replace(motion, hip=np.column_stack([x, motion.hip[:, 1]]))
@@ -137,9 +158,8 @@ def _balance(
         return part_zmp, part_com[:, 2] - plane[index]
 
     limits = _limits(ctx, motion)
-    _, report = balance_hip(
-        ctx.t, motion.hip[:, 0], evaluate, limits, support, zmp, com[:, 2] - plane, limits.names
-    )  # fmt: skip
+    height = None if com is None else com[:, 2] - plane
+    _, report = balance_hip(ctx.t, motion.hip[:, 0], evaluate, limits, support, zmp, height, limits.names)
     moved, moved_body, moved_com, moved_zmp = latest["path"]
     if report.residual > 0.0:
         return moved, moved_body, moved_com, moved_zmp, report

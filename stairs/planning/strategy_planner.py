@@ -34,12 +34,14 @@ def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
     """Plan the hip strategy ``name`` over the feet of ``ctx``; each stage's time goes to ``ctx.clock``."""
     motion, pose = hip_path(name, ctx)
     ctx.clock.lap("curves")
-    body = strategy_body(name, ctx, motion)
-    com, zmp_multibody = multibody(ctx, body)
     balance = None
     if ctx.config.balance == "multibody":
-        motion, pose, body, com, zmp_multibody, balance = balanced(name, ctx, motion, pose, body, com, zmp_multibody)
+        # The one-mass plan's whole body is not evaluated: the balance starts from its coarse samples.
+        motion, pose, body, com, zmp_multibody, balance = balanced(name, ctx, motion, pose)
         ctx.clock.lap("balance")
+    else:
+        body = strategy_body(name, ctx, motion)
+        com, zmp_multibody = multibody(ctx, body)
     joints, iterations, residual, points, q_full = body
     clearance, distances = _swing_checks(ctx, points, q_full, residual)
     targets = {"A1": ctx.feet.ankle[0], "A2": ctx.feet.ankle[1]}

@@ -9,13 +9,14 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from stairs.exceptions import RequestError, TargetOutOfReach
+from stairs.exceptions import RequestError, RobotCannotFollow, TargetOutOfReach
 from stairs.planning.balance import BALANCE_MARGIN, balance_hip
 from stairs.planning.full_model import GRAVITY
 from stairs.planning.plan_result import Plan
-from stairs.planning.planner import PlannerConfig, plan
+from stairs.planning.planner import PlannerConfig, plan, planning_context
 from stairs.planning.request import parse_request
 from stairs.planning.result_document import result_document
+from stairs.planning.strategy_body import hip_path, strategy_body
 from stairs.robot.parameters import BipedParameters
 from stairs.robot.urdf import to_urdf
 from tests.planning.centroidal_zmp import centroidal_zmp
@@ -171,6 +172,49 @@ def test_a_path_the_legs_follow_on_the_coarse_samples_only_is_not_returned() -> 
     assert report.limit == "leg 2 reach (the IK)"
 
 
+def test_a_plan_not_yet_evaluated_on_every_sample_is_accepted_only_after_one_such_evaluation() -> None:
+    """The caller saves the one-mass plan's own full evaluation (a real robot's whole body):
+    the steps start from the coarse samples, and the path they accept is evaluated on every
+    sample before it is returned; ``evaluations`` counts exactly those evaluations."""
+    t, x, cart, _, _, lo, hi = _standing()  # the ZMP must move 3-5 cm forward
+    full: list[np.ndarray] = []
+
+    def evaluate(moved: np.ndarray, index: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        if index is None:
+            full.append(moved.copy())
+        return cart(moved, index)
+
+    moved, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), None, None, _NAMES)
+    assert report.residual == 0.0
+    assert report.evaluations == len(full) >= 1
+    np.testing.assert_array_equal(full[-1], moved)  # the answer is the path last evaluated on every sample
+    final, _ = cart(moved)
+    assert float(np.min(np.minimum(final - lo, hi - final))) >= BALANCE_MARGIN
+    assert report.margin == pytest.approx(float(np.min(np.minimum(final - lo, hi - final))), abs=1e-12)
+
+
+def test_without_the_plans_own_evaluation_a_step_refused_on_every_sample_reports_the_plans_own() -> None:
+    """The balanced path passes the coarse samples but not every sample, and the plan's own was
+    never evaluated on every sample: it is then, and its margin is the one reported."""
+    t, x, cart, zmp, _, lo, hi = _standing()
+    full: list[float] = []
+
+    def evaluate(moved: np.ndarray, index: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        if index is None:
+            full.append(float(np.max(moved - x)))
+            if full[-1] > 0.02:
+                raise TargetOutOfReach(2, int(np.argmax(moved - x)), 0.8 + full[-1], 0.82)
+        return cart(moved, index)
+
+    moved, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), None, None, _NAMES)
+    assert full[0] > 0.02  # refused on every sample ...
+    assert full[-1] == 0.0  # ... then the plan's own evaluated there
+    np.testing.assert_array_equal(moved, x)
+    assert report.evaluations == 1
+    assert report.margin == pytest.approx(float(np.min(np.minimum(zmp - lo, hi - zmp))), abs=1e-12)
+    assert report.limit == "leg 2 reach (the IK)"
+
+
 BALANCED_REQUEST = {
     "balance": "multibody",
     "strategies": ["circular"],
@@ -250,6 +294,24 @@ def test_a_balance_that_needs_a_lower_rest_lowers_it_and_keeps_every_knee_bent()
     # The legs' reach held on every sample of the accepted path: no knee straighter than the
     # planner's least bend (theta2, theta4 are the knees).
     assert float(np.min(np.abs(balanced.joints[:, [1, 3]]))) >= KNEE_LIMIT - 1e-6
+
+
+def test_a_one_mass_plan_the_legs_cannot_follow_is_refused_in_the_whole_body_iks_words() -> None:
+    """The balance skips the one-mass plan's own whole body: where the legs cannot follow that
+    plan (TALOS's rear ankle at its dorsiflexion limit after lift-off, on 0.20 x 0.35 m), the
+    refusal is still the whole-body IK's on every sample, the same leg, sample and instant."""
+    request = {"robot": {"name": "talos_legs"}, "strategies": ["brachistochrone"], "rate_hz": 250,
+               "stairs": {"rise": 0.20, "tread": 0.35}}  # fmt: skip
+    config = parse_request(request).to_config()
+    assert config.balance == "multibody"
+    ctx = planning_context(config)
+    motion, _ = hip_path("brachistochrone", ctx)
+    with pytest.raises(RobotCannotFollow) as own:
+        strategy_body("brachistochrone", ctx, motion)
+    with pytest.raises(RobotCannotFollow) as err:
+        plan(config)
+    assert (err.value.leg, err.value.index, err.value.time) == (own.value.leg, own.value.index, own.value.time)
+    assert err.value.code == "infeasible"
 
 
 def test_balancing_moves_only_the_hip_along_x_and_keeps_the_feet(balanced: Plan) -> None:
