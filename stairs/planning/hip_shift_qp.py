@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -180,7 +181,7 @@ class HipShiftQP:
         r_, c_ = np.nonzero(a)
         a_dm = ca.DM.triplet(r_.tolist(), c_.tolist(), a[r_, c_], a.shape[0], k + 1)
         h_dm = ca.sparsify(ca.DM(hess))
-        options = {"error_on_fail": False, "daqp": {"primal_tol": _SOLVER_TOLERANCE}}
+        options: dict[str, Any] = {"error_on_fail": False, "daqp": {"primal_tol": _SOLVER_TOLERANCE}}
         solver = ca.conic("balance", "daqp", {"h": h_dm.sparsity(), "a": a_dm.sparsity()}, options)
         lbx = np.r_[np.full(k, -inf), 0.0]
         out = solver(h=h_dm, g=g, a=a_dm, lba=lower, uba=upper, lbx=lbx, ubx=np.full(k + 1, inf))

@@ -37,7 +37,7 @@ def balanced(
     up to BALANCE_LOWERING in all: the path, rest, body, CoM (n, 3) and multibody ZMP x (n,) [m]
     and the report. Raises where the legs cannot follow the one-mass plan itself (as ``lipm``
     refuses it), or the refusal of the attempt that came closest."""
-    attempt = _first(name, ctx, motion)
+    attempt: _Balanced | InfeasiblePlan | None = _first(name, ctx, motion)
     lowered = 0.0
     # What to refuse with when no height works: the attempt that came closest to the margin
     # (its constraint named), else the first failure.
@@ -52,7 +52,7 @@ def balanced(
                 # None: this rest's own path turns an ankle past its joint; the next lower one is tried.
                 found = _shifted(name, ctx, lipm, shift)
                 attempt = None if found is None else _balance(name, ctx, *found, *multibody(ctx, found[1]))
-            elif isinstance(attempt, InfeasiblePlan):
+            if isinstance(attempt, InfeasiblePlan):  # the first attempt's: the legs stopped it
                 raise attempt
             if attempt is None:
                 first = first or InfeasiblePlan(
