@@ -58,6 +58,12 @@ class StairsError(Exception):
         self.reason = reason
         super().__init__(f"{field}: {reason}" if field else reason)
 
+    def extend(self, note: str) -> None:
+        """Append ``note`` to the reason and the message (what else was tried, say); the
+        type, code, field and data stay."""
+        self.reason = f"{self.reason}; {note}"
+        self.args = (f"{self.field}: {self.reason}" if self.field else self.reason, *self.args[1:])
+
     def __reduce__(self) -> tuple[Any, ...]:
         # Exception pickles as cls(*args), which subclasses with their own signatures refuse:
         # rebuild from the message and every attribute instead.

@@ -9,6 +9,7 @@ import numpy as np
 from stairs.planning.balance import BalanceReport
 from stairs.planning.coal_collision import FootDistance
 from stairs.planning.feet import FeetTrajectory
+from stairs.planning.gait_parameters import FootParameters
 from stairs.planning.hip_motion import HipPose
 from stairs.planning.metrics import Metrics
 from stairs.planning.stairs import Stairs
@@ -80,6 +81,8 @@ class Plan:
         plans: strategy name -> plan, in request order.
         timing: stage name -> seconds spent, measured in-process.
         warnings: what the caller should know (reduced hip height, ZMP outside support, ...).
+        foot: the foot angles planned with (the configuration's, or the lift-off pitch of
+            ``theta_b_alternatives`` that planned); None where not recorded.
     """
 
     robot: Robot
@@ -88,6 +91,7 @@ class Plan:
     plans: dict[str, StrategyPlan]
     timing: dict[str, float] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
+    foot: FootParameters | None = None
 
     @property
     def robot_name(self) -> str:

@@ -3,8 +3,11 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
+from stairs.exceptions import InfeasiblePlan
 from stairs.ik import make_solver
 from stairs.planning.adaptive_height import adaptive_pose
 from stairs.planning.feet import FeetTrajectory
@@ -22,15 +25,43 @@ __all__ = ["LIMITS", "PlannerConfig", "plan", "planning_context"]
 
 
 def plan(config: PlannerConfig) -> Plan:
-    """Plan the descent of ``config`` with every requested hip strategy.
+    """Plan the descent of ``config`` with every requested hip strategy; where it is refused,
+    again at each lift-off pitch of ``config.theta_b_alternatives`` in turn, the first that
+    plans answered (its pitch in the plan's ``foot``, the refusal in its warnings).
 
     Raises:
         RequestError: a field is malformed (raised when ``config`` is built).
-        InfeasiblePlan: the stairs cannot be descended as asked; the message says why.
+        InfeasiblePlan: the stairs cannot be descended as asked; the message says why (the
+            refusal at ``foot.theta_b``, naming the alternatives refused too).
     """
+    try:
+        return _plan(config)
+    except InfeasiblePlan as refusal:
+        if not config.theta_b_alternatives:
+            raise
+        tried = []
+        for pitch in config.theta_b_alternatives:
+            other = replace(config, foot=replace(config.foot, theta_b=pitch), theta_b_alternatives=())
+            try:
+                result = _plan(other)
+            except InfeasiblePlan as err:
+                tried.append(f"{pitch:.4g} rad ({err.code} on {err.field})")
+                continue
+            result.warnings.insert(
+                0,
+                f"foot.theta_b: planned at {pitch:.4g} rad of foot.theta_b_alternatives; at "
+                f"{config.foot.theta_b:.4g} rad: {refusal}",
+            )
+            return result
+        refusal.extend(f"refused at foot.theta_b_alternatives too: {', '.join(tried)}")
+        raise
+
+
+def _plan(config: PlannerConfig) -> Plan:
+    """Plan the descent of ``config`` with every requested hip strategy, as configured."""
     ctx = planning_context(config)
     plans = {name: plan_strategy(name, ctx) for name in config.strategies}
-    return Plan(ctx.robot, ctx.stairs, ctx.feet, plans, ctx.clock.stages, ctx.warnings)
+    return Plan(ctx.robot, ctx.stairs, ctx.feet, plans, ctx.clock.stages, ctx.warnings, config.foot)
 
 
 def planning_context(config: PlannerConfig) -> PlanningContext:

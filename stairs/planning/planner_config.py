@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from stairs.exceptions import RequestError
 from stairs.ik import SOLVERS, make_solver
@@ -45,6 +45,9 @@ class PlannerConfig:
         balance: ``lipm`` (the paper's one-mass plan) or ``multibody`` (its hip moved until the
             full model's ZMP is 1 cm inside the feet); None takes the robot's default
             (:attr:`~stairs.robot.robot.Robot.default_balance`).
+        theta_b_alternatives: further lift-off pitches ``foot.theta_b`` [rad] that :func:`plan`
+            tries in turn where the plan at ``foot.theta_b`` is refused (a request fills in the
+            robot's own where it leaves theta_b to the robot).
     """
 
     robot: Robot = field(default_factory=PaperRobot)
@@ -58,6 +61,7 @@ class PlannerConfig:
     ik: str | None = None
     ik_seed: int = 0
     balance: str | None = None
+    theta_b_alternatives: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         if not isinstance(self.robot, Robot):
@@ -96,6 +100,11 @@ class PlannerConfig:
                 f"must end {MIN_PHASE_SAMPLES} samples before lift-off (timing.t2 = {self.timing.t2:g} s) so that the "
                 f"foot has time to roll, got {self.foot.heel_hold:g} s",
             )
+        for i, pitch in enumerate(self.theta_b_alternatives):
+            try:
+                replace(self.foot, theta_b=pitch)
+            except RequestError as err:
+                raise RequestError(f"foot.theta_b_alternatives.{i}", err.reason) from None
         if not 0 <= self.ik_seed < 2**63:
             raise RequestError("ik_seed", f"must be within [0, 2^63), got {self.ik_seed}")
         t = self.timing

@@ -43,6 +43,9 @@ MAX_TREAD_M = 2.0
 MAX_SECONDS = 60.0
 """Latest instant of the step timing accepted, in [s]."""
 
+MAX_THETA_B_ALTERNATIVES = 4
+"""Most lift-off pitches ``foot.theta_b_alternatives`` may list: each refused one costs a plan."""
+
 
 _DEFAULT_TIMING = Timing()
 _DEFAULT_FOOT = FootParameters()
@@ -109,6 +112,10 @@ class FootSpec(_Strict):
     heel_hold: Annotated[float, Field(ge=0.0, le=MAX_SECONDS, allow_inf_nan=False)] = _DEFAULT_FOOT.heel_hold
     """[s] a rigid foot stays flat this long into double support before it rolls about its toe
     (the robot's default: 0.2 s without a toe joint, 0 with one)."""
+    theta_b_alternatives: Annotated[tuple[Angle, ...], Field(max_length=MAX_THETA_B_ALTERNATIVES)] = ()
+    """Further lift-off pitches [rad], tried in turn where the plan at theta_b is refused (the
+    first that plans is answered, its theta_b in the result's ``foot`` and ``warnings``);
+    unset with theta_b unset, the robot's own (TALOS: 0.9, 0.75), else none."""
 
 
 class OutputsSpec(_Strict):
@@ -204,9 +211,11 @@ class PlanRequest(_Strict):
                 f"{self.robot.name} has no toe joint, so its foot cannot turn about S: must be 0, "
                 f"got {self.foot.theta_a!r}",
             )
-        update: dict[str, float | None] = {"theta_a": 0.0}
+        update: dict[str, float | tuple[float, ...] | None] = {"theta_a": 0.0}
         if "theta_b" not in self.foot.model_fields_set:
             update["theta_b"] = self.robot.default_toe_off()
+            if "theta_b_alternatives" not in self.foot.model_fields_set:
+                update["theta_b_alternatives"] = self.robot.default_toe_off_alternatives()
         if "theta_l" not in self.foot.model_fields_set:
             update["theta_l"] = self.robot.default_landing()
         if "heel_hold" not in self.foot.model_fields_set:
@@ -225,6 +234,7 @@ class PlanRequest(_Strict):
         """
         robot = self.robot.resolve()
         foot = self.foot.model_dump()
+        alternatives = tuple(foot.pop("theta_b_alternatives"))
         foot["rigid"] = not robot.toe_joint
         return PlannerConfig(
             robot=robot,
@@ -238,6 +248,7 @@ class PlanRequest(_Strict):
             ik=self.ik,
             ik_seed=self.ik_seed,
             balance=self.balance,
+            theta_b_alternatives=alternatives,
         )
 
 

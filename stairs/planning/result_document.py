@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from stairs.planning.gait_parameters import FootParameters
 from stairs.planning.plan_result import Plan, StrategyPlan
 from stairs.planning.request import PlanRequest
 from stairs.planning.stairs import TOE_SETBACK
@@ -103,6 +104,9 @@ def result_document(request: PlanRequest, plan: Plan, timing: dict[str, float] |
     return {
         "request": request.model_dump(mode="json"),
         "robot": robot,
+        # The foot angles planned: the request's, or the lift-off pitch of its
+        # theta_b_alternatives that planned (the warnings say why).
+        "foot": _foot(plan.foot) if plan.foot is not None else request.foot.model_dump(mode="json"),
         "stairs": {
             "rise": stairs.rise,
             "tread": stairs.tread,
@@ -118,6 +122,14 @@ def result_document(request: PlanRequest, plan: Plan, timing: dict[str, float] |
         "warnings": list(plan.warnings),
         "series": {"format": request.outputs.format},
     }
+
+
+def _foot(foot: FootParameters) -> dict[str, Any]:
+    """The foot angles [rad] and heel hold [s] planned, by their request names."""
+    return {
+        "theta_a": foot.theta_a, "theta_b": foot.theta_b, "theta_c0": foot.theta_c0, "theta_l": foot.theta_l,
+        "heel_hold": foot.heel_hold,
+    }  # fmt: skip
 
 
 def encode_document(document: dict[str, Any]) -> bytes:

@@ -159,6 +159,11 @@ class RobotSpec(_Strict):
             return REAL_ROBOTS[self.name].toe_off
         return self.toe_off if self.toe_off is not None else DEFAULT_URDF_TOE_OFF
 
+    def default_toe_off_alternatives(self) -> tuple[float, ...]:
+        """The robot's default ``foot.theta_b_alternatives`` [rad] (none for the paper's robot
+        and a URDF robot)."""
+        return REAL_ROBOTS[self.name].toe_off_alternatives if self.name in REAL_ROBOTS else ()
+
     def default_landing(self) -> float | None:
         """The robot's default ``foot.theta_l`` [rad] (None: it lands at ``foot.theta_b``)."""
         return REAL_ROBOTS[self.name].landing if self.name in REAL_ROBOTS else None

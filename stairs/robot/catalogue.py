@@ -34,6 +34,7 @@ REAL_ROBOTS: dict[str, RobotDescription] = {
         ),
         toe_off=0.6,
         landing=0.3,
+        toe_off_alternatives=(0.9, 0.75),
     ),
     "romeo": RobotDescription(
         "romeo",

@@ -46,6 +46,10 @@ class RobotDescription:
         landing: the foot's pitch at touch-down (the default ``foot.theta_l``), in [rad]; None
             lands at ``toe_off``. Less than ``toe_off`` where the landing ankle, its leg reaching
             forward and down, meets its plantar-flexion limit (TALOS).
+        toe_off_alternatives: further lift-off pitches [rad] (the default
+            ``foot.theta_b_alternatives``), tried in turn where the plan at ``toe_off`` is
+            refused: deep treads put the hip far ahead of the rear foot at lift-off, so its
+            ankle needs a steeper one (TALOS, measured in docs/robots.md).
     """
 
     name: str
@@ -54,6 +58,7 @@ class RobotDescription:
     toe_off: float
     toe_joint: bool = False
     landing: float | None = None
+    toe_off_alternatives: tuple[float, ...] = ()
 
     def check(self, model: pin.Model) -> None:
         """Raise InvalidRobotModel (``legs.<side>.<what>``, with the valid names) unless every

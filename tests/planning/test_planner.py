@@ -189,3 +189,56 @@ def test_steps_repeat_exactly_at_a_rate_that_does_not_divide_the_step() -> None:
     rows = (sp.t >= 2 * TIMING.t3) & (sp.t < 2 * TIMING.t3 + TIMING.t_stop)
     want = d + pose.forward + seg.position(sp.t[rows] - 2 * TIMING.t3)
     np.testing.assert_allclose(sp.points["H"][rows, 0], want, atol=1e-12)
+
+
+_DEEP_TREADS = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 250,
+                "stairs": {"rise": 0.16, "tread": 0.35}}  # fmt: skip
+
+
+def test_a_refused_lift_off_pitch_gives_way_to_the_first_alternative_that_plans() -> None:
+    """TALOS on 0.35 m treads: at its 0.6 rad lift-off the rear ankle passes its dorsiflexion
+    limit; left to the robot, the lift-off pitch becomes its first alternative (0.9 rad), and
+    the plan says so and is balanced, its feet lifting off at that pitch."""
+    from stairs.exceptions import RobotCannotFollow
+    from stairs.planning.request import parse_request
+    from stairs.planning.result_document import result_document
+
+    with pytest.raises(RobotCannotFollow) as asked:
+        plan(parse_request({**_DEEP_TREADS, "foot": {"theta_b": 0.6}}).to_config())
+    request = parse_request(_DEEP_TREADS)
+    config = request.to_config()
+    assert (config.foot.theta_b, config.theta_b_alternatives[0]) == (0.6, 0.9)
+    result = plan(config)
+    assert result.foot is not None
+    assert result.foot.theta_b == 0.9
+    assert result.warnings[0].startswith("foot.theta_b: planned at 0.9 rad of foot.theta_b_alternatives; at 0.6 rad")
+    assert str(asked.value) in result.warnings[0]  # the refusal it gave way to, word for word
+    sp = result.plans["circular"]
+    assert sp.balance is not None
+    assert sp.balance.residual == 0.0
+    assert sp.metrics.zmp_margin_multibody >= 0.01
+    # The rigid feet turn about their toes up to the pitch planned (joints 6 and 8: the soles).
+    assert float(np.max(sp.joints[:, [5, 7]])) == pytest.approx(0.9, abs=1e-9)
+    doc = result_document(request, result)
+    assert doc["foot"]["theta_b"] == 0.9  # what was planned ...
+    assert doc["request"]["foot"]["theta_b"] == 0.6  # ... beside what was asked, replayable
+    assert doc["request"]["foot"]["theta_b_alternatives"] == [0.9, 0.75]
+
+
+def test_where_every_lift_off_pitch_is_refused_the_refusal_is_the_asked_ones_naming_the_others() -> None:
+    from stairs.exceptions import RobotCannotFollow
+    from stairs.planning.request import parse_request
+
+    request = {**_DEEP_TREADS, "stairs": {"rise": 0.20, "tread": 0.29}}
+    with pytest.raises(RobotCannotFollow) as asked:
+        plan(parse_request({**request, "foot": {"theta_b": 0.6}}).to_config())
+    with pytest.raises(RobotCannotFollow) as err:
+        plan(parse_request({**request, "foot": {"theta_b": 0.6, "theta_b_alternatives": [0.9]}}).to_config())
+    assert (err.value.field, err.value.index, err.value.time) == (
+        asked.value.field,
+        asked.value.index,
+        asked.value.time,
+    )
+    assert err.value.reason == (
+        f"{asked.value.reason}; refused at foot.theta_b_alternatives too: 0.9 rad (infeasible on robot.name)"
+    )

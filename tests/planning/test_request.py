@@ -130,3 +130,37 @@ def test_a_real_robots_normalised_request_round_trips_with_the_angles_planned() 
     again = parse_request(doc)
     assert again == request
     assert again.to_config() == request.to_config()
+
+
+def test_a_lift_off_pitch_left_to_the_robot_brings_the_robots_alternatives() -> None:
+    from stairs.robot.catalogue import REAL_ROBOTS
+
+    talos = REAL_ROBOTS["talos_legs"]
+    assert talos.toe_off_alternatives  # TALOS has some: deep treads need a steeper lift-off
+    left = parse_request({"robot": {"name": "talos_legs"}})
+    assert left.foot.theta_b_alternatives == talos.toe_off_alternatives
+    assert left.to_config().theta_b_alternatives == talos.toe_off_alternatives
+    # A lift-off pitch the request chooses is planned as asked, alternatives only where given.
+    chosen = parse_request({"robot": {"name": "talos_legs"}, "foot": {"theta_b": 0.6}})
+    assert chosen.to_config().theta_b_alternatives == ()
+    both = parse_request({"robot": {"name": "talos_legs"}, "foot": {"theta_b": 0.6, "theta_b_alternatives": [0.8]}})
+    assert both.to_config().theta_b_alternatives == (0.8,)
+    assert parse_request({}).to_config().theta_b_alternatives == ()  # the paper robot: Table III as it is
+    # The normalised request carries them, so that a worker plans the same (and a replay does).
+    again = parse_request(left.model_dump(mode="json"))
+    assert again.to_config().theta_b_alternatives == talos.toe_off_alternatives
+
+
+@pytest.mark.parametrize(
+    ("foot", "field", "message"),
+    [
+        ({"theta_b_alternatives": [0.8, 1.7]}, "foot.theta_b_alternatives.1", "must be in [0, pi/2) rad, got 1.7"),
+        ({"theta_b_alternatives": [0.5] * 5}, "foot.theta_b_alternatives", "Tuple should have at most 4 items"),
+    ],
+)  # fmt: skip
+def test_a_bad_lift_off_alternative_is_a_schema_error_naming_it(foot: dict, field: str, message: str) -> None:
+    with pytest.raises(RequestError) as err:
+        parse_request({"robot": {"name": "talos_legs"}, "foot": foot}).to_config()
+    assert err.value.code == "schema"
+    assert err.value.field == field
+    assert message in err.value.reason
