@@ -7,8 +7,9 @@ For every robot and stair set (three steps, 1 kHz, the robot's default IK) it pl
 plan (``lipm``) and the balanced one (``multibody``) and prints a markdown table: the multibody
 ZMP margin of each (the least distance inside the support polygon, in m; 0.01 is asked), the
 balance's QP steps and full evaluations, the wall time of each plan (after an untimed one that
-warms the process's caches: swing fits, networks), and for a refusal its code, field and reason
-(which sample, which constraint). Nothing is asserted: the tests hold the
+warms the process's caches: swing fits, networks), the lift-off pitch planned where the robot's
+own was refused and one of its ``foot.theta_b_alternatives`` planned, and for a refusal its
+code, field and reason (which sample, which constraint). Nothing is asserted: the tests hold the
 properties; this is the table docs/robots.md quotes.
 """
 
@@ -39,13 +40,17 @@ def _request(robot: str, rise: float, tread: float, strategy: str, balance: str)
 def _run(request: dict) -> tuple[float, str, object]:
     """Wall time [s], outcome text, the strategy's plan or None."""
     start = time.perf_counter()
+    config = parse_request(request).to_config()
     try:
-        result = plan(parse_request(request).to_config())
+        result = plan(config)
     except StairsError as err:
         code = getattr(err, "code", type(err).__name__)
         field = getattr(err, "field", "")
         return time.perf_counter() - start, f"refused: {code} on {field}: {err}", None
-    return time.perf_counter() - start, "planned", next(iter(result.plans.values()))
+    outcome = "planned"
+    if result.foot is not None and result.foot.theta_b != config.foot.theta_b:  # an alternative planned
+        outcome = f"planned at theta_b {result.foot.theta_b:g} rad"
+    return time.perf_counter() - start, outcome, next(iter(result.plans.values()))
 
 
 def main() -> None:
@@ -74,7 +79,7 @@ def main() -> None:
                     margin, steps = f"{report.margin:.4f}", f"{report.iterations} / {report.evaluations}"
                 else:
                     margin, steps = "-", "-"
-                outcome = out_mb if balanced is None else "balanced"
+                outcome = out_mb if balanced is None else out_mb.replace("planned", "balanced")
                 print(
                     f"| {robot} | {rise:.2f} x {tread:.2f} | {lipm_margin} | {margin} | {steps} | "
                     f"{t_lipm:.2f} / {t_mb:.2f} | {outcome[:400]} |",
