@@ -40,8 +40,8 @@ def _request(robot: str, rise: float, tread: float, strategy: str, balance: str)
 def _run(request: dict) -> tuple[float, str, object]:
     """Wall time [s], outcome text, the strategy's plan or None."""
     start = time.perf_counter()
-    config = parse_request(request).to_config()
     try:
+        config = parse_request(request).to_config()
         result = plan(config)
     except StairsError as err:
         code = getattr(err, "code", type(err).__name__)

@@ -144,6 +144,8 @@ def balance_hip(
             try:
                 full_zmp, full_height = evaluate(x, None)
             except (TargetOutOfReach, NoSolutionFound) as err:
+                if full_zmp is None and x is followed:
+                    raise  # the plan's own path, on every sample: its legs cannot follow it
                 # Between the coarse samples the legs cannot follow it: the last path that
                 # they follow on every sample is the answer (the plan's own, evaluated on
                 # every sample now if it was not: where its legs cannot follow it either,

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import math
+import time
 from dataclasses import replace
 
 import numpy as np
@@ -24,36 +26,48 @@ from stairs.planning.swing_fit import swing_notes
 __all__ = ["LIMITS", "PlannerConfig", "plan", "planning_context"]
 
 
-def plan(config: PlannerConfig) -> Plan:
+def plan(config: PlannerConfig, retry_budget_s: float = math.inf) -> Plan:
     """Plan the descent of ``config`` with every requested hip strategy; where it is refused,
     again at each lift-off pitch of ``config.theta_b_alternatives`` in turn, the first that
-    plans answered (its pitch in the plan's ``foot``, the refusal in its warnings).
+    plans answered (its pitch in the plan's ``foot``, the refusal in its warnings, the refused
+    plans' time in its timing as ``refused_lift_off``).
+
+    Args:
+        retry_budget_s: how long [s] the refused plans may have taken for one more alternative
+            to be tried (the service's time limit less its estimate of one plan).
 
     Raises:
         RequestError: a field is malformed (raised when ``config`` is built).
         InfeasiblePlan: the stairs cannot be descended as asked; the message says why (the
-            refusal at ``foot.theta_b``, naming the alternatives refused too).
+            refusal at ``foot.theta_b``, naming the alternatives refused, or not tried).
     """
+    start = time.perf_counter()
     try:
         return _plan(config)
     except InfeasiblePlan as refusal:
         if not config.theta_b_alternatives:
             raise
         tried = []
-        for pitch in config.theta_b_alternatives:
+        for k, pitch in enumerate(config.theta_b_alternatives):
+            spent = time.perf_counter() - start
+            if spent > retry_budget_s:
+                rest = ", ".join(f"{p:.4g}" for p in config.theta_b_alternatives[k:])
+                tried.append(f"{rest} rad not tried (the refusals took {spent:.1f} s of {retry_budget_s:.1f} s)")
+                break
             other = replace(config, foot=replace(config.foot, theta_b=pitch), theta_b_alternatives=())
             try:
                 result = _plan(other)
             except InfeasiblePlan as err:
-                tried.append(f"{pitch:.4g} rad ({err.code} on {err.field})")
+                tried.append(f"{pitch:.4g} rad refused ({err.code} on {err.field})")
                 continue
             result.warnings.insert(
                 0,
                 f"foot.theta_b: planned at {pitch:.4g} rad of foot.theta_b_alternatives; at "
                 f"{config.foot.theta_b:.4g} rad: {refusal}",
             )
+            result.timing["refused_lift_off"] = spent
             return result
-        refusal.extend(f"refused at foot.theta_b_alternatives too: {', '.join(tried)}")
+        refusal.extend(f"at foot.theta_b_alternatives: {', '.join(tried)}")
         raise
 
 

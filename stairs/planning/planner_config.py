@@ -105,6 +105,11 @@ class PlannerConfig:
                 replace(self.foot, theta_b=pitch)
             except RequestError as err:
                 raise RequestError(f"foot.theta_b_alternatives.{i}", err.reason) from None
+            if pitch in (self.foot.theta_b, *self.theta_b_alternatives[:i]):
+                # Each alternative costs a plan: one planned already would be planned again.
+                raise RequestError(
+                    f"foot.theta_b_alternatives.{i}", f"repeats a lift-off pitch already tried ({pitch!r} rad)"
+                )
         if not 0 <= self.ik_seed < 2**63:
             raise RequestError("ik_seed", f"must be within [0, 2^63), got {self.ik_seed}")
         t = self.timing

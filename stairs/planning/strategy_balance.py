@@ -35,8 +35,8 @@ def balanced(
     joints stop it, again with the hip's rest height lowered (the strategy's curve kept: it is
     the adaptive height's lever, and a lower hip leaves the legs room to move forward and back),
     up to BALANCE_LOWERING in all: the path, rest, body, CoM (n, 3) and multibody ZMP x (n,) [m]
-    and the report. Raises where the legs cannot follow the one-mass plan itself (as ``lipm``
-    refuses it), or the refusal of the attempt that came closest."""
+    and the report. Raises where the legs cannot follow the one-mass plan on the coarse samples
+    (as ``lipm`` refuses it, see :func:`_first`), or the refusal of the attempt that came closest."""
     attempt: _Balanced | InfeasiblePlan | None = _first(name, ctx, motion)
     lowered = 0.0
     # What to refuse with when no height works: the attempt that came closest to the margin
@@ -83,9 +83,11 @@ def balanced(
 def _first(name: str, ctx: PlanningContext, motion: HipMotion) -> _Balanced | InfeasiblePlan:
     """The balance at the strategy's own rest, started from the coarse samples (the one-mass
     plan's whole body on every sample is not evaluated: 0.2 s of a TALOS plan at 1 kHz), or
-    what stopped the legs in it. Where they cannot follow the one-mass plan even there, its
-    whole body on every sample raises the refusal, naming the sample and the joint (at once
-    where the path asks an ankle past its joint: the coarse samples would fail there first)."""
+    what stopped the legs in it. Where they cannot follow the one-mass plan on the coarse
+    samples, its whole body on every sample raises the refusal, naming the sample and the joint
+    (at once where the path asks an ankle past its joint: the coarse samples would fail there
+    first). Where they fail only between the coarse samples, the balance goes on: what it
+    returns, or refuses, is a path evaluated on every sample."""
     if _limits(ctx, motion).ankle_passed(motion.hip[:, 0]) is None:
         try:
             return _balance(name, ctx, motion, None)

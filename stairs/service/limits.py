@@ -14,6 +14,7 @@ from stairs.robot.urdf_text import MAX_URDF_BYTES
 __all__ = [
     "BALANCE_SECONDS_PER_SAMPLE",
     "FIXED_SECONDS",
+    "MAX_REQUEST_ENV",
     "REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE",
     "REAL_ROBOT_FIXED_SECONDS",
     "REAL_ROBOT_SECONDS_PER_SAMPLE",
@@ -55,6 +56,9 @@ stair sets of TALOS and the human, benchmark/bench_balance.py: 0.03-0.08 ms per 
 the one-mass plan where balanced, under 0.01 ms where refused; set at five times the most, as
 a refusal that lowers the rest runs the filter up to five times; it was 3.6 ms when refusals
 retried lower rests for up to 26 s)."""
+
+MAX_REQUEST_ENV = "STAIRS_MAX_REQUEST_S"
+"""Environment variable that hands a replica's ``max_request_s`` to its workers."""
 
 FIXED_SECONDS = {"neural-amortised": 5.0}
 """Time [s] a request may pay once whatever its size: ``neural-amortised`` trains a network
@@ -101,6 +105,18 @@ class ServiceLimits:
     queue: int = 8
     recent_s: float = 30.0
     recent_bytes: int = 64 * 1024 * 1024
+
+    @classmethod
+    def in_worker(cls) -> ServiceLimits:
+        """The caps a worker plans under: its replica's (:meth:`export_to_workers`)."""
+        return cls(max_request_s=float(os.environ.get(MAX_REQUEST_ENV, cls.max_request_s)))
+
+    def retry_budget(self, request: PlanRequest) -> float:
+        """How long [s] the refused plans of ``request`` may have taken for one more of its
+        ``foot.theta_b_alternatives`` to be tried: what :attr:`max_request_s` leaves beyond the
+        estimate of one plan, so that the retries never take a request past the time limit
+        it was admitted under."""
+        return max(0.0, self.max_request_s - self.estimate(request))
 
     def estimate(self, request: PlanRequest) -> float:
         """Estimated planning time of ``request`` on this project's 2-core machine, in [s]."""
@@ -171,7 +187,8 @@ class ServiceLimits:
         return estimate
 
     def export_to_workers(self) -> None:
-        """Set the cache bounds in the environment that spawned workers inherit."""
+        """Set the cache bounds and the time limit in the environment that spawned workers inherit."""
+        os.environ[MAX_REQUEST_ENV] = repr(self.max_request_s)
         for name, variable in CacheLimits.ENV.items():
             os.environ[variable] = str(getattr(self.cache, name))
 

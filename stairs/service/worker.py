@@ -48,10 +48,11 @@ def plan_request(data: dict[str, Any]) -> tuple[bytes, bytes | None, bytes | Non
     """
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request
+    from stairs.service.limits import ServiceLimits
     from stairs.service.writers import ArrowWriter, JsonWriter, RerunWriter, Writer, render
 
     request = parse_request(data)
-    result = plan(request.to_config())
+    result = plan(request.to_config(), ServiceLimits.in_worker().retry_budget(request))
     writers: list[Writer] = [JsonWriter(final=True)]
     if request.outputs.recording:
         writers.append(RerunWriter())

@@ -215,6 +215,26 @@ def test_without_the_plans_own_evaluation_a_step_refused_on_every_sample_reports
     assert report.limit == "leg 2 reach (the IK)"
 
 
+def test_a_plan_the_legs_cannot_follow_on_every_sample_is_refused_with_the_iks_words() -> None:
+    """Without the plan's own full evaluation, the plan as it is meets the margin on the coarse
+    samples; on every sample its legs cannot follow it: that refusal is raised, once."""
+    t, x, cart, _, _, lo, hi = _standing()
+    lo, hi = x - 0.03, x + 0.03  # the plan as it is stands 3 cm inside
+    full: list[np.ndarray] = []
+
+    def evaluate(moved: np.ndarray, index: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        if index is None:
+            full.append(moved.copy())
+            raise TargetOutOfReach(1, 7, 0.9, 0.82)
+        return cart(moved, index)
+
+    with pytest.raises(TargetOutOfReach) as err:
+        balance_hip(t, x, evaluate, _free_reach, (lo, hi), None, None, _NAMES)
+    assert (err.value.leg, err.value.index) == (1, 7)
+    assert len(full) == 1  # evaluated on every sample once, not again for the report
+    np.testing.assert_array_equal(full[0], x)
+
+
 BALANCED_REQUEST = {
     "balance": "multibody",
     "strategies": ["circular"],

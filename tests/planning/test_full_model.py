@@ -251,7 +251,9 @@ def test_a_landing_pitch_too_large_for_talos_is_refused_at_its_plantar_flexion_l
     from stairs.planning.request import parse_request
 
     # The landing leg reaches forward and down, its foot pointing down at theta_l: 0.5 lands.
-    request = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100, "foot": {"theta_l": 0.55}}
+    # No lift-off alternatives: the refusal at the robot's own lift-off, its hint last.
+    foot = {"theta_l": 0.55, "theta_b_alternatives": []}
+    request = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100, "foot": foot}
     with pytest.raises(RobotCannotFollow) as err:
         plan(parse_request(request).to_config())
     assert err.value.leg == 1

@@ -213,6 +213,7 @@ def test_a_refused_lift_off_pitch_gives_way_to_the_first_alternative_that_plans(
     assert result.foot.theta_b == 0.9
     assert result.warnings[0].startswith("foot.theta_b: planned at 0.9 rad of foot.theta_b_alternatives; at 0.6 rad")
     assert str(asked.value) in result.warnings[0]  # the refusal it gave way to, word for word
+    assert result.timing["refused_lift_off"] > 0.0  # its time counted
     sp = result.plans["circular"]
     assert sp.balance is not None
     assert sp.balance.residual == 0.0
@@ -234,11 +235,14 @@ def test_where_every_lift_off_pitch_is_refused_the_refusal_is_the_asked_ones_nam
         plan(parse_request({**request, "foot": {"theta_b": 0.6}}).to_config())
     with pytest.raises(RobotCannotFollow) as err:
         plan(parse_request({**request, "foot": {"theta_b": 0.6, "theta_b_alternatives": [0.9]}}).to_config())
-    assert (err.value.field, err.value.index, err.value.time) == (
-        asked.value.field,
-        asked.value.index,
-        asked.value.time,
-    )
-    assert err.value.reason == (
-        f"{asked.value.reason}; refused at foot.theta_b_alternatives too: 0.9 rad (infeasible on robot.name)"
+    same = ("field", "leg", "index", "time")
+    assert [getattr(err.value, a) for a in same] == [getattr(asked.value, a) for a in same]
+    note = "; at foot.theta_b_alternatives: 0.9 rad refused (infeasible on robot.name)"
+    assert err.value.reason == asked.value.reason + note
+    # With no time left for another plan, none is tried, and the refusal says so.
+    both = {"theta_b": 0.6, "theta_b_alternatives": [0.9, 0.75]}
+    with pytest.raises(RobotCannotFollow) as hurried:
+        plan(parse_request({**request, "foot": both}).to_config(), retry_budget_s=0.0)
+    assert hurried.value.reason.startswith(
+        asked.value.reason + "; at foot.theta_b_alternatives: 0.9, 0.75 rad not tried"
     )

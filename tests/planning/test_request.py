@@ -156,6 +156,9 @@ def test_a_lift_off_pitch_left_to_the_robot_brings_the_robots_alternatives() -> 
     [
         ({"theta_b_alternatives": [0.8, 1.7]}, "foot.theta_b_alternatives.1", "must be in [0, pi/2) rad, got 1.7"),
         ({"theta_b_alternatives": [0.5] * 5}, "foot.theta_b_alternatives", "Tuple should have at most 4 items"),
+        ({"theta_b": 0.6, "theta_b_alternatives": [0.6]}, "foot.theta_b_alternatives.0",
+         "repeats a lift-off pitch already tried (0.6 rad)"),
+        ({"theta_b_alternatives": [0.8, 0.8]}, "foot.theta_b_alternatives.1", "repeats a lift-off pitch already tried"),
     ],
 )  # fmt: skip
 def test_a_bad_lift_off_alternative_is_a_schema_error_naming_it(foot: dict, field: str, message: str) -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import inspect
+import os
 
 import pytest
 from hypothesis import given, settings
@@ -12,6 +13,7 @@ from stairs.ik import SOLVERS
 from stairs.planning.request import parse_request
 from stairs.service.client import PlanClient
 from stairs.service.limits import (
+    MAX_REQUEST_ENV,
     REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE,
     REAL_ROBOT_FIXED_SECONDS,
     REAL_ROBOT_SECONDS_PER_SAMPLE,
@@ -95,6 +97,23 @@ def test_the_full_body_balance_is_charged_its_measured_cost() -> None:
     assert "human with ik 'analytic' balanced for the full body would take about" in err.value.reason
     assert err.value.reason.endswith('or use "balance": "lipm"')
     limits.check(parse_request({"robot": {"name": "human"}, "rate_hz": 2000, "balance": "lipm"}))  # served
+
+
+def test_the_lift_off_retries_are_given_what_the_time_limit_leaves_beyond_one_plan(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    limits = ServiceLimits(max_request_s=50.0)
+    talos = parse_request({"robot": {"name": "talos_legs"}})
+    assert limits.retry_budget(talos) == pytest.approx(50.0 - limits.estimate(talos))
+    assert limits.retry_budget(talos) + limits.estimate(talos) <= limits.max_request_s
+    assert ServiceLimits(max_request_s=10.0).retry_budget(talos) == 0.0  # admitted or not, never negative
+    # A worker plans under its replica's limit, handed over in the environment it inherits
+    # (a copy here: the test's own environment is left as it was).
+    monkeypatch.setattr(os, "environ", {k: v for k, v in os.environ.items() if k != MAX_REQUEST_ENV})
+    assert ServiceLimits.in_worker().max_request_s == ServiceLimits().max_request_s
+    limits.export_to_workers()
+    assert os.environ[MAX_REQUEST_ENV] == "50.0"
+    assert ServiceLimits.in_worker().max_request_s == 50.0
 
 
 def test_info_lists_the_cache_bounds_and_the_caps_per_solver() -> None:
