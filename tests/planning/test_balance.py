@@ -151,7 +151,11 @@ def test_a_step_the_legs_cannot_follow_is_shortened_and_the_path_they_follow_ret
     assert report.limit == "leg 1 reach (the IK)"  # ... naming what stopped it
 
 
-def test_a_path_the_legs_follow_on_the_coarse_samples_only_is_not_returned() -> None:
+@pytest.mark.parametrize("own", [True, False], ids=["its own evaluation given", "its own not evaluated yet"])
+def test_a_path_the_legs_follow_on_the_coarse_samples_only_is_not_returned(own: bool) -> None:
+    """The balanced path passes the coarse samples but not every sample: the plan's own is the
+    answer, its margin the one reported. Where the caller saved the plan's own full evaluation
+    (a real robot's balance does), the plan's own is evaluated on every sample then."""
     t, x, cart, zmp, h, lo, hi = _standing()
     full: list[float] = []
 
@@ -163,9 +167,11 @@ def test_a_path_the_legs_follow_on_the_coarse_samples_only_is_not_returned() -> 
                 raise TargetOutOfReach(2, int(np.argmax(moved - x)), 0.8 + full[-1], 0.82)
         return cart(moved, index)
 
-    moved, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), zmp, h, _NAMES)
-    assert full  # the balanced path was evaluated on every sample, and refused there
-    assert max(full) > 0.02
+    given = (zmp, h) if own else (None, None)
+    moved, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), *given, _NAMES)
+    assert full[0] > 0.02  # the balanced path was evaluated on every sample, and refused there
+    if not own:
+        assert full[-1] == 0.0  # ... then the plan's own, there
     np.testing.assert_array_equal(moved, x)  # the last path followed on every sample: the plan's own
     assert report.evaluations == 1
     assert report.margin == pytest.approx(float(np.min(np.minimum(zmp - lo, hi - zmp))), abs=1e-12)
@@ -191,28 +197,6 @@ def test_a_plan_not_yet_evaluated_on_every_sample_is_accepted_only_after_one_suc
     final, _ = cart(moved)
     assert float(np.min(np.minimum(final - lo, hi - final))) >= BALANCE_MARGIN
     assert report.margin == pytest.approx(float(np.min(np.minimum(final - lo, hi - final))), abs=1e-12)
-
-
-def test_without_the_plans_own_evaluation_a_step_refused_on_every_sample_reports_the_plans_own() -> None:
-    """The balanced path passes the coarse samples but not every sample, and the plan's own was
-    never evaluated on every sample: it is then, and its margin is the one reported."""
-    t, x, cart, zmp, _, lo, hi = _standing()
-    full: list[float] = []
-
-    def evaluate(moved: np.ndarray, index: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-        if index is None:
-            full.append(float(np.max(moved - x)))
-            if full[-1] > 0.02:
-                raise TargetOutOfReach(2, int(np.argmax(moved - x)), 0.8 + full[-1], 0.82)
-        return cart(moved, index)
-
-    moved, report = balance_hip(t, x, evaluate, _free_reach, (lo, hi), None, None, _NAMES)
-    assert full[0] > 0.02  # refused on every sample ...
-    assert full[-1] == 0.0  # ... then the plan's own evaluated there
-    np.testing.assert_array_equal(moved, x)
-    assert report.evaluations == 1
-    assert report.margin == pytest.approx(float(np.min(np.minimum(zmp - lo, hi - zmp))), abs=1e-12)
-    assert report.limit == "leg 2 reach (the IK)"
 
 
 def test_a_plan_the_legs_cannot_follow_on_every_sample_is_refused_with_the_iks_words() -> None:
