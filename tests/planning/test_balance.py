@@ -305,7 +305,7 @@ def test_a_one_mass_plan_the_legs_cannot_follow_is_refused_in_the_whole_body_iks
     plan (TALOS's rear ankle at its dorsiflexion limit after lift-off, on 0.20 x 0.35 m), the
     refusal is still the whole-body IK's on every sample, the same leg, sample and instant."""
     request = {"robot": {"name": "talos_legs"}, "strategies": ["brachistochrone"], "rate_hz": 250,
-               "stairs": {"rise": 0.20, "tread": 0.35}}  # fmt: skip
+               "stairs": {"rise": 0.20, "tread": 0.35}, "foot": {"theta_b_alternatives": []}}  # fmt: skip
     config = parse_request(request).to_config()
     assert config.balance == "multibody"
     ctx = planning_context(config)
@@ -316,6 +316,33 @@ def test_a_one_mass_plan_the_legs_cannot_follow_is_refused_in_the_whole_body_iks
         plan(config)
     assert (err.value.leg, err.value.index, err.value.time) == (own.value.leg, own.value.index, own.value.time)
     assert err.value.code == "infeasible"
+
+
+def test_where_the_coarse_start_fails_the_balance_starts_again_from_the_whole_body(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Where the legs cannot follow the one-mass plan on the coarse samples, its whole body is
+    evaluated on every sample; where that passes (the coarse samples' own failure), the balance
+    runs from it, the plan's own evaluation counted."""
+    import stairs.planning.strategy_balance as strategy_balance
+
+    original = strategy_balance._balance
+    given: list[bool] = []
+
+    def coarse_fails(*args: Any) -> Any:
+        given.append(args[3] is not None)  # the body of the one-mass plan, on every sample
+        if args[3] is None:
+            raise TargetOutOfReach(1, 0, 1.0, 0.9)
+        return original(*args)
+
+    monkeypatch.setattr(strategy_balance, "_balance", coarse_fails)
+    sp = plan(parse_request(BALANCED_REQUEST).to_config()).plans["circular"]
+    assert given[:2] == [False, True]  # the coarse start, then the one-mass plan's whole body ...
+    assert all(given[1:])  # ... as every lower rest's attempt has its own
+    assert sp.balance is not None
+    assert sp.balance.residual == 0.0
+    assert sp.balance.evaluations >= 2  # the plan's own, then the accepted path's
+    assert sp.metrics.zmp_margin_multibody >= BALANCE_MARGIN
 
 
 def test_balancing_moves_only_the_hip_along_x_and_keeps_the_feet(balanced: Plan) -> None:
