@@ -148,8 +148,8 @@ class WholeBodyIK:
         if ankle:
             lifted = self.robot.flexion[leg][2] * q[ankle[0]]  # > 0: toes lifted towards the shank
             hint = (
-                " (its dorsiflexion limit: the shank leans too far forward over the foot; in double support a "
-                "larger foot.theta_b lifts the heel further)"
+                " (its dorsiflexion limit: the shank leans too far forward over the foot; a larger "
+                "foot.theta_b pitches the foot further down at lift-off and early in the swing)"
                 if lifted > 0
                 else " (its plantar-flexion limit: the foot points down too far; a smaller foot.theta_l (its pitch "
                 "at touch-down) or foot.theta_b (at lift-off) keeps it flatter)"
