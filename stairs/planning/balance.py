@@ -45,7 +45,7 @@ class BalanceReport:
     Attributes:
         iterations: QP steps taken (0: the plan was balanced as it was).
         evaluations: full-model evaluations on every sample (the plan's own counted where the
-            caller made it: a real robot's plan saves it, 0.2 s on TALOS at 1 kHz).
+            caller made it: a real robot's plan saves it, 0.24 s on TALOS at 1 kHz).
         margin: least distance [m] of the multibody ZMP inside the support at the end.
         residual: how far [m] the margin falls short of :data:`BALANCE_MARGIN` (0: met; inf:
             the margin is met but the path passes one of the limits, named in ``limit``).

@@ -82,8 +82,8 @@ def balanced(
 
 def _first(name: str, ctx: PlanningContext, motion: HipMotion) -> _Balanced | InfeasiblePlan:
     """The balance at the strategy's own rest, started from the coarse samples (the one-mass
-    plan's whole body on every sample is not evaluated: 0.2 s of a TALOS plan at 1 kHz), or
-    what stopped the legs in it. Where they cannot follow the one-mass plan on the coarse
+    plan's whole body and multibody ZMP on every sample are not evaluated: 0.24 s of a TALOS
+    plan at 1 kHz), or what stopped the legs in it. Where they cannot follow the one-mass plan on the coarse
     samples, its whole body on every sample raises the refusal, naming the sample and the joint
     (at once where the path asks an ankle past its joint: the coarse samples would fail there
     first). Where they fail only between the coarse samples, the balance goes on: what it
