@@ -10,7 +10,7 @@ from stairs.exceptions import InfeasiblePlan
 from stairs.planning.gait import Step
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.stairs import Stairs
-from stairs.planning.swing import SwingPath, lift_off, swing_angles
+from stairs.planning.swing import SwingPath, foot_points, lift_off, swing_angles
 from stairs.planning.swing_fit import SwingShape, fit_swing
 from stairs.planning.time_law import smoothstep
 from stairs.robot.parameters import LegGeometry
@@ -59,6 +59,15 @@ class FeetTrajectory:
             self, ankle=self.ankle[:, index], sole=self.sole[:, index], toe=self.toe[:, index],
             contact=self.contact[:, index],
         )  # fmt: skip
+
+    def points(self, legs: tuple[LegGeometry, LegGeometry]) -> dict[str, np.ndarray]:
+        """Each foot's A, S and T (n, 2) [m] on its targets (``A1`` ... ``T2``, as the planar
+        model names them): where the feet are whatever the hip does."""
+        points: dict[str, np.ndarray] = {}
+        for k, leg in enumerate(legs):
+            ankle, sole, toe = np.moveaxis(foot_points(self.ankle[k], self.sole[k], self.toe[k], leg), 1, 0)
+            points |= {f"A{k + 1}": ankle, f"S{k + 1}": sole, f"T{k + 1}": toe}
+        return points
 
     @classmethod
     def plan(

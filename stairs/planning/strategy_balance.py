@@ -15,7 +15,7 @@ from stairs.planning.hip_motion import HipMotion, HipPose
 from stairs.planning.leg_limits import LegLimits
 from stairs.planning.metrics import support_interval
 from stairs.planning.planning_context import PlanningContext
-from stairs.planning.strategy_body import StrategyBody, hip_path, multibody, planar_points, strategy_body
+from stairs.planning.strategy_body import StrategyBody, hip_path, multibody, strategy_body
 
 __all__ = ["BALANCE_LOWERING", "balanced"]
 
@@ -133,9 +133,9 @@ def _balance(
     (:func:`~stairs.planning.balance.balance_hip`), from ``motion`` and its ``body``, CoM and
     multibody ZMP (None: not evaluated yet): the last path evaluated on every sample, its body,
     CoM, multibody ZMP and the report (``residual`` > 0: not balanced)."""
-    points = body.points if body is not None else planar_points(name, ctx, motion)
-    plane = ground_plane(points, ctx.feet.contact)
-    support = support_interval(points, ctx.feet.contact, ctx.robot.heel)  # the feet do not move
+    feet = ctx.feet.points(ctx.legs)  # the feet do not move with the hip
+    plane = ground_plane(feet, ctx.feet.contact)
+    support = support_interval(feet, ctx.feet.contact, ctx.robot.heel)
     latest: dict[str, tuple] = {"path": (motion, body, com, zmp)}
 
     def evaluate(x: np.ndarray, index: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:

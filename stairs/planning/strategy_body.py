@@ -18,7 +18,7 @@ from stairs.planning.rest_pose import rest_pose
 from stairs.robot.model import POINTS
 from stairs.robot.parameters import LegGeometry
 
-__all__ = ["StrategyBody", "hip_path", "multibody", "planar_points", "strategy_body"]
+__all__ = ["StrategyBody", "hip_path", "multibody", "strategy_body"]
 
 _MAX_LOWERING_PASSES = 30  # the rest pose moving back for the ankle asks more lowering: a slow fixed point
 
@@ -36,33 +36,18 @@ class StrategyBody(NamedTuple):
 def strategy_body(name: str, ctx: PlanningContext, motion: HipMotion) -> StrategyBody:
     """Leg IK, forward kinematics and the whole body for ``motion`` (the ik, kinematics and
     whole_body stages)."""
-    joints, iterations, residual, points, q_planar = _planar(name, ctx, motion)
-    try:
-        q_full = ctx.robot.whole_body(points, ctx.t, q_planar)
-    except RobotCannotFollow as err:
-        raise RobotCannotFollow(err.solver, err.leg, err.index, f"{name}: {err.problem}", err.time) from None
-    ctx.clock.lap("whole_body")
-    return StrategyBody(joints, iterations, residual, points, q_full)
-
-
-def planar_points(name: str, ctx: PlanningContext, motion: HipMotion) -> dict[str, np.ndarray]:
-    """The planar model's points (n, 3) [m] for ``motion``: the leg IK and kinematics alone
-    (where the feet are, for their support and ground plane, without the whole body's cost)."""
-    return _planar(name, ctx, motion)[3]
-
-
-def _planar(
-    name: str, ctx: PlanningContext, motion: HipMotion
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray], np.ndarray]:
-    """Joints, IK iterations and residuals, points and planar configuration (the ik and
-    kinematics stages)."""
     joints, iterations, residual = _leg_ik(name, ctx, motion)
     ctx.clock.lap("ik")
     q_planar = ctx.model.configuration(motion.hip, joints)
     xyz = ctx.model.points(q_planar)
     points = {p: xyz[:, i] for i, p in enumerate(POINTS)}
     ctx.clock.lap("kinematics")
-    return joints, iterations, residual, points, q_planar
+    try:
+        q_full = ctx.robot.whole_body(points, ctx.t, q_planar)
+    except RobotCannotFollow as err:
+        raise RobotCannotFollow(err.solver, err.leg, err.index, f"{name}: {err.problem}", err.time) from None
+    ctx.clock.lap("whole_body")
+    return StrategyBody(joints, iterations, residual, points, q_full)
 
 
 def multibody(ctx: PlanningContext, body: StrategyBody) -> tuple[np.ndarray, np.ndarray]:

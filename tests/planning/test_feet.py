@@ -11,6 +11,7 @@ from stairs.planning.feet import FLAT, TOE_PIVOT, FeetTrajectory
 from stairs.planning.gait import step_sequence
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.metrics import support_interval
+from stairs.planning.plan_result import Plan
 from stairs.planning.stairs import Stairs
 from stairs.planning.swing import foot_points
 from stairs.robot.parameters import LegGeometry
@@ -145,3 +146,14 @@ def test_with_a_heel_hold_the_support_holds_both_sides_of_the_rear_toe_while_the
             assert both.sum() == 1, step  # the touch-down sample
         else:
             assert both.sum() >= round(foot.heel_hold * 100), step  # the whole hold, 100 Hz
+
+
+def test_the_feet_points_on_their_targets_are_the_planned_bodys_own(default_plan: Plan) -> None:
+    """The balance takes the support and ground plane from the feet's targets, without the
+    body's IK: they are the planar model's points of a plan to its IK's residual."""
+    legs = (default_plan.robot.parameters.leg(1), default_plan.robot.parameters.leg(2))
+    feet = default_plan.feet.points(legs)
+    for sp in default_plan.plans.values():
+        residual = float(sp.ik_residual.max())
+        for name, xz in feet.items():
+            np.testing.assert_allclose(xz, sp.points[name], atol=residual + 1e-12)
