@@ -17,6 +17,7 @@ from stairs.service.limits import ServiceLimits
 from stairs.service.server import PlanningServer
 from stairs.service.zenoh_config import Topology
 from tests.service.zenoh_helpers import (
+    SLOW,
     accepted_slow_request,
     ask,
     client_session,
@@ -90,10 +91,10 @@ def test_the_client_moves_on_from_a_replica_that_is_shutting_down_busy_or_broken
 
 
 def test_a_retry_after_the_clients_timeout_joins_the_running_plan() -> None:
-    # The paper's per-instant networks take seconds for 4251 samples (0.9 ms each); a client
-    # that gives up after 1 s asks the same replica again and again, which plans once.
+    # The slow request takes seconds every time (SLOW); a client that gives up after 1 s asks
+    # the same replica again and again, which plans once.
     port = free_port()
-    request = {"stairs": {"steps": 1}, "rate_hz": 500, "strategies": ["circular"], "ik": "neural", "id": "slow-nn"}
+    request = {**SLOW, "id": "slow-nn"}
     with (
         replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "once", "--workers", "1"),
         client_session(port) as s,
@@ -103,7 +104,7 @@ def test_a_retry_after_the_clients_timeout_joins_the_running_plan() -> None:
         info = settled_info(s, "once")
     assert answer.replica == "once"
     assert answer.attempts >= 2
-    assert answer.result["plans"]["circular"]["ik"]["solver"] == "neural"
+    assert answer.result["plans"]["circular"]["ik"]["solver"] == "neural-paper"
     assert info["planned"] == 1
     assert info["served"] == answer.attempts  # every query got the answer, the timed-out ones too
     assert info["in_flight"] == 0

@@ -112,9 +112,12 @@ def wait_for_replicas(session: zenoh.Session, count: int, prefix: str = "stairs"
     return sorted(seen)
 
 
-SLOW = {"stairs": {"steps": 1}, "rate_hz": 500, "strategies": ["circular"], "ik": "neural"}
-"""A request that plans for seconds (the paper's networks, 4251 samples) and answers 3 MB: one a
-test can act on while it is planned, where the default plan (1-2 s) may be answered first."""
+SLOW = {"stairs": {"steps": 1}, "rate_hz": 50, "strategies": ["circular"], "ik": "neural-paper"}
+"""A request that plans for seconds every time: the paper's per-instant networks, trained one
+after another for its 426 samples and never cached (3.9 s measured, 2026-12-16): one a test can
+act on while it is planned, where the default plan (1-2 s) may be answered first. (The batched
+``neural`` networks at 500 Hz were used before: once cached on disk they plan in 0.7 s, and a
+test that needed seconds failed.)"""
 
 
 def ask(session: zenoh.Session, key: str, payload: object, timeout: float = 60.0) -> list[zenoh.Reply]:
