@@ -12,8 +12,10 @@ plantar-flexion limits, each knee bend within [0, its limit], the hip at or abov
 limit, and the hip no further behind the stance ankle than a bound swept from the heel's 2 cm
 margin (the planner's rule) backwards. A negative least violation is a pose that meets them all
 (its margin in rad). It tells how far the hip must sit behind the foot, where the joints alone
-would hold the pose: the rest of the way is the centre of mass (an upright torso keeps it near
-the hip; a torso leaning forward would bring it over the foot). Nothing is asserted: the
+would hold the pose. The last column is the centre of mass of the full model at that pose, torso
+upright (the project's whole-body IK puts the soles there, the base moved with the hip; the
+other joints at their neutral), ahead of the stance ankle and ahead of its heel: whether the
+robot's weight is over its foot where the hip is not. Nothing is asserted: the
 rest-pose optimiser (``stairs/planning/rest_pose.py``) and its tests hold the planner's own
 problem; this is the table docs/robots.md quotes.
 """
@@ -50,7 +52,8 @@ def main() -> None:
     args = parser.parse_args()
     from stairs.robot.real_robot import RealRobot
 
-    g = RealRobot.load(args.robot).geometry
+    robot = RealRobot.load(args.robot)
+    g = robot.geometry
     h, toe = g.ankle_height, g.foot_front
     squat = SQUAT_LIMIT * (g.thigh + g.shank + h)
     stance = (-TOE_SETBACK - toe, h)  # nosing at x = 0, the upper tread at z = 0
@@ -63,8 +66,9 @@ def main() -> None:
     )
     print()
     print("| hip at most behind the stance ankle [m] | least violation [rad] | landing pitch [rad] "
-          "| hip: ahead of the stance ankle / height [m] | stance / landing ankle [rad] | knees [rad] |")  # fmt: skip
-    print("|---|---|---|---|---|---|")
+          "| hip: ahead of the stance ankle / height [m] | stance / landing ankle [rad] | knees [rad] "
+          "| CoM ahead of the stance ankle / heel [m] |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|")
     for back in (g.foot_back - 0.02, g.foot_back, g.foot_back + 0.02, g.foot_back + 0.04, g.foot_back + 0.07):
         best: tuple | None = None
         for pitch in _PITCHES:
@@ -95,8 +99,37 @@ def main() -> None:
                     bend_l[i],
                 )
         v, pitch, ahead, height, a_s, a_l, k_s, k_l = best  # type: ignore[misc]
+        com = _com_ahead(robot, (stance[0] + ahead, height), stance, (args.tread - TOE_SETBACK, -args.rise), pitch)
+        where = "- (beyond a joint limit)" if com is None else f"{com:+.3f} / {com + g.foot_back:+.3f}"
         print(f"| {back:.3f} | {v:+.4f} | {pitch:.2f} | {ahead:.3f} / {height:.3f} | {a_s:.3f} / {a_l:.3f} "
-              f"| {k_s:.3f} / {k_l:.3f} |")  # fmt: skip
+              f"| {k_s:.3f} / {k_l:.3f} | {where} |")  # fmt: skip
+
+
+def _com_ahead(robot, hip: tuple[float, float], ankle: tuple[float, float], tip: tuple[float, float], pitch: float):
+    """The full model's CoM x [m] ahead of the stance ankle with the hip at ``hip``, the stance
+    foot flat under ``ankle`` and the landing foot's toe on ``tip``, pitched ``pitch`` toes
+    down [rad]; None where the whole-body IK cannot hold it within the joint limits."""
+    import pinocchio as pin
+
+    from stairs.exceptions import RobotCannotFollow
+    from stairs.robot.sole_targets import sole_targets
+    from stairs.robot.whole_body_ik import WholeBodyIK
+
+    g = robot.geometry
+    toe = g.foot_front
+    landing = np.array([tip[0] - toe * np.cos(pitch), tip[1] + toe * np.sin(pitch)])  # on the sole, under the ankle
+    points = {
+        "A1": np.array([[ankle[0], 0.0]]), "S1": np.array([[ankle[0] + toe, 0.0]]),
+        "A2": landing[None], "S2": np.array([tip]),
+    }  # fmt: skip
+    targets = sole_targets(points, g.leg_y, robot.sole_offsets)
+    base = np.array([[hip[0] - g.hip_offset[0], 0.0, hip[1] - g.hip_offset[1]]])
+    poses = ([pin.SE3(targets[0][0])], [pin.SE3(targets[1][0])])
+    try:
+        q = WholeBodyIK(robot).solve(base, poses, np.zeros(1)).q[0]
+    except RobotCannotFollow:
+        return None
+    return float(pin.centerOfMass(robot.model, robot.model.createData(), q)[0] - ankle[0])
 
 
 if __name__ == "__main__":
