@@ -74,12 +74,14 @@ def rest_pose(
     if geometry is None or (rule.height <= ceiling and _holds(rule, geometry, over_foot)):
         return rule
     margin = FOOT_MARGIN if over_foot is None else max(FOOT_MARGIN, over_foot)
-    problem = _RestProblem(stairs, legs, foot, timing, geometry, ceiling, margin)
-    start, worst = problem.grid_start(rule)
-    pose, status = problem.solve(rule, start)
-    if pose is None:
-        raise RestPoseInfeasible(stairs.rise, stairs.tread, status, *problem.report(worst))
-    return pose
+    wider = (False, True) if geometry.mass is not None else (False,)
+    for behind_heel in wider:
+        problem = _RestProblem(stairs, legs, foot, timing, geometry, ceiling, margin, behind_heel)
+        start, worst = problem.grid_start(rule)
+        pose, status = problem.solve(rule, start)
+        if pose is not None:
+            return pose
+    raise RestPoseInfeasible(stairs.rise, stairs.tread, status, *problem.report(worst))
 
 
 class _RestProblem:
@@ -87,7 +89,7 @@ class _RestProblem:
 
     def __init__(
         self, stairs: Stairs, legs: tuple[LegGeometry, LegGeometry], foot: FootParameters, timing: Timing,
-        geometry: SagittalGeometry, ceiling: float, foot_margin: float,
+        geometry: SagittalGeometry, ceiling: float, foot_margin: float, behind_heel: bool = False,
     ) -> None:  # fmt: skip
         self.g = geometry
         self.d, self.rise = stairs.tread, stairs.rise
@@ -95,7 +97,22 @@ class _RestProblem:
         for leg in legs:
             offset = lift_off(np.array([timing.t2]), leg, foot.landing(), timing)[0][0]
             self.landing.append((float(offset[0]), float(offset[1]), leg.reach_at_knee(KNEE_LIMIT)))
-        self.forward = (-geometry.foot_back + foot_margin, geometry.foot_front - foot_margin)
+        g = geometry
+        # The landing leg's real ankle at touch-down, from the stance ankle (f = 0) and sole
+        # (h = 0): its toe on the next tread's setback as the stance toe is on this one, the
+        # foot pitched toes-down at the landing pitch (the hip holds still at touch-down).
+        self.pitch = foot.landing().theta_b
+        c, s = math.cos(self.pitch), math.sin(self.pitch)
+        self.ankle = (
+            self.d + g.foot_front * (1.0 - c) + g.ankle_height * s, -self.rise + g.foot_front * s + g.ankle_height * c
+        )  # fmt: skip
+        # Behind the heel (the wider problem) the bound is on the CoM: the trunk and the legs
+        # may carry it over the foot with the hip behind it (G1); the hip's own box then
+        # reaches a thigh further back, for the grid, and the landing ankle, which a hip far
+        # behind stretches, is a constraint of its own.
+        self.behind_heel = behind_heel and g.mass is not None
+        self.heel = -g.foot_back + foot_margin
+        self.forward = (self.heel - (g.thigh if self.behind_heel else 0.0), g.foot_front - foot_margin)
         self.height = (SQUAT_LIMIT * min(leg.reach for leg in legs), min(ceiling, geometry.hip_height_max))
 
     def values(self, f: np.ndarray, h: np.ndarray) -> dict[str, tuple[np.ndarray, float, float]]:
@@ -113,6 +130,14 @@ class _RestProblem:
         out["stance ankle dorsiflexion [rad]"] = (lean, -g.ankle_plantarflexion, g.ankle_dorsiflexion - ANKLE_MARGIN)
         out["stance knee bend [rad]"] = (knee, KNEE_LIMIT, g.knee_limit)
         out["hip over the stance foot [m]"] = (f, *self.forward)
+        if self.behind_heel and g.mass is not None:
+            lean_l, _ = thigh_shank_angles(f - self.ankle[0], h - self.ankle[1], g)
+            plantar = g.ankle_plantarflexion - ANKLE_MARGIN
+            out["landing ankle plantar flexion [rad]"] = (self.pitch - lean_l, -np.inf, plantar)
+            knee_s = (g.shank * np.sin(lean), g.ankle_height + g.shank * np.cos(lean))
+            knee_l = (self.ankle[0] + g.shank * np.sin(lean_l), self.ankle[1] + g.shank * np.cos(lean_l))
+            com = g.mass.com_x((f, h), ((knee_s, (0.0, g.ankle_height), 0.0), (knee_l, self.ankle, self.pitch)))
+            out["CoM ahead of the stance heel [m]"] = (com, self.heel, np.inf)
         out["hip height [m]"] = (h, *self.height)
         return out
 
@@ -154,6 +179,21 @@ class _RestProblem:
         opti.minimize((f - rule.forward) ** 2 + (h - rule.height) ** 2)
         for ox, oz, reach in self.landing:
             opti.subject_to((f - self.d - ox) ** 2 + (h + self.rise - oz) ** 2 <= reach**2)
+        if self.behind_heel and g.mass is not None:
+            # The landing leg's chain from its ankle at touch-down, as the stance leg's below.
+            lean_l, back_l = opti.variable(), opti.variable()
+            opti.subject_to(f - self.ankle[0] == g.shank * ca.sin(lean_l) - g.thigh * ca.sin(back_l))
+            opti.subject_to(h - self.ankle[1] == g.shank * ca.cos(lean_l) + g.thigh * ca.cos(back_l))
+            opti.subject_to(self.pitch - lean_l <= g.ankle_plantarflexion - ANKLE_MARGIN)
+            opti.subject_to(lean_l + back_l >= 0.0)  # its knee forward, as the law of cosines has it
+            guess = self.values(np.array(begin.forward), np.array(begin.height))["landing ankle plantar flexion [rad]"]
+            landing = self.pitch - float(guess[0]) if np.isfinite(guess[0]) else -0.3
+            opti.set_initial(lean_l, landing)
+            opti.set_initial(back_l, 0.3 - landing)
+            knee_s = (g.shank * ca.sin(lean), g.ankle_height + g.shank * ca.cos(lean))
+            knee_l = (self.ankle[0] + g.shank * ca.sin(lean_l), self.ankle[1] + g.shank * ca.cos(lean_l))
+            com = g.mass.com_x((f, h), ((knee_s, (0.0, g.ankle_height), 0.0), (knee_l, self.ankle, self.pitch)))
+            opti.subject_to(com >= self.heel)
         opti.subject_to(f == g.shank * ca.sin(lean) - g.thigh * ca.sin(back))
         opti.subject_to(h - g.ankle_height == g.shank * ca.cos(lean) + g.thigh * ca.cos(back))
         opti.subject_to(opti.bounded(-g.ankle_plantarflexion, lean, g.ankle_dorsiflexion - ANKLE_MARGIN))

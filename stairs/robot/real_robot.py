@@ -18,6 +18,7 @@ from stairs.robot.parameters import BipedParameters, LegGeometry
 from stairs.robot.robot import Robot
 from stairs.robot.robot_description import RobotDescription
 from stairs.robot.sagittal_geometry import SagittalGeometry
+from stairs.robot.sagittal_mass import SagittalMass
 from stairs.robot.sole_targets import sole_targets
 from stairs.robot.urdf_text import UrdfText
 
@@ -281,6 +282,7 @@ def _measure(
         ankle_dorsiflexion=dorsi,
         ankle_plantarflexion=plantar,
         foot_reach=reach,
+        mass=SagittalMass.measure(model, model.createData(), legs, joint),
     )
     return {
         "foot_geometry": feet,

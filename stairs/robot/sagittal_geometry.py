@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from stairs.robot.sagittal_mass import SagittalMass
+
 __all__ = ["SagittalGeometry"]
 
 
@@ -28,6 +30,8 @@ class SagittalGeometry:
         foot_reach: farthest point of the foot geometry, in the sagittal plane, from the
             planar foot (the segment from the sole point under the ankle to the toe tip), in
             [m]: a real foot is at most this much nearer the stairs than the planar foot.
+        mass: where the robot's mass is, segment by segment (None: not measured, and the rest
+            pose then keeps the hip, not the CoM, over the stance foot).
     """
 
     thigh: float
@@ -43,3 +47,4 @@ class SagittalGeometry:
     ankle_dorsiflexion: float
     ankle_plantarflexion: float
     foot_reach: float
+    mass: SagittalMass | None = None

@@ -130,3 +130,76 @@ def test_the_planner_starts_from_the_held_rest_pose() -> None:
         plan(_config("g1", 0.14, 0.29))
     assert err.value.time is not None
     assert err.value.time > 0.0
+
+
+def test_a_rest_behind_the_heel_keeps_the_full_bodys_com_over_the_foot_and_both_ankles_in_limits() -> None:
+    """G1 on its default stairs, landing flat (theta_l 0): no hip over its foot holds its ankle,
+    but the wider problem rests the hip behind the heel, where the trunk and the legs carry the
+    CoM over the foot. Checked with Pinocchio: the whole-body IK puts both soles on their
+    touch-down targets within the real joint limits (it refuses otherwise), and the full
+    model's CoM is FOOT_MARGIN inside the heel."""
+    import pinocchio as pin
+
+    from stairs.planning.stairs import TOE_SETBACK
+    from stairs.robot.sole_targets import sole_targets
+    from stairs.robot.whole_body_ik import WholeBodyIK
+
+    config = parse_request({"robot": {"name": "g1"}, "foot": {"theta_l": 0.0}, "balance": "lipm"}).to_config()
+    rule, *rest = _problem(config)
+    robot, g = config.robot, config.robot.joint_geometry
+    pose = rest_pose(rule, *rest, g)
+    assert pose.forward < -g.foot_back + FOOT_MARGIN  # behind the hip's own bound
+    f, h = _stance_poses(config)
+    assert not np.any(_meets_the_rest(config, f, h))  # the hip's problem has no pose
+    # The touch-down: the stance sole flat with its toe at the setback, the landing sole flat on
+    # the next tread likewise, the hip at the pose (the nosing at x = 0, the tread at z = 0).
+    ankle = -TOE_SETBACK - g.foot_front
+    tread, rise = config.stairs().tread, config.stairs().rise
+    points = {
+        "A1": np.array([[ankle, 0.0]]), "S1": np.array([[ankle + g.foot_front, 0.0]]),
+        "A2": np.array([[ankle + tread, -rise]]), "S2": np.array([[ankle + tread + g.foot_front, -rise]]),
+    }  # fmt: skip
+    targets = sole_targets(points, g.leg_y, robot.sole_offsets)
+    hip = (ankle + pose.forward, pose.height)
+    base = np.array([[hip[0] - g.hip_offset[0], 0.0, hip[1] - g.hip_offset[1]]])
+    solution = WholeBodyIK(robot).solve(base, ([pin.SE3(targets[0][0])], [pin.SE3(targets[1][0])]), np.zeros(1))
+    q = solution.q[0]
+    assert np.all(q[7:] >= robot.model.lowerPositionLimit[7:])
+    assert np.all(q[7:] <= robot.model.upperPositionLimit[7:])
+    com = pin.centerOfMass(robot.model, robot.model.createData(), q)
+    assert com[0] - ankle >= -g.foot_back + FOOT_MARGIN - 1e-6
+
+
+def test_the_wider_problem_is_the_proof_where_it_too_has_no_pose() -> None:
+    """G1 landing at its lift-off pitch: the hip behind the heel does not help (the landing
+    ankle then plantar-flexes past its limit); the refusal names the wider problem's
+    constraints, and sampling the stance leg's own forward kinematics finds no pose that meets
+    them (the landing leg by the law of cosines, the CoM by the validated mass model)."""
+    from stairs.planning.leg_limits import thigh_shank_angles
+
+    config = _config("g1", 0.17, 0.29)
+    rule, stairs, legs, foot, timing = _problem(config)
+    g = config.robot.joint_geometry
+    with pytest.raises(RestPoseInfeasible) as err:
+        rest_pose(rule, stairs, legs, foot, timing, g)
+    assert {"CoM ahead of the stance heel [m]", "landing ankle plantar flexion [rad]"} <= set(err.value.values)
+    f, h = _stance_poses(config)
+    pitch = foot.landing().theta_b
+    c, s = np.cos(pitch), np.sin(pitch)
+    landing = (
+        stairs.tread + g.foot_front * (1 - c) + g.ankle_height * s,
+        -stairs.rise + g.foot_front * s + g.ankle_height * c,
+    )
+    lean_l, _ = thigh_shank_angles(f - landing[0], h - landing[1], g)
+    ok = pitch - lean_l <= g.ankle_plantarflexion - ANKLE_MARGIN  # NaN (out of reach) is False
+    ok &= h >= SQUAT_LIMIT * min(leg.reach for leg in legs)
+    ok &= f <= g.foot_front - FOOT_MARGIN
+    for leg in legs:
+        offset = lift_off(np.array([timing.t2]), leg, foot.landing(), timing)[0][0]
+        ok &= np.hypot(f - stairs.tread - offset[0], h + stairs.rise - offset[1]) <= leg.reach_at_knee(KNEE_LIMIT)
+    lean, _ = thigh_shank_angles(f, h - g.ankle_height, g)
+    knee_s = (g.shank * np.sin(lean), g.ankle_height + g.shank * np.cos(lean))
+    knee_l = (landing[0] + g.shank * np.sin(lean_l), landing[1] + g.shank * np.cos(lean_l))
+    com = g.mass.com_x((f, h), ((knee_s, (0.0, g.ankle_height), 0.0), (knee_l, landing, pitch)))
+    ok &= com >= -g.foot_back + FOOT_MARGIN
+    assert not np.any(ok)
