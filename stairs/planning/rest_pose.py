@@ -24,7 +24,8 @@ motion between rests moves the hip, and the whole-body IK needs room to follow).
 
 FOOT_MARGIN = 0.02
 """[m] the hip at rest stays this far inside the stance foot's length (heel to toe), so that
-the standing robot's weight is over its foot."""
+the standing robot's weight is over its foot; in the wider problem, where no such hip fits, the
+full model's CoM stays this far inside the heel instead."""
 
 BALANCED_FOOT_MARGIN = 0.045
 """[m] where a real robot's plan is balanced for the full body (``multibody``), its hip at rest
@@ -66,10 +67,18 @@ def rest_pose(
     With ``over_foot`` [m] (the ``multibody`` balance: :data:`BALANCED_FOOT_MARGIN`) the rule
     is kept only where its hip is that far inside the stance foot too, and the NLP keeps it so.
 
+    Where that problem has no pose and the robot's mass is measured (``geometry.mass``), a wider
+    one: the full model's CoM at the touch-down pose (:class:`~stairs.robot.sagittal_mass.SagittalMass`,
+    closed form) the same margin inside the heel in place of the hip, the hip free to rest up to
+    a thigh behind it, and the landing leg's real ankle at touch-down (its toe on the next
+    tread's setback, the foot at the landing pitch) within its plantar flexion less
+    :data:`ANKLE_MARGIN`. It holds the touch-down instant only; the step between rests is the
+    whole-body IK's and the balance's to check.
+
     Raises RestPoseInfeasible where no pose of the grid meets them and IPOPT (from the rule)
-    finds none either, with its status and each constraint's value at the grid's least
-    violating pose: the proof, to the grid's 2 mm, that this gait cannot hold the robot on
-    these stairs.
+    finds none either (in the wider problem too, where there is one), with its status and each
+    constraint's value at the grid's least violating pose: the proof, to the grid's 2 mm, that
+    this gait cannot hold the robot on these stairs.
     """
     if geometry is None or (rule.height <= ceiling and _holds(rule, geometry, over_foot)):
         return rule
@@ -185,11 +194,13 @@ class _RestProblem:
             opti.subject_to(f - self.ankle[0] == g.shank * ca.sin(lean_l) - g.thigh * ca.sin(back_l))
             opti.subject_to(h - self.ankle[1] == g.shank * ca.cos(lean_l) + g.thigh * ca.cos(back_l))
             opti.subject_to(self.pitch - lean_l <= g.ankle_plantarflexion - ANKLE_MARGIN)
-            opti.subject_to(lean_l + back_l >= 0.0)  # its knee forward, as the law of cosines has it
-            guess = self.values(np.array(begin.forward), np.array(begin.height))["landing ankle plantar flexion [rad]"]
-            landing = self.pitch - float(guess[0]) if np.isfinite(guess[0]) else -0.3
-            opti.set_initial(lean_l, landing)
-            opti.set_initial(back_l, 0.3 - landing)
+            # Its knee forward, as the law of cosines has it, within the joint's bend.
+            opti.subject_to(opti.bounded(0.0, lean_l + back_l, g.knee_limit))
+            guess_lean, guess_knee = thigh_shank_angles(
+                np.array(begin.forward - self.ankle[0]), np.array(begin.height - self.ankle[1]), g, clip=True
+            )
+            opti.set_initial(lean_l, float(guess_lean))
+            opti.set_initial(back_l, float(guess_knee - guess_lean))
             knee_s = (g.shank * ca.sin(lean), g.ankle_height + g.shank * ca.cos(lean))
             knee_l = (self.ankle[0] + g.shank * ca.sin(lean_l), self.ankle[1] + g.shank * ca.cos(lean_l))
             com = g.mass.com_x((f, h), ((knee_s, (0.0, g.ankle_height), 0.0), (knee_l, self.ankle, self.pitch)))

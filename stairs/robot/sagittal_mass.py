@@ -27,8 +27,10 @@ class SegmentMass:
 
 @dataclass(frozen=True)
 class SagittalMass:
-    """Where a biped's mass is, segment by segment, from Pinocchio's subtree centres of mass at
-    the neutral pose (both legs averaged: they mirror each other across the sagittal plane).
+    """Where a biped's mass is, segment by segment, from Pinocchio's bodies at the neutral pose
+    (both legs averaged, as the rest of :class:`~stairs.robot.sagittal_geometry.SagittalGeometry`
+    is: exact where they mirror each other across the sagittal plane, as every catalogue robot's
+    do).
 
     The trunk is everything the hip pitch joints do not carry, from the hip point (the mean of the hip pitch joints),
     upright; a thigh runs from its hip pitch joint to its knee, a shank from the knee to the ankle
@@ -60,15 +62,19 @@ class SagittalMass:
             bodies = list(model.subtrees[joint(jname)])
             masses = np.array([model.inertias[i].mass for i in bodies])
             coms = np.array([data.oMi[i].act(model.inertias[i].lever) for i in bodies])[:, [0, 2]]
-            return float(masses.sum()), masses @ coms / masses.sum()
+            total = float(masses.sum())
+            return total, masses @ coms / total if total > 0.0 else np.zeros(2)
 
         def at(jname: str) -> np.ndarray:
             return np.asarray(data.oMi[joint(jname)].translation)[[0, 2]]
 
         def less(a: tuple[float, np.ndarray], b: tuple[float, np.ndarray]) -> tuple[float, np.ndarray]:
-            return a[0] - b[0], (a[0] * a[1] - b[0] * b[1]) / (a[0] - b[0])
+            mass = a[0] - b[0]
+            return mass, (a[0] * a[1] - b[0] * b[1]) / mass if mass > 0.0 else np.zeros(2)
 
         def link(mass: tuple[float, np.ndarray], upper: np.ndarray, lower: np.ndarray) -> SegmentMass:
+            if mass[0] <= 0.0:  # a massless segment adds nothing wherever it is
+                return SegmentMass(0.0, 0.0, 0.0)
             e_up = (upper - lower) / np.linalg.norm(upper - lower)
             e_forward = np.array([e_up[1], -e_up[0]])
             d = mass[1] - upper

@@ -173,8 +173,9 @@ def test_a_rest_behind_the_heel_keeps_the_full_bodys_com_over_the_foot_and_both_
 def test_the_wider_problem_is_the_proof_where_it_too_has_no_pose() -> None:
     """G1 landing at its lift-off pitch: the hip behind the heel does not help (the landing
     ankle then plantar-flexes past its limit); the refusal names the wider problem's
-    constraints, and sampling the stance leg's own forward kinematics finds no pose that meets
-    them (the landing leg by the law of cosines, the CoM by the validated mass model)."""
+    constraints, and sampling the stance leg's own forward kinematics finds poses that the hip's
+    box, the squat limit and the landing reach allow, but none that the landing leg's ankle (by
+    the law of cosines) allows as well."""
     from stairs.planning.leg_limits import thigh_shank_angles
 
     config = _config("g1", 0.17, 0.29)
@@ -184,6 +185,11 @@ def test_the_wider_problem_is_the_proof_where_it_too_has_no_pose() -> None:
         rest_pose(rule, stairs, legs, foot, timing, g)
     assert {"CoM ahead of the stance heel [m]", "landing ankle plantar flexion [rad]"} <= set(err.value.values)
     f, h = _stance_poses(config)
+    ok = (h >= SQUAT_LIMIT * min(leg.reach for leg in legs)) & (f <= g.foot_front - FOOT_MARGIN)
+    for leg in legs:
+        offset = lift_off(np.array([timing.t2]), leg, foot.landing(), timing)[0][0]
+        ok &= np.hypot(f - stairs.tread - offset[0], h + stairs.rise - offset[1]) <= leg.reach_at_knee(KNEE_LIMIT)
+    assert np.any(ok)  # the landing ankle is what rules them out
     pitch = foot.landing().theta_b
     c, s = np.cos(pitch), np.sin(pitch)
     landing = (
@@ -191,15 +197,42 @@ def test_the_wider_problem_is_the_proof_where_it_too_has_no_pose() -> None:
         -stairs.rise + g.foot_front * s + g.ankle_height * c,
     )
     lean_l, _ = thigh_shank_angles(f - landing[0], h - landing[1], g)
-    ok = pitch - lean_l <= g.ankle_plantarflexion - ANKLE_MARGIN  # NaN (out of reach) is False
-    ok &= h >= SQUAT_LIMIT * min(leg.reach for leg in legs)
-    ok &= f <= g.foot_front - FOOT_MARGIN
-    for leg in legs:
-        offset = lift_off(np.array([timing.t2]), leg, foot.landing(), timing)[0][0]
-        ok &= np.hypot(f - stairs.tread - offset[0], h + stairs.rise - offset[1]) <= leg.reach_at_knee(KNEE_LIMIT)
-    lean, _ = thigh_shank_angles(f, h - g.ankle_height, g)
-    knee_s = (g.shank * np.sin(lean), g.ankle_height + g.shank * np.cos(lean))
-    knee_l = (landing[0] + g.shank * np.sin(lean_l), landing[1] + g.shank * np.cos(lean_l))
-    com = g.mass.com_x((f, h), ((knee_s, (0.0, g.ankle_height), 0.0), (knee_l, landing, pitch)))
-    ok &= com >= -g.foot_back + FOOT_MARGIN
-    assert not np.any(ok)
+    assert not np.any(ok & (pitch - lean_l <= g.ankle_plantarflexion - ANKLE_MARGIN))  # NaN (out of reach) is False
+
+
+def test_the_wider_problems_com_and_landing_ankle_are_the_whole_bodys() -> None:
+    """The wider problem's closed forms at its own pose, G1 landing pitched 0.1 rad on 0.17 x
+    0.27 m: the CoM ahead of the stance ankle and the landing ankle's plantar flexion equal
+    Pinocchio's CoM and the ankle joint of the whole-body IK that puts both soles on their
+    touch-down targets (the landing one pitched about its toe on the next tread's setback)."""
+    import pinocchio as pin
+
+    from stairs.planning.rest_pose import _RestProblem
+    from stairs.planning.stairs import TOE_SETBACK
+    from stairs.robot.sole_targets import sole_targets
+    from stairs.robot.whole_body_ik import WholeBodyIK
+
+    request = {"robot": {"name": "g1"}, "stairs": {"rise": 0.17, "tread": 0.27}, "foot": {"theta_l": 0.1}}
+    config = parse_request({**request, "balance": "lipm"}).to_config()
+    rule, stairs, legs, foot, timing = _problem(config)
+    robot, g = config.robot, config.robot.joint_geometry
+    pose = rest_pose(rule, stairs, legs, foot, timing, g)
+    assert pose.forward < -g.foot_back + FOOT_MARGIN  # the wider problem's pose
+    values = _RestProblem(stairs, legs, foot, timing, g, np.inf, FOOT_MARGIN, True).values(
+        np.array(pose.forward), np.array(pose.height)
+    )
+    pitch = 0.1
+    ankle, tip = -TOE_SETBACK - g.foot_front, np.array([stairs.tread - TOE_SETBACK, -stairs.rise])
+    points = {
+        "A1": np.array([[ankle, 0.0]]), "S1": np.array([[ankle + g.foot_front, 0.0]]),
+        "A2": (tip - g.foot_front * np.array([np.cos(pitch), -np.sin(pitch)]))[None], "S2": tip[None],
+    }  # fmt: skip
+    targets = sole_targets(points, g.leg_y, robot.sole_offsets)
+    base = np.array([[ankle + pose.forward - g.hip_offset[0], 0.0, pose.height - g.hip_offset[1]]])
+    poses = ([pin.SE3(targets[0][0])], [pin.SE3(targets[1][0])])
+    q = WholeBodyIK(robot).solve(base, poses, np.zeros(1)).q[0]
+    com = pin.centerOfMass(robot.model, robot.model.createData(), q)
+    assert float(values["CoM ahead of the stance heel [m]"][0]) == pytest.approx(com[0] - ankle, abs=1e-6)
+    landing_ankle = robot.model.joints[robot.model.getJointId(robot.description.legs[1].ankle)].idx_q
+    plantar = -robot.flexion[1][2] * q[landing_ankle]  # the flexion sign lifts the toes
+    assert float(values["landing ankle plantar flexion [rad]"][0]) == pytest.approx(plantar, abs=1e-6)
