@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -15,6 +16,7 @@ from stairs.planning.stairs import Stairs
 from stairs.planning.swing import lift_off
 from stairs.robot.parameters import LegGeometry
 from stairs.robot.sagittal_geometry import SagittalGeometry
+from stairs.robot.sagittal_mass import SagittalMass
 
 __all__ = ["ANKLE_MARGIN", "BALANCED_FOOT_MARGIN", "FOOT_MARGIN", "rest_pose"]
 
@@ -119,9 +121,9 @@ class _RestProblem:
         # may carry it over the foot with the hip behind it (G1); the hip's own box then
         # reaches a thigh further back, for the grid, and the landing ankle, which a hip far
         # behind stretches, is a constraint of its own.
-        self.behind_heel = behind_heel and g.mass is not None
+        self.mass = g.mass if behind_heel else None  # the wider problem's, where the mass is measured
         self.heel = -g.foot_back + foot_margin
-        self.forward = (self.heel - (g.thigh if self.behind_heel else 0.0), g.foot_front - foot_margin)
+        self.forward = (self.heel - (g.thigh if self.mass is not None else 0.0), g.foot_front - foot_margin)
         self.height = (SQUAT_LIMIT * min(leg.reach for leg in legs), min(ceiling, geometry.hip_height_max))
 
     def values(self, f: np.ndarray, h: np.ndarray) -> dict[str, tuple[np.ndarray, float, float]]:
@@ -139,16 +141,23 @@ class _RestProblem:
         out["stance ankle dorsiflexion [rad]"] = (lean, -g.ankle_plantarflexion, g.ankle_dorsiflexion - ANKLE_MARGIN)
         out["stance knee bend [rad]"] = (knee, KNEE_LIMIT, g.knee_limit)
         out["hip over the stance foot [m]"] = (f, *self.forward)
-        if self.behind_heel and g.mass is not None:
+        if self.mass is not None:
             lean_l, _ = thigh_shank_angles(f - self.ankle[0], h - self.ankle[1], g)
             plantar = g.ankle_plantarflexion - ANKLE_MARGIN
             out["landing ankle plantar flexion [rad]"] = (self.pitch - lean_l, -np.inf, plantar)
-            knee_s = (g.shank * np.sin(lean), g.ankle_height + g.shank * np.cos(lean))
-            knee_l = (self.ankle[0] + g.shank * np.sin(lean_l), self.ankle[1] + g.shank * np.cos(lean_l))
-            com = g.mass.com_x((f, h), ((knee_s, (0.0, g.ankle_height), 0.0), (knee_l, self.ankle, self.pitch)))
+            com = self._com(self.mass, f, h, lean, lean_l, np)
             out["CoM ahead of the stance heel [m]"] = (com, self.heel, np.inf)
         out["hip height [m]"] = (h, *self.height)
         return out
+
+    def _com(self, mass: SagittalMass, f: Any, h: Any, lean: Any, lean_l: Any, ops: Any) -> Any:
+        """The full model's CoM x [m] from the stance ankle at the touch-down pose: the hip at
+        (f, h), the stance and landing shanks leaning ``lean``, ``lean_l`` [rad] from their
+        ankles (numbers with ``ops`` = numpy, CasADi expressions with ``ops`` = casadi)."""
+        g = self.g
+        knee_s = (g.shank * ops.sin(lean), g.ankle_height + g.shank * ops.cos(lean))
+        knee_l = (self.ankle[0] + g.shank * ops.sin(lean_l), self.ankle[1] + g.shank * ops.cos(lean_l))
+        return mass.com_x((f, h), ((knee_s, (0.0, g.ankle_height), 0.0), (knee_l, self.ankle, self.pitch)))
 
     def violation(self, f: np.ndarray, h: np.ndarray) -> np.ndarray:
         """The largest violation of any constraint (inf where the stance leg cannot reach)."""
@@ -188,7 +197,7 @@ class _RestProblem:
         opti.minimize((f - rule.forward) ** 2 + (h - rule.height) ** 2)
         for ox, oz, reach in self.landing:
             opti.subject_to((f - self.d - ox) ** 2 + (h + self.rise - oz) ** 2 <= reach**2)
-        if self.behind_heel and g.mass is not None:
+        if self.mass is not None:
             # The landing leg's chain from its ankle at touch-down, as the stance leg's below.
             lean_l, back_l = opti.variable(), opti.variable()
             opti.subject_to(f - self.ankle[0] == g.shank * ca.sin(lean_l) - g.thigh * ca.sin(back_l))
@@ -201,10 +210,7 @@ class _RestProblem:
             )
             opti.set_initial(lean_l, float(guess_lean))
             opti.set_initial(back_l, float(guess_knee - guess_lean))
-            knee_s = (g.shank * ca.sin(lean), g.ankle_height + g.shank * ca.cos(lean))
-            knee_l = (self.ankle[0] + g.shank * ca.sin(lean_l), self.ankle[1] + g.shank * ca.cos(lean_l))
-            com = g.mass.com_x((f, h), ((knee_s, (0.0, g.ankle_height), 0.0), (knee_l, self.ankle, self.pitch)))
-            opti.subject_to(com >= self.heel)
+            opti.subject_to(self._com(self.mass, f, h, lean, lean_l, ca) >= self.heel)
         opti.subject_to(f == g.shank * ca.sin(lean) - g.thigh * ca.sin(back))
         opti.subject_to(h - g.ankle_height == g.shank * ca.cos(lean) + g.thigh * ca.cos(back))
         opti.subject_to(opti.bounded(-g.ankle_plantarflexion, lean, g.ankle_dorsiflexion - ANKLE_MARGIN))

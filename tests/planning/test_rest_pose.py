@@ -7,6 +7,7 @@ import pytest
 
 from stairs.exceptions import RestPoseInfeasible
 from stairs.planning.adaptive_height import KNEE_LIMIT, SQUAT_LIMIT, adaptive_pose
+from stairs.planning.hip_motion import HipPose
 from stairs.planning.planner_config import PlannerConfig
 from stairs.planning.request import parse_request
 from stairs.planning.rest_pose import ANKLE_MARGIN, BALANCED_FOOT_MARGIN, FOOT_MARGIN, rest_pose
@@ -55,6 +56,29 @@ def _meets_the_rest(
         distance = np.hypot(f - stairs.tread - offset[0], h + stairs.rise - offset[1])
         ok &= distance <= leg.reach_at_knee(KNEE_LIMIT) + slack
     return ok
+
+
+def _touch_down(config: PlannerConfig, pose: HipPose, pitch: float) -> tuple[np.ndarray, float]:
+    """The whole-body IK's q at the touch-down with the hip at ``pose``: the stance sole flat
+    with its toe at the setback, the landing sole's toe on the next tread's setback, pitched
+    toes-down ``pitch`` [rad] (the nosing at x = 0, the tread at z = 0); and the stance ankle's
+    x [m]. The IK refuses a pose beyond the robot's joint limits."""
+    import pinocchio as pin
+
+    from stairs.planning.stairs import TOE_SETBACK
+    from stairs.robot.sole_targets import sole_targets
+    from stairs.robot.whole_body_ik import WholeBodyIK
+
+    robot, g, stairs = config.robot, config.robot.joint_geometry, config.stairs()
+    ankle, tip = -TOE_SETBACK - g.foot_front, np.array([stairs.tread - TOE_SETBACK, -stairs.rise])
+    points = {
+        "A1": np.array([[ankle, 0.0]]), "S1": np.array([[ankle + g.foot_front, 0.0]]),
+        "A2": (tip - g.foot_front * np.array([np.cos(pitch), -np.sin(pitch)]))[None], "S2": tip[None],
+    }  # fmt: skip
+    targets = sole_targets(points, g.leg_y, robot.sole_offsets)
+    base = np.array([[ankle + pose.forward - g.hip_offset[0], 0.0, pose.height - g.hip_offset[1]]])
+    poses = ([pin.SE3(targets[0][0])], [pin.SE3(targets[1][0])])
+    return WholeBodyIK(robot).solve(base, poses, np.zeros(1)).q[0], ankle
 
 
 def test_a_rest_pose_the_robot_holds_is_the_papers_rule_unchanged() -> None:
@@ -140,10 +164,6 @@ def test_a_rest_behind_the_heel_keeps_the_full_bodys_com_over_the_foot_and_both_
     model's CoM is FOOT_MARGIN inside the heel."""
     import pinocchio as pin
 
-    from stairs.planning.stairs import TOE_SETBACK
-    from stairs.robot.sole_targets import sole_targets
-    from stairs.robot.whole_body_ik import WholeBodyIK
-
     config = parse_request({"robot": {"name": "g1"}, "foot": {"theta_l": 0.0}, "balance": "lipm"}).to_config()
     rule, *rest = _problem(config)
     robot, g = config.robot, config.robot.joint_geometry
@@ -151,19 +171,7 @@ def test_a_rest_behind_the_heel_keeps_the_full_bodys_com_over_the_foot_and_both_
     assert pose.forward < -g.foot_back + FOOT_MARGIN  # behind the hip's own bound
     f, h = _stance_poses(config)
     assert not np.any(_meets_the_rest(config, f, h))  # the hip's problem has no pose
-    # The touch-down: the stance sole flat with its toe at the setback, the landing sole flat on
-    # the next tread likewise, the hip at the pose (the nosing at x = 0, the tread at z = 0).
-    ankle = -TOE_SETBACK - g.foot_front
-    tread, rise = config.stairs().tread, config.stairs().rise
-    points = {
-        "A1": np.array([[ankle, 0.0]]), "S1": np.array([[ankle + g.foot_front, 0.0]]),
-        "A2": np.array([[ankle + tread, -rise]]), "S2": np.array([[ankle + tread + g.foot_front, -rise]]),
-    }  # fmt: skip
-    targets = sole_targets(points, g.leg_y, robot.sole_offsets)
-    hip = (ankle + pose.forward, pose.height)
-    base = np.array([[hip[0] - g.hip_offset[0], 0.0, hip[1] - g.hip_offset[1]]])
-    solution = WholeBodyIK(robot).solve(base, ([pin.SE3(targets[0][0])], [pin.SE3(targets[1][0])]), np.zeros(1))
-    q = solution.q[0]
+    q, ankle = _touch_down(config, pose, 0.0)
     assert np.all(q[7:] >= robot.model.lowerPositionLimit[7:])
     assert np.all(q[7:] <= robot.model.upperPositionLimit[7:])
     com = pin.centerOfMass(robot.model, robot.model.createData(), q)
@@ -208,9 +216,6 @@ def test_the_wider_problems_com_and_landing_ankle_are_the_whole_bodys() -> None:
     import pinocchio as pin
 
     from stairs.planning.rest_pose import _RestProblem
-    from stairs.planning.stairs import TOE_SETBACK
-    from stairs.robot.sole_targets import sole_targets
-    from stairs.robot.whole_body_ik import WholeBodyIK
 
     request = {"robot": {"name": "g1"}, "stairs": {"rise": 0.17, "tread": 0.27}, "foot": {"theta_l": 0.1}}
     config = parse_request({**request, "balance": "lipm"}).to_config()
@@ -221,16 +226,7 @@ def test_the_wider_problems_com_and_landing_ankle_are_the_whole_bodys() -> None:
     values = _RestProblem(stairs, legs, foot, timing, g, np.inf, FOOT_MARGIN, True).values(
         np.array(pose.forward), np.array(pose.height)
     )
-    pitch = 0.1
-    ankle, tip = -TOE_SETBACK - g.foot_front, np.array([stairs.tread - TOE_SETBACK, -stairs.rise])
-    points = {
-        "A1": np.array([[ankle, 0.0]]), "S1": np.array([[ankle + g.foot_front, 0.0]]),
-        "A2": (tip - g.foot_front * np.array([np.cos(pitch), -np.sin(pitch)]))[None], "S2": tip[None],
-    }  # fmt: skip
-    targets = sole_targets(points, g.leg_y, robot.sole_offsets)
-    base = np.array([[ankle + pose.forward - g.hip_offset[0], 0.0, pose.height - g.hip_offset[1]]])
-    poses = ([pin.SE3(targets[0][0])], [pin.SE3(targets[1][0])])
-    q = WholeBodyIK(robot).solve(base, poses, np.zeros(1)).q[0]
+    q, ankle = _touch_down(config, pose, 0.1)
     com = pin.centerOfMass(robot.model, robot.model.createData(), q)
     assert float(values["CoM ahead of the stance heel [m]"][0]) == pytest.approx(com[0] - ankle, abs=1e-6)
     landing_ankle = robot.model.joints[robot.model.getJointId(robot.description.legs[1].ankle)].idx_q
