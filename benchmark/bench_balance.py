@@ -1,7 +1,7 @@
 """The multibody balance over a grid of stairs per robot: margins, outcome and time, side by side.
 
 Run: .venv/bin/python benchmark/bench_balance.py [--robots paper_toe_foot talos_legs ...]
-     [--rises 0.12 0.16 0.20] [--treads 0.25 0.30 0.35] [--strategy brachistochrone]
+     [--rises 0.12 0.16 0.20] [--treads 0.25 0.30 0.35] [--strategy brachistochrone] [--t-lower 1.5]
 
 For every robot and stair set (three steps, 1 kHz, the robot's default IK) it plans the one-mass
 plan (``lipm``) and the balanced one (``multibody``) and prints a markdown table: the multibody
@@ -10,7 +10,8 @@ balance's QP steps and full evaluations, the wall time of each plan (after an un
 warms the process's caches: swing fits, networks), the lift-off pitch planned where the robot's
 own was refused and one of its ``foot.theta_b_alternatives`` planned, and for a refusal its
 code, field and reason (which sample, which constraint). Nothing is asserted: the tests hold the
-properties; this is the table docs/robots.md quotes.
+properties; this is the table docs/robots.md quotes. ``--t-lower`` plans every request with
+``timing.t_lower`` [s] (the hip's height held until then, see docs/model.md).
 """
 
 from __future__ import annotations
@@ -26,12 +27,14 @@ from stairs.planning.request import parse_request
 from stairs.robot.catalogue import PAPER_ROBOT
 
 
-def _request(robot: str, rise: float, tread: float, strategy: str, balance: str) -> dict:
+def _request(robot: str, rise: float, tread: float, strategy: str, balance: str, t_lower: float | None) -> dict:
     request: dict = {
         "stairs": {"rise": rise, "tread": tread},
         "strategies": [strategy],
         "balance": balance,
     }
+    if t_lower is not None:
+        request["timing"] = {"t_lower": t_lower}
     if robot != PAPER_ROBOT:
         request["robot"] = {"name": robot}
     return request
@@ -59,8 +62,10 @@ def main() -> None:
     parser.add_argument("--rises", nargs="+", type=float, default=[0.12, 0.16, 0.20])
     parser.add_argument("--treads", nargs="+", type=float, default=[0.25, 0.30, 0.35])
     parser.add_argument("--strategy", default="brachistochrone")
+    parser.add_argument("--t-lower", type=float, default=None, help="timing.t_lower [s] of every request")
     args = parser.parse_args()
-    print(f"machine: {cpu_name()}; strategy {args.strategy}, three steps, 1 kHz")
+    lowering = "" if args.t_lower is None else f", timing.t_lower {args.t_lower:g} s"
+    print(f"machine: {cpu_name()}; strategy {args.strategy}, three steps, 1 kHz{lowering}")
     print()
     print(
         "| robot | rise x tread [m] | lipm: multibody margin [m] | multibody: margin [m] | QP steps / full evaluations "
@@ -70,9 +75,9 @@ def main() -> None:
     for robot in args.robots:
         for rise in args.rises:
             for tread in args.treads:
-                _run(_request(robot, rise, tread, args.strategy, "lipm"))  # warm: swing fits, networks
-                t_lipm, out_lipm, one = _run(_request(robot, rise, tread, args.strategy, "lipm"))
-                t_mb, out_mb, balanced = _run(_request(robot, rise, tread, args.strategy, "multibody"))
+                _run(_request(robot, rise, tread, args.strategy, "lipm", args.t_lower))  # warm: swing fits, networks
+                t_lipm, out_lipm, one = _run(_request(robot, rise, tread, args.strategy, "lipm", args.t_lower))
+                t_mb, out_mb, balanced = _run(_request(robot, rise, tread, args.strategy, "multibody", args.t_lower))
                 lipm_margin = f"{one.metrics.zmp_margin_multibody:.4f}" if one is not None else out_lipm[:60]
                 if balanced is not None and balanced.balance is not None:
                     report = balanced.balance

@@ -35,6 +35,12 @@ class Timing:
         t2: end of the toe rotation about T: lift-off, end of double support.
         t_stop: end of the hip motion (ZMP cubic and pendulum).
         t3: touch-down of the swing toe on its new tread: end of the step.
+        t_lower: when the hip starts to lower (not in the paper): None, from the step's start
+            with its forward motion (the paper's); a time in (0, t_stop), the hip's height holds
+            until then and the strategy's curve is run through over the rest of the forward
+            motion (:meth:`~stairs.planning.hip_motion.HipMotion.plan`). At t2 the rear foot
+            lifts off under a hip still at its rest height, as people descend stairs: a short
+            leg (G1's) folds past its joints' limits under a hip lowered from the start.
     """
 
     t1: float = 1.00
@@ -42,6 +48,7 @@ class Timing:
     t2: float = 1.50
     t_stop: float = 3.00
     t3: float = 3.50
+    t_lower: float | None = None
 
     def __post_init__(self) -> None:
         names = ("t1", "tp", "t2", "t_stop", "t3")
@@ -56,6 +63,12 @@ class Timing:
                     f"must be later than timing.{a} ({va} s), got {vb} s: the instants must be "
                     "strictly increasing, t1 < tp < t2 < t_stop < t3",
                 )
+        if self.t_lower is not None and not (math.isfinite(self.t_lower) and 0.0 < self.t_lower < self.t_stop):
+            raise RequestError(
+                "timing.t_lower",
+                f"must be a time within (0, timing.t_stop = {self.t_stop} s), or null for the paper's hip that lowers "
+                f"from the step's start, got {self.t_lower!r}",
+            )
         span = self.t2 - self.t1
         lo, hi = self.t1 + _TP_LOW * span, self.t1 + _TP_HIGH * span
         if not lo < self.tp < hi:

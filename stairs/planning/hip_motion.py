@@ -10,6 +10,7 @@ from stairs.planning.gait import Step
 from stairs.planning.gait_parameters import Timing
 from stairs.planning.hip import HipCurve
 from stairs.planning.stairs import Stairs
+from stairs.planning.time_law import smoothstep
 from stairs.planning.zmp import PendulumSegment
 
 __all__ = ["HipMotion", "HipPose"]
@@ -60,6 +61,12 @@ class HipMotion:
         During [0, t_stop] hip x follows the rest-to-rest pendulum segment and hip z the
         strategy's curve z(x); during [t_stop, t3] and after the last step the hip holds.
         A step whose stance foot does not change (the first) holds the hip throughout.
+
+        With ``timing.t_lower`` the height holds until then, where x has reached ``x_l``, and
+        the curve is run through over the rest of the way: ``z(x) = curve(dx w(v))`` with
+        ``v = (x - x_l) / (dx - x_l)`` and ``w`` the quintic smoothstep, whose first two
+        derivatives vanish at both ends, so the height leaves its hold with a continuous
+        velocity and acceleration although x is moving then (its jerk is bounded: C2).
         """
         n = t.size
         hip = np.empty((n, 2))
@@ -100,7 +107,8 @@ class HipMotion:
                 segment = PendulumSegment.rest_to_rest(0.0, dx, height, timing.t_stop)
                 curve = strategy((0.0, 0.0), (dx, -dz))
                 x = segment.position(tau[moving])
-                shapes[key] = (curve, segment, np.stack([x, curve.height(x), segment.zmp(tau[moving])], axis=1))
+                z = curve.height(x if timing.t_lower is None else _lowered(x, dx, segment, timing.t_lower))
+                shapes[key] = (curve, segment, np.stack([x, z, segment.zmp(tau[moving])], axis=1))
             curve, segment, shape = shapes[key]
             hip[moving, 0] = previous[0] + shape[:, 0]
             hip[moving, 1] = previous[1] + shape[:, 1]
@@ -115,3 +123,10 @@ class HipMotion:
         hip[settle] = previous
         zmp[settle] = previous[0]
         return cls(hip, zmp, tuple(curves), tuple(segments))
+
+
+def _lowered(x: np.ndarray, dx: float, segment: PendulumSegment, t_lower: float) -> np.ndarray:
+    """Where along the curve [m] the hip is at step-local x (n,) [m] when it starts to lower
+    at ``t_lower`` [s]: 0 until x reaches the segment's x then, ``dx`` at the end."""
+    start = float(segment.position(np.array([t_lower]))[0])
+    return dx * smoothstep((x - start) / (dx - start))

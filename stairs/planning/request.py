@@ -97,6 +97,7 @@ class TimingSpec(_Strict):
     t2: Seconds = _DEFAULT_TIMING.t2
     t_stop: Seconds = _DEFAULT_TIMING.t_stop
     t3: Seconds = _DEFAULT_TIMING.t3
+    t_lower: Seconds | None = _DEFAULT_TIMING.t_lower
 
 
 class FootSpec(_Strict):

@@ -75,6 +75,11 @@ def _fail(data: Any) -> StairsError:
             "increasing, t1 < tp < t2 < t_stop < t3",
         ),
         (
+            {"timing": {"t_lower": 3.0}},
+            "timing.t_lower: must be a time within (0, timing.t_stop = 3.0 s), or null for the paper's hip that "
+            "lowers from the step's start, got 3.0",
+        ),
+        (
             {"foot": {"theta_c0": 3.0}},
             "foot.theta_c0: must be in [pi, 2 pi) rad so that the cycloid starts at or after its top, got 3.0; "
             "use null to derive it from the stairs",

@@ -21,7 +21,8 @@ def knots(config: PlannerConfig) -> list[float]:
     steps = step_sequence(config.steps)
     grid = np.linspace(0.0, len(steps) * timing.t3, 11)
     feet = FeetTrajectory.plan(grid, steps, config.stairs(), (p.leg(1), p.leg(2)), config.foot, timing)
-    hip = {k * timing.t3 + d for k in range(len(steps)) for d in (0.0, timing.t_stop)}
+    lowering = () if timing.t_lower is None else (timing.t_lower,)
+    hip = {k * timing.t3 + d for k in range(len(steps)) for d in (0.0, timing.t_stop, *lowering)}
     return sorted({e.time for e in feet.events} | hip)
 
 
@@ -29,6 +30,8 @@ CONFIGS = {
     "paper": PlannerConfig(),
     "talos_legs": parse_request({"robot": {"name": "talos_legs"}}).to_config(),
     "steep": PlannerConfig(rise=0.15, tread=0.30, steps=2),
+    "lowered at lift-off": parse_request({"timing": {"t_lower": 1.5}}).to_config(),
+    "talos lowered early": parse_request({"robot": {"name": "talos_legs"}, "timing": {"t_lower": 0.4}}).to_config(),
 }
 
 
@@ -66,3 +69,31 @@ def test_the_hip_and_its_zmp_are_at_rest_at_the_start_and_stop_of_each_step() ->
             # The ZMP is under the hip at rest: it joins the holds without a jump.
             assert motion.zmp[1] == pytest.approx(motion.hip[1, 0], abs=1e-12)
             np.testing.assert_allclose(motion.hip[0], motion.hip[2], atol=1e-8)  # at rest: third order
+
+
+@pytest.mark.parametrize("name", list(STRATEGIES))
+def test_a_hip_lowered_at_t_lower_holds_its_height_until_then_on_the_papers_forward_motion(name: str) -> None:
+    paper = CONFIGS["paper"]
+    lowered = CONFIGS["lowered at lift-off"]
+    p, timing = paper.robot.parameters, lowered.timing
+    legs = (p.leg(1), p.leg(2))
+    steps = step_sequence(paper.steps)
+    pose = adaptive_pose(paper.stairs(), legs, paper.foot, paper.timing)
+    t = np.arange(0.0, len(steps) * timing.t3 + timing.t2, 1e-3)
+    before = HipMotion.plan(t, steps, paper.stairs(), paper.timing, pose, STRATEGIES[name])
+    after = HipMotion.plan(t, steps, paper.stairs(), timing, pose, STRATEGIES[name])
+    # The forward motion and its ZMP are the paper's; only the height waits.
+    np.testing.assert_array_equal(after.hip[:, 0], before.hip[:, 0])
+    np.testing.assert_array_equal(after.zmp, before.zmp)
+    tau = t % timing.t3
+    for k in range(1, len(steps)):
+        step = (t >= k * timing.t3) & (t < (k + 1) * timing.t3)
+        z, z_paper = after.hip[step, 1], before.hip[step, 1]
+        rest = z_paper[0]
+        holding = tau[step] <= timing.t_lower
+        assert np.all(z[holding] == rest)
+        assert np.all(z_paper[holding][1:] < rest)  # the paper's hip is lowering by then
+        # It reaches the same rest by t_stop and passes the curve's heights (the brachistochrone
+        # dips below its end and comes back up to it: the same dip).
+        np.testing.assert_allclose(z[tau[step] >= timing.t_stop], z_paper[tau[step] >= timing.t_stop], atol=1e-12)
+        assert z.min() == pytest.approx(z_paper.min(), abs=1e-12)
