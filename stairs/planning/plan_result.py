@@ -13,6 +13,7 @@ from stairs.planning.gait_parameters import FootParameters
 from stairs.planning.hip_motion import HipPose
 from stairs.planning.metrics import Metrics
 from stairs.planning.stairs import Stairs
+from stairs.planning.swing_fit import SwingShape
 from stairs.robot.robot import Robot
 
 __all__ = ["Plan", "StrategyPlan"]
@@ -47,6 +48,8 @@ class StrategyPlan:
             closest instant (stairs/planning/coal_collision.py).
         zmp_plane_z: (n,) height [m] of the ground plane both ZMPs are taken on.
         balance: how the ``multibody`` balance went (None with ``lipm``).
+        swings: each step's swing as this strategy planned it: the feet's, or refitted to its
+            hip (:func:`~stairs.planning.swing_refit.refit_swings`).
     """
 
     strategy: str
@@ -68,6 +71,7 @@ class StrategyPlan:
     foot_distance: tuple[FootDistance, FootDistance]
     zmp_plane_z: np.ndarray
     balance: BalanceReport | None = None
+    swings: tuple[SwingShape, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -71,6 +71,7 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
             residual=sp.balance.residual,
             max_hip_shift=sp.balance.shift,
         )
+    out["swings"] = [_swing(k + 1, shape) for k, shape in enumerate(sp.swings)]
     out["hip"] = {
         "rest_height": sp.pose.height,
         "rest_forward": sp.pose.forward,
@@ -87,6 +88,7 @@ def _swing(step: int, shape: SwingShape) -> dict[str, Any]:
         "adapted": list(shape.adapted),
         "clearance": shape.clearance,
         "reference_clearance": shape.reference_clearance,
+        "lift": shape.lift,
     }
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -19,6 +20,7 @@ from stairs.planning.planning_context import PlanningContext
 from stairs.planning.strategy_balance import balanced
 from stairs.planning.strategy_body import hip_path, multibody, strategy_body
 from stairs.planning.swing_checks import IK_ALLOWANCE, foot_clearances, ignore_masks
+from stairs.planning.swing_refit import refit_swings
 
 __all__ = ["COAL_BROAD_PHASE", "plan_strategy"]
 
@@ -33,6 +35,11 @@ them, and its distances are taken from it over the same samples, see Robot.segme
 def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
     """Plan the hip strategy ``name`` over the feet of ``ctx``; each stage's time goes to ``ctx.clock``."""
     motion, pose = hip_path(name, ctx)
+    feet, notes = refit_swings(ctx, motion.hip, name)
+    if notes:
+        # This strategy's own feet: every later stage reads them from its context.
+        ctx = replace(ctx, feet=feet)
+        ctx.warnings.extend(notes)
     ctx.clock.lap("curves")
     balance = None
     if ctx.config.balance == "multibody":
@@ -72,6 +79,7 @@ def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
         foot_distance=distances,
         zmp_plane_z=ground_plane(points, ctx.feet.contact),
         balance=balance,
+        swings=ctx.feet.shapes,
     )
 
 

@@ -138,10 +138,11 @@ def derive_theta_c0(radius: float, distance: float) -> float:
 
 
 def bridge_control(
-    p0: tuple[Any, Any], landing: tuple[Any, Any], c0: Any, radius: Any, ops: Any
+    p0: tuple[Any, Any], landing: tuple[Any, Any], c0: Any, radius: Any, ops: Any, lift: float = BRIDGE_LIFT
 ) -> tuple[list[tuple[Any, Any]], Any]:
     """The bridge's control points P0..P7 and the blend parameter, for numbers (``ops`` =
-    :mod:`math`) or CasADi expressions (``ops`` = :mod:`casadi`, to solve the swing's shape).
+    :mod:`math`) or CasADi expressions (``ops`` = :mod:`casadi`, to solve the swing's shape);
+    ``lift`` is the height of P1..P3 above P0 in bridge lengths (:data:`BRIDGE_LIFT`).
 
     The cycloid of ``radius`` ends at ``landing`` at theta_c = 2 pi and starts at ``c0``; the
     path parameter is split between bridge and cycloid in proportion to their lengths (chord
@@ -175,9 +176,9 @@ def bridge_control(
             w = (-1) ** i * math.comb(k, i)
             rest = [rest[0] - w * points[i][0], rest[1] - w * points[i][1]]
         points.append(((-1) ** k * rest[0], (-1) ** k * rest[1]))
-    up = BRIDGE_LIFT * bridge_length
-    lift = [(p0[0], p0[1] + up), (p0[0] + 0.5 * bridge_length, p0[1] + up), (p0[0] + bridge_length, p0[1] + up)]
-    return [p0, *lift, *points[::-1]], blend
+    up = lift * bridge_length
+    lifting = [(p0[0], p0[1] + up), (p0[0] + 0.5 * bridge_length, p0[1] + up), (p0[0] + bridge_length, p0[1] + up)]
+    return [p0, *lifting, *points[::-1]], blend
 
 
 @dataclass(frozen=True)
@@ -213,11 +214,13 @@ class SwingPath:
         foot: FootParameters,
         timing: Timing,
         radius: float | None = None,
+        lift: float = BRIDGE_LIFT,
     ) -> SwingPath:
         """Swing from a flat foot with its ankle at ``start`` to one with its ankle at ``end``.
 
         ``radius`` [m] is the cycloid's (the paper's ``drop / 2`` when None); a None
-        ``foot.theta_c0`` is derived from the swing's length (corrected eq. 5).
+        ``foot.theta_c0`` is derived from the swing's length (corrected eq. 5); ``lift`` is the
+        bridge's, in bridge lengths (:func:`bridge_control`).
         """
         offset, _, _ = lift_off(np.array([timing.t2]), leg, foot, timing)
         p0 = start + offset[0]
@@ -237,7 +240,7 @@ class SwingPath:
                 f"{travel:.4f} m long, leaving no room for the Bezier bridge; use a larger theta_c0 "
                 "or null to derive it from the stairs",
             )
-        control, blend = bridge_control(tuple(p0), tuple(landing), c0, r, math)
+        control, blend = bridge_control(tuple(p0), tuple(landing), c0, r, math, lift)
         return cls(np.array(control, dtype=float), r, c0, landing, blend)
 
     def ankle(self, s: np.ndarray) -> np.ndarray:

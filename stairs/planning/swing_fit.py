@@ -16,6 +16,7 @@ from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.planar_clearance import foot_clearance
 from stairs.planning.stairs import Stairs
 from stairs.planning.swing import (
+    BRIDGE_LIFT,
     DEGREE,
     MIN_BRIDGE,
     TWO_PI,
@@ -56,7 +57,10 @@ class SwingShape:
         adapted: which of them differ from the request's (Table III's) values.
         clearance: least distance of the whole foot from the stairs over the swing, in [m].
         reference_clearance: the same with the request's values (negative: inside the stairs;
-            None where they leave no room for the bridge).
+            None where they leave no room for the bridge); for a swing refitted to a hip, the
+            clearance of the swing it replaced.
+        lift: the bridge's lift, in bridge lengths (:data:`~stairs.planning.swing.BRIDGE_LIFT`
+            but where a refit lowered it).
     """
 
     theta_c0: float
@@ -64,6 +68,7 @@ class SwingShape:
     adapted: tuple[str, ...]
     clearance: float
     reference_clearance: float | None
+    lift: float = BRIDGE_LIFT
 
 
 def swing_clearance(

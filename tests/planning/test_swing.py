@@ -9,7 +9,7 @@ import pytest
 
 from stairs.exceptions import InfeasiblePlan
 from stairs.planning.gait_parameters import FootParameters, Timing
-from stairs.planning.swing import SwingPath, derive_theta_c0, foot_points, lift_off
+from stairs.planning.swing import BRIDGE_LIFT, SwingPath, derive_theta_c0, foot_points, lift_off
 from stairs.planning.time_law import smoothstep
 from stairs.robot.parameters import LegGeometry
 
@@ -91,13 +91,20 @@ def _bezier_derivative(control: np.ndarray, order: int) -> np.ndarray:
     return c[-1]
 
 
-@pytest.mark.parametrize(("rise", "tread", "c0"), [(0.17, 0.29, FOOT.theta_c0), (0.15, 0.32, 3.6), (0.18, 0.30, 3.3)])
-def test_the_bridge_joins_the_cycloid_up_to_its_jerk(rise: float, tread: float, c0: float) -> None:
+@pytest.mark.parametrize(
+    ("rise", "tread", "c0", "lift"),
+    [(0.17, 0.29, FOOT.theta_c0, BRIDGE_LIFT), (0.15, 0.32, 3.6, BRIDGE_LIFT), (0.18, 0.30, 3.3, BRIDGE_LIFT),
+     (0.17, 0.29, 3.6, 0.2)],
+)  # fmt: skip
+def test_the_bridge_joins_the_cycloid_up_to_its_jerk(rise: float, tread: float, c0: float, lift: float) -> None:
     """Position, velocity, acceleration and jerk of the bridge's end (its control points, exact)
-    equal the cycloid's at theta_c0 (its closed form), per unit of path parameter."""
+    equal the cycloid's at theta_c0 (its closed form), per unit of path parameter, at any lift."""
     foot = FootParameters(theta_c0=c0)
-    path = SwingPath.between(np.zeros(2), np.array([2 * tread, -2 * rise]), LEG, foot, TIMING)
+    path = SwingPath.between(np.zeros(2), np.array([2 * tread, -2 * rise]), LEG, foot, TIMING, lift=lift)
     assert path.control.shape == (8, 2)
+    # The lifting points stand ``lift`` bridge lengths above the start.
+    length = float(np.hypot(*(path.control[-1] - path.control[0])))
+    np.testing.assert_allclose(path.control[1:4, 1] - path.control[0, 1], lift * length, rtol=1e-12)
     b, r, c = path.blend, path.radius, path.theta_c0
     rate = (2 * math.pi - c) / (1 - b)
     cycloid = [

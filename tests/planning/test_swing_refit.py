@@ -1,0 +1,138 @@
+"""Swings refitted to a strategy's hip: kept where the leg holds them, else held inside the knee's
+and ankle's limits and clear of the stairs, C2 where they join the lift-off and the landing."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+from stairs.exceptions import InfeasiblePlan
+from stairs.planning.feet import AIRBORNE
+from stairs.planning.gait import step_sequence
+from stairs.planning.leg_limits import ANKLE_ROOM
+from stairs.planning.planner import plan, planning_context
+from stairs.planning.request import parse_request
+from stairs.planning.result_document import result_document
+from stairs.planning.strategy_body import hip_path
+from stairs.planning.swing import BRIDGE_LIFT
+from stairs.planning.swing_fit import CLEARANCE_MARGIN
+from stairs.planning.swing_refit import KNEE_ROOM, _clamp, refit_swings
+
+# G1 on its default stairs, as docs/robots.md gives it: landing flat, lifting off at 0.8 rad,
+# the hip held at its height until lift-off.
+G1 = {
+    "robot": {"name": "g1"},
+    "strategies": ["virtual_slope"],
+    "balance": "lipm",
+    "foot": {"theta_l": 0.0, "theta_b": 0.8},
+    "timing": {"t_lower": 1.5},
+    "rate_hz": 200,
+}
+
+
+def _refit(request: dict, strategy: str):  # type: ignore[no-untyped-def]
+    ctx = planning_context(parse_request(request).to_config())
+    motion, _ = hip_path(strategy, ctx)
+    return ctx, refit_swings(ctx, motion.hip, strategy)
+
+
+@pytest.mark.parametrize("request_", [{"robot": {"name": "talos_legs"}}, {"robot": {"name": "human"}}, {}])
+def test_swings_the_legs_hold_are_kept(request_: dict) -> None:
+    # TALOS and the human on their default stairs; the paper's robot has no joint limits.
+    ctx, (feet, notes) = _refit(request_ | {"rate_hz": 200}, "brachistochrone")
+    assert feet is ctx.feet
+    assert notes == []
+
+
+@pytest.fixture(scope="module")
+def g1_plan():  # type: ignore[no-untyped-def]
+    return plan(parse_request(G1 | {"outputs": {"configuration": True}}).to_config())
+
+
+def test_g1_plans_its_default_stairs_with_its_step_over_swings_refitted(g1_plan) -> None:  # type: ignore[no-untyped-def]
+    refits = [w for w in g1_plan.warnings if "refitted to this hip" in w]
+    assert [w.split("swing of step ")[1][:1] for w in refits] == ["2", "3", "4"]
+    result = g1_plan.plans["virtual_slope"]
+    assert result.metrics.min_foot_clearance >= CLEARANCE_MARGIN - 1e-6
+    # The result says which swings the strategy planned with, the refitted ones' lift and pitch.
+    document = result_document(parse_request(G1), g1_plan)
+    swings = document["plans"]["virtual_slope"]["swings"]
+    assert [s["step"] for s in swings if "pitch" in s["adapted"]] == [2, 3, 4]
+    assert all(s["lift"] < BRIDGE_LIFT for s in swings if "lift" in s["adapted"])
+    assert [s["theta_c0"] for s in document["swings"]] == [shape.theta_c0 for shape in g1_plan.feet.shapes]
+    # Coal, on the robot's own collision spheres, finds every swinging foot clear of the steps.
+    for distance in result.foot_distance:
+        assert distance.minimum > 0.0
+        assert np.all(distance.depth == 0.0)
+
+
+def test_g1s_refitted_swings_keep_its_knees_and_ankles_inside_their_limits(g1_plan) -> None:  # type: ignore[no-untyped-def]
+    """On the full model's joints (the whole-body IK's q, Pinocchio's limits), not the planar chain."""
+    model = g1_plan.robot.full_model
+    q = g1_plan.plans["virtual_slope"].configuration
+    airborne = g1_plan.feet.contact == AIRBORNE
+    for leg, side in ((0, "left"), (1, "right")):
+        for joint, room in (("knee_joint", KNEE_ROOM), ("ankle_pitch_joint", ANKLE_ROOM)):
+            i = model.joints[model.getJointId(f"{side}_{joint}")].idx_q
+            lo, hi = model.lowerPositionLimit[i], model.upperPositionLimit[i]
+            swinging = q[airborne[leg], i]
+            if joint == "knee_joint":
+                assert swinging.max() <= hi - room + 1e-6
+            else:
+                assert swinging.min() >= lo + room - 1e-6
+                assert swinging.max() <= hi - room + 1e-6
+
+
+def test_a_refitted_swings_pitch_joins_its_lift_off_and_landing_c2() -> None:
+    """Its jerk does not grow with the sampling rate (a C1 join's would, as 1 / dt: doubled here)."""
+    jerks = []
+    for rate in (1000.0, 2000.0):
+        _, (feet, notes) = _refit(G1 | {"rate_hz": rate}, "virtual_slope")
+        assert len(notes) == 3
+        dt = 1.0 / rate
+        pitch = feet.sole[1]  # leg 2 swings in steps 2 and 4, both refitted
+        jerks.append(np.abs(np.diff(pitch, 3)).max() / dt**3)
+        np.testing.assert_array_equal(feet.sole, feet.toe)  # a rigid foot turns as one
+    assert jerks[1] < 1.1 * jerks[0], jerks
+
+
+def test_where_no_shape_holds_the_leg_the_refusal_names_the_swing_and_the_constraint() -> None:
+    # The brachistochrone lowers the hip faster after lift-off: a step-over swing finds no room.
+    with pytest.raises(InfeasiblePlan) as err:
+        _refit(G1, "brachistochrone")
+    assert err.value.field == "stairs"
+    found = re.fullmatch(
+        r"the swing of leg (\d) \(step (\d), tread (\d) to (\d)\) cannot keep its knee 0\.02 rad and its ankle 0\.01 "
+        r"rad inside their limits under this hip path with the foot 0\.01 m clear of the stairs: of \d+ shapes "
+        r"\(theta_c0, cycloid radius, bridge lift\) the nearest to it, theta_c0 [\d.]+ rad, radius [\d.]+ m, lift "
+        r"[\d.]+, breaks its (knee bend|ankle dorsiflexion|ankle plantar flexion|reach|clearance from the stairs) by "
+        r"0\.\d{4} \(rad, m for reach and clearance\) at t = ([\d.]+) s",
+        err.value.reason,
+    )
+    assert found is not None, err.value.reason
+    leg, step, origin, target = map(int, found.groups()[:4])
+    config = parse_request(G1).to_config()
+    swing = step_sequence(config.steps)[step - 1]
+    assert (leg, origin, target) == (swing.swing_leg, swing.swing_from, swing.swing_to)
+    timing = config.timing
+    assert (step - 1) * timing.t3 + timing.t2 < float(found.group(6)) < step * timing.t3  # in that swing
+
+
+@pytest.mark.parametrize("bands", [(0.03, 0.15), (0.1, 0.1)])
+def test_the_ankle_clamp_is_the_identity_inside_its_bands_and_saturates_smoothly(bands: tuple[float, float]) -> None:
+    lo, hi = -0.5, 0.8
+    x = np.linspace(-1.5, 2.0, 70001)
+    y = _clamp(x, lo, hi, bands)
+    inside = (x >= lo + bands[0]) & (x <= hi - bands[1])
+    np.testing.assert_array_equal(y[inside], x[inside])
+    assert y.min() == pytest.approx(lo + 0.5 * bands[0], abs=1e-12)
+    assert y.max() == pytest.approx(hi - 0.5 * bands[1], abs=1e-12)
+    assert np.all(np.diff(y) >= 0.0)
+    # C2 and more: the curvature changes by a small fraction of its largest between neighbours
+    # (a jump in slope or curvature would show as a step of its own size).
+    h = x[1] - x[0]
+    curvature = np.diff(y, 2) / h**2
+    assert np.abs(curvature).max() == pytest.approx(1.875 / min(bands), rel=1e-3)  # the smoothstep's steepest
+    assert np.abs(np.diff(curvature)).max() < 1e-2 * np.abs(curvature).max()
