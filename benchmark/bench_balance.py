@@ -87,7 +87,7 @@ def main() -> None:
                 outcome = out_mb if balanced is None else out_mb.replace("planned", "balanced")
                 print(
                     f"| {robot} | {rise:.2f} x {tread:.2f} | {lipm_margin} | {margin} | {steps} | "
-                    f"{t_lipm:.2f} / {t_mb:.2f} | {outcome[:400]} |",
+                    f"{t_lipm:.2f} / {t_mb:.2f} | {outcome[:700]} |",
                     flush=True,
                 )
 

@@ -300,10 +300,16 @@ def test_a_balance_that_needs_a_lower_rest_lowers_it_and_keeps_every_knee_bent()
     assert float(np.min(np.abs(balanced.joints[:, [1, 3]]))) >= KNEE_LIMIT - 1e-6
 
 
-def test_a_one_mass_plan_the_legs_cannot_follow_is_refused_in_the_whole_body_iks_words() -> None:
+def test_a_one_mass_plan_the_legs_cannot_follow_is_refused_in_the_whole_body_iks_words(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
     """The balance skips the one-mass plan's own whole body: where the legs cannot follow that
-    plan (TALOS's rear ankle at its dorsiflexion limit after lift-off, on 0.20 x 0.35 m), the
+    plan (TALOS's rear ankle at its dorsiflexion limit after lift-off, on 0.20 x 0.35 m, with
+    its swings as fitted to the stairs: the refit, which would refuse first, left out), the
     refusal is still the whole-body IK's on every sample, the same leg, sample and instant."""
+    import stairs.planning.strategy_planner as strategy_planner
+
+    monkeypatch.setattr(strategy_planner, "refit_swings", lambda ctx, hip, name: (ctx.feet, []))
     request = {"robot": {"name": "talos_legs"}, "strategies": ["brachistochrone"], "rate_hz": 250,
                "stairs": {"rise": 0.20, "tread": 0.35}, "foot": {"theta_b_alternatives": []}}  # fmt: skip
     config = parse_request(request).to_config()

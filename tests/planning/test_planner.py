@@ -191,21 +191,23 @@ def test_steps_repeat_exactly_at_a_rate_that_does_not_divide_the_step() -> None:
     np.testing.assert_allclose(sp.points["H"][rows, 0], want, atol=1e-12)
 
 
-_DEEP_TREADS = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 250,
-                "stairs": {"rise": 0.16, "tread": 0.35}}  # fmt: skip
+# TALOS on a short tread, where its own lift-off pitch puts a heel into the stairs (since its
+# swings are refitted to its hip, the 0.35 m treads that once needed 0.9 rad plan at 0.6).
+_SHORT_TREADS = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 250,
+                 "stairs": {"rise": 0.17, "tread": 0.25}}  # fmt: skip
 
 
 def test_a_refused_lift_off_pitch_gives_way_to_the_first_alternative_that_plans() -> None:
-    """TALOS on 0.35 m treads: at its 0.6 rad lift-off the rear ankle passes its dorsiflexion
-    limit; left to the robot, the lift-off pitch becomes its first alternative (0.9 rad), and
-    the plan says so and is balanced, its feet lifting off at that pitch."""
-    from stairs.exceptions import RobotCannotFollow
+    """TALOS on 0.17 x 0.25 m: at its 0.6 rad lift-off a heel enters the stairs (coal); left to
+    the robot, the lift-off pitch becomes its first alternative (0.9 rad), and the plan says so
+    and is balanced, its feet lifting off at that pitch."""
+    from stairs.exceptions import CollisionError
     from stairs.planning.request import parse_request
     from stairs.planning.result_document import result_document
 
-    with pytest.raises(RobotCannotFollow) as asked:
-        plan(parse_request({**_DEEP_TREADS, "foot": {"theta_b": 0.6}}).to_config())
-    request = parse_request(_DEEP_TREADS)
+    with pytest.raises(CollisionError) as asked:
+        plan(parse_request({**_SHORT_TREADS, "foot": {"theta_b": 0.6}}).to_config())
+    request = parse_request(_SHORT_TREADS)
     config = request.to_config()
     assert (config.foot.theta_b, config.theta_b_alternatives[0]) == (0.6, 0.9)
     result = plan(config)
@@ -227,21 +229,23 @@ def test_a_refused_lift_off_pitch_gives_way_to_the_first_alternative_that_plans(
 
 
 def test_where_every_lift_off_pitch_is_refused_the_refusal_is_the_asked_ones_naming_the_others() -> None:
-    from stairs.exceptions import RobotCannotFollow
+    from stairs.exceptions import InfeasiblePlan
     from stairs.planning.request import parse_request
 
-    request = {**_DEEP_TREADS, "stairs": {"rise": 0.20, "tread": 0.29}}
-    with pytest.raises(RobotCannotFollow) as asked:
+    # TALOS on 0.20 x 0.25 m: no refit of its step-over swing keeps its foot clear at any pitch.
+    request = {**_SHORT_TREADS, "stairs": {"rise": 0.20, "tread": 0.25}}
+    with pytest.raises(InfeasiblePlan) as asked:
         plan(parse_request({**request, "foot": {"theta_b": 0.6}}).to_config())
-    with pytest.raises(RobotCannotFollow) as err:
+    assert asked.value.field == "stairs"
+    assert "cannot keep its knee" in asked.value.reason
+    with pytest.raises(InfeasiblePlan) as err:
         plan(parse_request({**request, "foot": {"theta_b": 0.6, "theta_b_alternatives": [0.9]}}).to_config())
-    same = ("field", "leg", "index", "time")
-    assert [getattr(err.value, a) for a in same] == [getattr(asked.value, a) for a in same]
-    note = "; at foot.theta_b_alternatives: 0.9 rad refused (infeasible on robot.name)"
+    assert (type(err.value), err.value.field) == (type(asked.value), asked.value.field)
+    note = "; at foot.theta_b_alternatives: 0.9 rad refused (infeasible on stairs)"
     assert err.value.reason == asked.value.reason + note
     # With no time left for another plan, none is tried, and the refusal says so.
     both = {"theta_b": 0.6, "theta_b_alternatives": [0.9, 0.75]}
-    with pytest.raises(RobotCannotFollow) as hurried:
+    with pytest.raises(InfeasiblePlan) as hurried:
         plan(parse_request({**request, "foot": both}).to_config(), retry_budget_s=0.0)
     assert hurried.value.reason.startswith(
         asked.value.reason + "; at foot.theta_b_alternatives: 0.9, 0.75 rad not tried"
