@@ -7,9 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from stairs.exceptions import (
-    CollisionError,
-)
+from stairs.exceptions import CollisionError, InfeasiblePlan
 from stairs.planning.adaptive_height import KNEE_LIMIT
 from stairs.planning.feet import AIRBORNE
 from stairs.planning.full_model import ground_plane
@@ -33,14 +31,26 @@ them, and its distances are taken from it over the same samples, see Robot.segme
 
 
 def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
-    """Plan the hip strategy ``name`` over the feet of ``ctx``; each stage's time goes to ``ctx.clock``."""
+    """Plan the hip strategy ``name`` over the feet of ``ctx``; each stage's time goes to ``ctx.clock``.
+    Where a swing breaks its leg's limits and no refit holds it, the swing stays as fitted and
+    a refusal later on says what the refit found too."""
     motion, pose = hip_path(name, ctx)
-    feet, notes = refit_swings(ctx, motion.hip, name)
-    if notes:
+    refit = refit_swings(ctx, motion.hip, name)
+    if refit.notes:
         # This strategy's own feet: every later stage reads them from its context.
-        ctx = replace(ctx, feet=feet)
-        ctx.warnings.extend(notes)
+        ctx = replace(ctx, feet=refit.feet)
+        ctx.warnings.extend(refit.notes)
     ctx.clock.lap("curves")
+    try:
+        return _planned(name, ctx, motion, pose)
+    except InfeasiblePlan as err:
+        for miss in refit.misses:
+            err.extend(miss)
+        raise
+
+
+def _planned(name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose) -> StrategyPlan:
+    """The stages after the hip path and the swings: balance or body, checks, metrics."""
     balance = None
     if ctx.config.balance == "multibody":
         # The one-mass plan's whole body is not evaluated: the balance starts from its coarse samples.

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import NamedTuple
 
 import numpy as np
 
@@ -19,7 +20,7 @@ from stairs.planning.swing_fit import CLEARANCE_MARGIN, SwingShape
 from stairs.planning.time_law import smoothstep
 from stairs.robot.sagittal_geometry import SagittalGeometry
 
-__all__ = ["KNEE_ROOM", "LIFTS", "PITCH_RAMP", "PITCH_WINDOW", "refit_swings"]
+__all__ = ["KNEE_ROOM", "LIFTS", "PITCH_RAMP", "PITCH_WINDOW", "Refit", "refit_swings"]
 
 KNEE_ROOM = 0.02
 """[rad] a refitted swing keeps its knee this far inside the joint's limit (the whole-body IK
@@ -39,6 +40,7 @@ LIFTS = (BRIDGE_LIFT, 0.6, 0.45, 0.3, 0.2, 0.1)
 
 _SCREEN = 0.01  # [s] candidates are screened on samples this far apart, then confirmed on all
 _SLACK = 0.005  # [rad] the saturated angle stays this much more inside
+_REFINE_WITHIN = 0.02  # [rad or m] the finer grid is searched only where the coarse one came this near
 
 
 @dataclass(frozen=True)
@@ -52,7 +54,22 @@ class _Swing:
     s: np.ndarray
 
 
-def refit_swings(ctx: PlanningContext, hip: np.ndarray, name: str) -> tuple[FeetTrajectory, list[str]]:
+class Refit(NamedTuple):
+    """What :func:`refit_swings` made of a strategy's feet.
+
+    Attributes:
+        feet: the feet to plan with (the context's own where nothing was refitted).
+        notes: one warning per swing refitted.
+        misses: per swing that breaks its leg's limits and that no shape holds (kept as it
+            was), what the nearest shape breaks: a refusal later on adds it to its reason.
+    """
+
+    feet: FeetTrajectory
+    notes: list[str]
+    misses: list[str]
+
+
+def refit_swings(ctx: PlanningContext, hip: np.ndarray, name: str) -> Refit:
     """The feet of ``ctx`` for the hip path ``hip`` (n, 2) [m] of strategy ``name``: every
     swing whose leg keeps its knee :data:`KNEE_ROOM` inside its limit and its ankle
     :data:`~stairs.planning.leg_limits.ANKLE_ROOM` inside its pitch limits as planned is
@@ -63,24 +80,30 @@ def refit_swings(ctx: PlanningContext, hip: np.ndarray, name: str) -> tuple[Feet
     :data:`~stairs.planning.swing_fit.CLEARANCE_MARGIN` clear of the stairs. Only a real
     robot's rigid foot is refitted (the paper's legs have no such limits).
 
-    Raises:
-        InfeasiblePlan: on ``stairs`` where no shape of the grid keeps them, naming the step,
-            the constraint and the instant nearest to holding.
+    Where no shape of the grid keeps them, the swing stays as it was and ``misses`` says
+    which step's swing, the constraint its nearest shape breaks, by how much and when (the
+    whole-body IK or the clearance check then refuses the plan in its own words, with its
+    hints, or plans it where the swing keeps the joints' limits but not the rooms).
     """
     g = ctx.robot.joint_geometry
     if g is None or not ctx.config.foot.rigid:
-        return ctx.feet, []
+        return Refit(ctx.feet, [], [])
     feet = ctx.feet
     ankle, sole = feet.ankle.copy(), feet.sole.copy()
     swings, shapes = list(feet.swings), list(feet.shapes)
     notes: list[str] = []
+    misses: list[str] = []
     for k, swing in enumerate(_swings(ctx)):
         w = swing.step.swing_leg - 1
         rows, h = swing.rows, hip[swing.rows]
         inner = slice(1, -1)  # the ends are the lift-off's and the landing's: no swing changes them
         if _breaks(feet.ankle[w, rows][inner], feet.sole[w, rows][inner], h[inner], g)[0] <= 0.0:
             continue
-        path, lift, pitch, clearance = _refit(ctx, swing, h, g, shapes[k])
+        try:
+            path, lift, pitch, clearance = _refit(ctx, swing, h, g, shapes[k])
+        except InfeasiblePlan as err:
+            misses.append(f"{name}: {err.reason}")
+            continue
         ankle[w, rows[1:-1]] = path.ankle(swing.s[1:-1])
         sole[w, rows[1:-1]] = pitch[1:-1]
         swings[k] = path
@@ -94,8 +117,9 @@ def refit_swings(ctx: PlanningContext, hip: np.ndarray, name: str) -> tuple[Feet
             f"{ANKLE_ROOM} rad inside their limits (the foot {clearance:.4f} m clear of the stairs)"
         )
     if not notes:
-        return feet, []
-    return replace(feet, ankle=ankle, sole=sole, toe=sole.copy(), swings=tuple(swings), shapes=tuple(shapes)), notes
+        return Refit(feet, [], misses)
+    refitted = replace(feet, ankle=ankle, sole=sole, toe=sole.copy(), swings=tuple(swings), shapes=tuple(shapes))
+    return Refit(refitted, notes, misses)
 
 
 def _swings(ctx: PlanningContext) -> list[_Swing]:
@@ -248,7 +272,8 @@ def _refit(
     """The nearest shape to ``fitted`` that holds the leg and clears the stairs, on a grid
     (theta_c0 over [pi, 2 pi), radii 0.75-4 times the fitted one, :data:`LIFTS`) and, where
     none of it does, on a finer grid around the five nearest to holding: its path, lift, the
-    pitch at the swing's rows and its clearance [m]."""
+    pitch at the swing's rows and its clearance [m]. (A coarse grid that misses by more than
+    ``_REFINE_WITHIN``, G1's 0.12 m rises by 0.1-0.6 rad, is not refined: a refusal costs less.)"""
     refit = _Refit(ctx, swing, hip, g)
 
     def cost(shape: tuple[float, float, float]) -> float:
@@ -265,8 +290,10 @@ def _refit(
     tried: list[_Candidate] = []
     every = max(1, round(_SCREEN * ctx.config.rate_hz))
     for shapes in (grid, None):
-        if shapes is None:  # around the nearest to holding, finer
+        if shapes is None:  # around the nearest to holding, finer, where they come near it
             best = sorted(tried, key=lambda c: c.score)[:5]
+            if best[0].score > _REFINE_WITHIN:
+                break
             shapes = sorted(
                 {
                     (min(max(c0 + dc, math.pi), 2 * math.pi - 0.05), r * (1 + dr), max(lift + dl, 0.05))

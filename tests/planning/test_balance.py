@@ -308,8 +308,9 @@ def test_a_one_mass_plan_the_legs_cannot_follow_is_refused_in_the_whole_body_iks
     its swings as fitted to the stairs: the refit, which would refuse first, left out), the
     refusal is still the whole-body IK's on every sample, the same leg, sample and instant."""
     import stairs.planning.strategy_planner as strategy_planner
+    from stairs.planning.swing_refit import Refit
 
-    monkeypatch.setattr(strategy_planner, "refit_swings", lambda ctx, hip, name: (ctx.feet, []))
+    monkeypatch.setattr(strategy_planner, "refit_swings", lambda ctx, hip, name: Refit(ctx.feet, [], []))
     request = {"robot": {"name": "talos_legs"}, "strategies": ["brachistochrone"], "rate_hz": 250,
                "stairs": {"rise": 0.20, "tread": 0.35}, "foot": {"theta_b_alternatives": []}}  # fmt: skip
     config = parse_request(request).to_config()

@@ -259,10 +259,13 @@ def test_a_landing_pitch_too_large_for_talos_is_refused_at_its_plantar_flexion_l
     assert err.value.leg == 1
     assert 2.5 < err.value.time < 3.5  # in the swing of step 1 (t2 = 1.5 s to t3 = 3.5 s)
     assert "leg_left_5_joint (0.768 rad, limits [-1.309, 0.768])" in str(err.value)
-    assert str(err.value).endswith(
+    # Its hint, then what the swing's refit found: it breaks the ankle there too, near touch-down.
+    hint, refit = str(err.value).split("; circular: the swing of leg 1 (step 1, tread 0 to 1) cannot keep")
+    assert hint.endswith(
         "(its plantar-flexion limit: the foot points down too far; a smaller foot.theta_l (its pitch at touch-down) "
         "or foot.theta_b (at lift-off) keeps it flatter)"
     )
+    assert "breaks its ankle plantar flexion by" in refit
 
 
 @pytest.mark.parametrize("case", ["paper", "upright", "turned", "turning"])

@@ -232,16 +232,18 @@ def test_where_every_lift_off_pitch_is_refused_the_refusal_is_the_asked_ones_nam
     from stairs.exceptions import InfeasiblePlan
     from stairs.planning.request import parse_request
 
-    # TALOS on 0.20 x 0.25 m: no refit of its step-over swing keeps its foot clear at any pitch.
+    # TALOS on 0.20 x 0.25 m: at every pitch its rear ankle passes its dorsiflexion limit after
+    # lift-off, and no refit of that swing holds it (the refusal says so after the IK's words).
     request = {**_SHORT_TREADS, "stairs": {"rise": 0.20, "tread": 0.25}}
     with pytest.raises(InfeasiblePlan) as asked:
         plan(parse_request({**request, "foot": {"theta_b": 0.6}}).to_config())
-    assert asked.value.field == "stairs"
-    assert "cannot keep its knee" in asked.value.reason
+    assert asked.value.field == "robot.name"
+    assert "(its dorsiflexion limit: " in asked.value.reason
+    assert "; circular: the swing of leg 2 (step 2, tread 0 to 2) cannot keep its knee" in asked.value.reason
     with pytest.raises(InfeasiblePlan) as err:
         plan(parse_request({**request, "foot": {"theta_b": 0.6, "theta_b_alternatives": [0.9]}}).to_config())
     assert (type(err.value), err.value.field) == (type(asked.value), asked.value.field)
-    note = "; at foot.theta_b_alternatives: 0.9 rad refused (infeasible on stairs)"
+    note = "; at foot.theta_b_alternatives: 0.9 rad refused (infeasible on robot.name)"
     assert err.value.reason == asked.value.reason + note
     # With no time left for another plan, none is tried, and the refusal says so.
     both = {"theta_b": 0.6, "theta_b_alternatives": [0.9, 0.75]}

@@ -13,12 +13,13 @@ from stairs.planning.feet import AIRBORNE
 from stairs.planning.gait import step_sequence
 from stairs.planning.leg_limits import ANKLE_ROOM
 from stairs.planning.planner import plan, planning_context
+from stairs.planning.planning_context import PlanningContext
 from stairs.planning.request import parse_request
 from stairs.planning.result_document import result_document
 from stairs.planning.strategy_body import hip_path
 from stairs.planning.swing import BRIDGE_LIFT
 from stairs.planning.swing_fit import CLEARANCE_MARGIN
-from stairs.planning.swing_refit import KNEE_ROOM, _clamp, refit_swings
+from stairs.planning.swing_refit import KNEE_ROOM, Refit, _clamp, refit_swings
 
 # G1 on its default stairs, as docs/robots.md gives it: landing flat, lifting off at 0.8 rad,
 # the hip held at its height until lift-off.
@@ -32,7 +33,7 @@ G1 = {
 }
 
 
-def _refit(request: dict, strategy: str):  # type: ignore[no-untyped-def]
+def _refit(request: dict, strategy: str) -> tuple[PlanningContext, Refit]:
     ctx = planning_context(parse_request(request).to_config())
     motion, _ = hip_path(strategy, ctx)
     return ctx, refit_swings(ctx, motion.hip, strategy)
@@ -41,9 +42,9 @@ def _refit(request: dict, strategy: str):  # type: ignore[no-untyped-def]
 @pytest.mark.parametrize("request_", [{"robot": {"name": "talos_legs"}}, {"robot": {"name": "human"}}, {}])
 def test_swings_the_legs_hold_are_kept(request_: dict) -> None:
     # TALOS and the human on their default stairs; the paper's robot has no joint limits.
-    ctx, (feet, notes) = _refit(request_ | {"rate_hz": 200}, "brachistochrone")
-    assert feet is ctx.feet
-    assert notes == []
+    ctx, refit = _refit(request_ | {"rate_hz": 200}, "brachistochrone")
+    assert refit.feet is ctx.feet
+    assert (refit.notes, refit.misses) == ([], [])
 
 
 @pytest.fixture(scope="module")
@@ -89,8 +90,8 @@ def test_a_refitted_swings_pitch_joins_its_lift_off_and_landing_c2() -> None:
     """Its jerk does not grow with the sampling rate (a C1 join's would, as 1 / dt: doubled here)."""
     jerks = []
     for rate in (1000.0, 2000.0):
-        _, (feet, notes) = _refit(G1 | {"rate_hz": rate}, "virtual_slope")
-        assert len(notes) == 3
+        _, (feet, notes, misses) = _refit(G1 | {"rate_hz": rate}, "virtual_slope")
+        assert (len(notes), misses) == (3, [])
         dt = 1.0 / rate
         pitch = feet.sole[1]  # leg 2 swings in steps 2 and 4, both refitted
         jerks.append(np.abs(np.diff(pitch, 3)).max() / dt**3)
@@ -98,26 +99,32 @@ def test_a_refitted_swings_pitch_joins_its_lift_off_and_landing_c2() -> None:
     assert jerks[1] < 1.1 * jerks[0], jerks
 
 
-def test_where_no_shape_holds_the_leg_the_refusal_names_the_swing_and_the_constraint() -> None:
+def test_where_no_shape_holds_the_leg_the_swing_stays_and_the_refusal_says_so() -> None:
     # The brachistochrone lowers the hip faster after lift-off: a step-over swing finds no room.
+    ctx, refit = _refit(G1 | {"strategies": ["brachistochrone"]}, "brachistochrone")
+    assert refit.misses
+    timing = ctx.config.timing
+    for miss in refit.misses:
+        found = re.fullmatch(
+            r"brachistochrone: the swing of leg (\d) \(step (\d), tread (\d) to (\d)\) cannot keep its knee 0\.02 "
+            r"rad and its ankle 0\.01 rad inside their limits under this hip path with the foot 0\.01 m clear of the "
+            r"stairs: of \d+ shapes \(theta_c0, cycloid radius, bridge lift\) the nearest to it, theta_c0 [\d.]+ "
+            r"rad, radius [\d.]+ m, lift [\d.]+, breaks its (knee bend|ankle dorsiflexion|ankle plantar flexion|"
+            r"reach|clearance from the stairs) by 0\.\d{4} \(rad, m for reach and clearance\) at t = ([\d.]+) s",
+            miss,
+        )
+        assert found is not None, miss
+        leg, step, origin, target = map(int, found.groups()[:4])
+        swing = step_sequence(ctx.config.steps)[step - 1]
+        assert (leg, origin, target) == (swing.swing_leg, swing.swing_from, swing.swing_to)
+        assert (step - 1) * timing.t3 + timing.t2 < float(found.group(6)) < step * timing.t3  # in that swing
+        # That swing stays as fitted.
+        rows = (ctx.t > (step - 1) * timing.t3 + timing.t2) & (ctx.t < step * timing.t3)
+        np.testing.assert_array_equal(refit.feet.ankle[leg - 1, rows], ctx.feet.ankle[leg - 1, rows])
+    # The plan's refusal (the whole-body IK's, or a clearance check's) ends with what they found.
     with pytest.raises(InfeasiblePlan) as err:
-        _refit(G1, "brachistochrone")
-    assert err.value.field == "stairs"
-    found = re.fullmatch(
-        r"the swing of leg (\d) \(step (\d), tread (\d) to (\d)\) cannot keep its knee 0\.02 rad and its ankle 0\.01 "
-        r"rad inside their limits under this hip path with the foot 0\.01 m clear of the stairs: of \d+ shapes "
-        r"\(theta_c0, cycloid radius, bridge lift\) the nearest to it, theta_c0 [\d.]+ rad, radius [\d.]+ m, lift "
-        r"[\d.]+, breaks its (knee bend|ankle dorsiflexion|ankle plantar flexion|reach|clearance from the stairs) by "
-        r"0\.\d{4} \(rad, m for reach and clearance\) at t = ([\d.]+) s",
-        err.value.reason,
-    )
-    assert found is not None, err.value.reason
-    leg, step, origin, target = map(int, found.groups()[:4])
-    config = parse_request(G1).to_config()
-    swing = step_sequence(config.steps)[step - 1]
-    assert (leg, origin, target) == (swing.swing_leg, swing.swing_from, swing.swing_to)
-    timing = config.timing
-    assert (step - 1) * timing.t3 + timing.t2 < float(found.group(6)) < step * timing.t3  # in that swing
+        plan(ctx.config)
+    assert err.value.reason.endswith("; " + "; ".join(refit.misses))
 
 
 @pytest.mark.parametrize("bands", [(0.03, 0.15), (0.1, 0.1)])
