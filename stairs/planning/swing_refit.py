@@ -12,34 +12,25 @@ import numpy as np
 from stairs.exceptions import InfeasiblePlan
 from stairs.planning.feet import FeetTrajectory
 from stairs.planning.gait import Step
-from stairs.planning.leg_limits import ANKLE_ROOM, thigh_shank_angles
+from stairs.planning.leg_limits import ANKLE_ROOM
 from stairs.planning.planar_clearance import foot_clearance
 from stairs.planning.planning_context import PlanningContext
 from stairs.planning.swing import BRIDGE_LIFT, SwingPath, foot_points
 from stairs.planning.swing_fit import CLEARANCE_MARGIN, SwingShape
+from stairs.planning.swing_pitch import held_pitch, leg_angles, real_ankle
 from stairs.planning.time_law import smoothstep
 from stairs.robot.sagittal_geometry import SagittalGeometry
 
-__all__ = ["KNEE_ROOM", "LIFTS", "PITCH_RAMP", "PITCH_WINDOW", "Refit", "refit_swings"]
+__all__ = ["KNEE_ROOM", "LIFTS", "Refit", "refit_swings"]
 
 KNEE_ROOM = 0.02
 """[rad] a refitted swing keeps its knee this far inside the joint's limit (the whole-body IK
 stops at the limit itself)."""
 
-PITCH_RAMP = (0.15, 0.4)
-"""[s] after lift-off and before touch-down, the foot's pitch blends from its own law into
-following the shank over this long (a quintic blend: the pitch stays C2 where it joins); longer
-before touch-down, where the foot creeps the last millimetres to its tread at its own pitch."""
-
-PITCH_WINDOW = 0.1
-"""[s] the turn with the shank is whole this long either side of where the foot's own pitch
-would take the ankle past its limits, and gone twice as far."""
-
 LIFTS = (BRIDGE_LIFT, 0.6, 0.45, 0.3, 0.2, 0.1)
 """The bridge lifts [bridge lengths] a refit tries, the paper-like one first."""
 
 _SCREEN = 0.01  # [s] candidates are screened on samples this far apart, then confirmed on all
-_SLACK = 0.005  # [rad] the saturated angle stays this much more inside
 _REFINE_WITHIN = 0.02  # [rad or m] the finer grid is searched only where the coarse one came this near
 
 
@@ -139,9 +130,9 @@ def _breaks(a: np.ndarray, pitch: np.ndarray, hip: np.ndarray, g: SagittalGeomet
     """The largest excess [rad] of the leg over its knee's and ankle's limits less their room
     (negative: all held), its sample and the constraint, with the foot's sole point at ``a``
     (m, 2) [m] pitched ``pitch`` (m,) [rad] under the hip ``hip`` (m, 2) [m]."""
-    lean, knee = _lean(a, pitch, hip, g)
+    lean, knee = leg_angles(a, pitch, hip, g)
     ankle = lean - pitch
-    reach = np.hypot(*(hip - _real(a, pitch, g)).T) - (g.thigh + g.shank)
+    reach = np.hypot(*(hip - real_ankle(a, pitch, g)).T) - (g.thigh + g.shank)
     families = {
         "knee bend": knee - (g.knee_limit - KNEE_ROOM),
         "ankle dorsiflexion": ankle - (g.ankle_dorsiflexion - ANKLE_ROOM),
@@ -151,58 +142,6 @@ def _breaks(a: np.ndarray, pitch: np.ndarray, hip: np.ndarray, g: SagittalGeomet
     worst = max(families, key=lambda f: float(np.max(families[f])))
     i = int(np.argmax(families[worst]))
     return float(families[worst][i]), i, worst
-
-
-def _real(a: np.ndarray, pitch: np.ndarray, g: SagittalGeometry) -> np.ndarray:
-    """The real ankle (m, 2) [m] above the sole point ``a``, along the foot's normal."""
-    return a + g.ankle_height * np.stack([np.sin(pitch), np.cos(pitch)], axis=-1)
-
-
-def _lean(a: np.ndarray, pitch: np.ndarray, hip: np.ndarray, g: SagittalGeometry) -> tuple[np.ndarray, np.ndarray]:
-    """Shank lean and knee bend [rad] of the leg from ``hip`` to the foot at ``a``, ``pitch``."""
-    real = _real(a, pitch, g)
-    return thigh_shank_angles(hip[:, 0] - real[:, 0], hip[:, 1] - real[:, 1], g, clip=True)
-
-
-def _held(a: np.ndarray, pitch: np.ndarray, hip: np.ndarray, t: np.ndarray, g: SagittalGeometry) -> np.ndarray:
-    """The foot's pitch (m,) [rad] along ``a``: ``pitch`` (its own law) wherever the ankle's
-    angle stays inside its limits less their room; around where it would not, turned with the
-    shank so that the angle saturates smoothly inside them (:func:`_clamp`), in a window that
-    rises over :data:`PITCH_WINDOW` before and falls after (C2 in time), and blended in from the
-    foot's own law over :data:`PITCH_RAMP` after lift-off and before touch-down. The real ankle
-    moves with the pitch: a fixed point, contracting by about the ankle height over the leg's
-    length per round."""
-    lo = -g.ankle_plantarflexion + ANKLE_ROOM + 0.5 * _SLACK
-    hi = g.ankle_dorsiflexion - ANKLE_ROOM - 0.5 * _SLACK
-    lean, _ = _lean(a, pitch, hip, g)
-    need = t[((lean - pitch) > hi) | ((lean - pitch) < lo)]
-    if need.size == 0:
-        return pitch
-    gap = np.abs(t[:, None] - need[None, :]).min(axis=1)
-    window = smoothstep(2.0 - gap / PITCH_WINDOW)
-    window *= smoothstep(np.minimum((t - t[0]) / PITCH_RAMP[0], (t[-1] - t) / PITCH_RAMP[1]))
-    out = pitch.copy()
-    for _ in range(8):
-        angle = _lean(a, out, hip, g)[0] - pitch
-        out = pitch + window * (angle - _clamp(angle, lo, hi))
-    return out
-
-
-def _clamp(x: np.ndarray, lo: float, hi: float, bands: tuple[float, float] = (0.15, 0.15)) -> np.ndarray:
-    """``x`` within ``[lo + bands[0], hi - bands[1]]``, saturating smoothly to ``lo + bands[0] / 2``
-    and ``hi - bands[1] / 2`` beyond (C3: its slope is one less a quintic smoothstep over a band).
-    A wide band keeps the pitch's jerk low where the shank turns fast (it scales as the band's
-    inverse square: 0.03 rad gave G1's swinging foot 8.5e4 rad/s^3 where its folded leg's
-    shank turns at 3 rad/s); the window of :func:`_held` keeps it away from where it is not
-    needed (the landing, whose ankle may rest well inside the band)."""
-
-    def ease(y: np.ndarray, band: float) -> np.ndarray:
-        # y - band * integral of smoothstep from 0 to y / band, for y >= 0.
-        v = np.clip(y / band, 0.0, 1.0)
-        return np.where(y >= band, 0.5 * band, y - band * v**4 * (2.5 + v * (-3.0 + v)))
-
-    low, high = lo + bands[0], hi - bands[1]
-    return np.where(x > high, high + ease(x - high, bands[1]), np.where(x < low, low - ease(low - x, bands[0]), x))
 
 
 @dataclass(frozen=True)
@@ -226,7 +165,6 @@ class _Refit:
         self.ctx, self.swing, self.hip, self.g = ctx, swing, hip, g
         step = swing.step
         self.leg = ctx.legs[step.swing_leg - 1]
-        self.ends = (swing.rows[0], swing.rows[-1])
         self.origin, self.target = ctx.stairs.ankle(step.swing_from), ctx.stairs.ankle(step.swing_to)
         self.profile = ctx.stairs.profile()
         self.ignore = np.zeros(self.profile.shape[0] - 1, dtype=bool)
@@ -250,7 +188,7 @@ class _Refit:
         a = ctx.feet.ankle[swing.step.swing_leg - 1, swing.rows[idx]].copy()
         a[1:-1] = path.ankle(swing.s[idx[1:-1]])
         t, hip = swing.t[idx], self.hip[idx]
-        pitch = _held(a, self.pitch[idx], hip, t, g)
+        pitch = held_pitch(a, self.pitch[idx], hip, t, g)
         inner = slice(1, -1)
         excess, i, binds = _breaks(a[inner], pitch[inner], hip[inner], g)
         points = foot_points(a[inner], pitch[inner], pitch[inner], self.leg)
