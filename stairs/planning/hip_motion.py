@@ -62,11 +62,11 @@ class HipMotion:
         strategy's curve z(x); during [t_stop, t3] and after the last step the hip holds.
         A step whose stance foot does not change (the first) holds the hip throughout.
 
-        With ``timing.t_lower`` the height holds until then, where x has reached ``x_l``, and
-        the curve is run through over the rest of the way: ``z(x) = curve(dx w(v))`` with
-        ``v = (x - x_l) / (dx - x_l)`` and ``w`` the quintic smoothstep, whose first two
-        derivatives vanish at both ends, so the height leaves its hold with a continuous
-        velocity and acceleration although x is moving then (its jerk is bounded: C2).
+        With ``timing.t_lower`` the height holds until then and the curve is run through in
+        time over the rest of the forward motion: ``z = curve(dx w(v))`` with
+        ``v = (tau - t_lower) / (t_stop - t_lower)`` and ``w`` the quintic smoothstep, whose
+        first two derivatives vanish at both ends, so the height leaves its hold with a
+        continuous velocity and acceleration (its jerk is bounded: C2).
         """
         n = t.size
         hip = np.empty((n, 2))
@@ -107,7 +107,8 @@ class HipMotion:
                 segment = PendulumSegment.rest_to_rest(0.0, dx, height, timing.t_stop)
                 curve = strategy((0.0, 0.0), (dx, -dz))
                 x = segment.position(tau[moving])
-                z = curve.height(x if timing.t_lower is None else _lowered(x, dx, segment, timing.t_lower))
+                lowering = timing.t_lower
+                z = curve.height(x if lowering is None else _lowered(tau[moving], dx, lowering, timing.t_stop))
                 shapes[key] = (curve, segment, np.stack([x, z, segment.zmp(tau[moving])], axis=1))
             curve, segment, shape = shapes[key]
             hip[moving, 0] = previous[0] + shape[:, 0]
@@ -125,8 +126,10 @@ class HipMotion:
         return cls(hip, zmp, tuple(curves), tuple(segments))
 
 
-def _lowered(x: np.ndarray, dx: float, segment: PendulumSegment, t_lower: float) -> np.ndarray:
-    """Where along the curve [m] the hip is at step-local x (n,) [m] when it starts to lower
-    at ``t_lower`` [s]: 0 until x reaches the segment's x then, ``dx`` at the end."""
-    start = float(segment.position(np.array([t_lower]))[0])
-    return dx * smoothstep((x - start) / (dx - start))
+def _lowered(tau: np.ndarray, dx: float, t_lower: float, t_stop: float) -> np.ndarray:
+    """Where along the curve [m] the hip is at step times ``tau`` (n,) [s] when it starts to
+    lower at ``t_lower`` [s]: 0 until then, ``dx`` at ``t_stop`` [s], a quintic of time between
+    (a warp of x instead crowded the lowering into the moments after ``t_lower``, where x
+    still moves fast: 5.0 m/s^2 of vertical acceleration for the brachistochrone on the
+    paper's stairs at ``t_lower`` 1.5 s, against 1.1 m/s^2 in time)."""
+    return dx * smoothstep((tau - t_lower) / (t_stop - t_lower))

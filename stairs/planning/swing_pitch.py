@@ -49,7 +49,9 @@ def held_pitch(a: np.ndarray, pitch: np.ndarray, hip: np.ndarray, t: np.ndarray,
     need = t[((lean - pitch) > hi) | ((lean - pitch) < lo)]
     if need.size == 0:
         return pitch
-    gap = np.abs(t[:, None] - need[None, :]).min(axis=1)
+    # The distance to the span of those samples, not to the nearest: between two stretches the
+    # nearest one's distance has a corner, which would put a kink in the pitch.
+    gap = np.maximum(np.maximum(need.min() - t, t - need.max()), 0.0)
     window = smoothstep(2.0 - gap / PITCH_WINDOW)
     window *= smoothstep(np.minimum((t - t[0]) / PITCH_RAMP[0], (t[-1] - t) / PITCH_RAMP[1]))
     out = pitch.copy()

@@ -228,13 +228,14 @@ def _refit(
     tried: list[_Candidate] = []
     every = max(1, round(_SCREEN * ctx.config.rate_hz))
     for shapes in (grid, None):
+        top = BRIDGE_LIFT  # a refit lowers the bridge, never raises it
         if shapes is None:  # around the nearest to holding, finer, where they come near it
             best = sorted(tried, key=lambda c: c.score)[:5]
             if best[0].score > _REFINE_WITHIN:
                 break
             shapes = sorted(
                 {
-                    (min(max(c0 + dc, math.pi), 2 * math.pi - 0.05), r * (1 + dr), max(lift + dl, 0.05))
+                    (min(max(c0 + dc, math.pi), 2 * math.pi - 0.05), r * (1 + dr), min(max(lift + dl, 0.05), top))
                     for c0, r, lift in (c.shape for c in best)
                     for dc in np.linspace(-0.1, 0.1, 7) for dr in np.linspace(-0.1, 0.1, 7) for dl in (-0.05, 0.0, 0.05)
                 },

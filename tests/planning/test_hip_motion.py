@@ -93,7 +93,6 @@ def test_a_hip_lowered_at_t_lower_holds_its_height_until_then_on_the_papers_forw
         holding = tau[step] <= timing.t_lower
         assert np.all(z[holding] == rest)
         assert np.all(z_paper[holding][1:] < rest)  # the paper's hip is lowering by then
-        # It reaches the same rest by t_stop and passes the curve's heights (the brachistochrone
-        # dips below its end and comes back up to it: the same dip).
+        # It reaches the same rest by t_stop, as low as the paper's hip goes.
         np.testing.assert_allclose(z[tau[step] >= timing.t_stop], z_paper[tau[step] >= timing.t_stop], atol=1e-12)
         assert z.min() == pytest.approx(z_paper.min(), abs=1e-12)

@@ -94,14 +94,24 @@ def test_a_refitted_swings_pitch_joins_its_lift_off_and_landing_c2() -> None:
         assert (len(notes), misses) == (3, [])
         dt = 1.0 / rate
         pitch = feet.sole[1]  # leg 2 swings in steps 2 and 4, both refitted
-        jerks.append(np.abs(np.diff(pitch, 3)).max() / dt**3)
+        # Near the joins (where a C1 join's jerk would grow), and over the whole swing.
+        t = np.arange(pitch.size) * dt
+        joins = np.zeros(pitch.size - 3, dtype=bool)
+        for step in (2, 4):
+            for at in ((step - 1) * 3.5 + 1.5, step * 3.5):
+                joins |= np.abs(t[:-3] - at) < 0.05
+        third = np.abs(np.diff(pitch, 3)) / dt**3
+        jerks.append((third[joins].max(), third.max()))
         np.testing.assert_array_equal(feet.sole, feet.toe)  # a rigid foot turns as one
-    assert jerks[1] < 1.1 * jerks[0], jerks
+    assert jerks[1][0] < 1.1 * jerks[0][0], jerks
+    assert jerks[1][1] < 1.1 * jerks[0][1], jerks
 
 
 def test_where_no_shape_holds_the_leg_the_swing_stays_and_the_refusal_says_so() -> None:
-    # The brachistochrone lowers the hip faster after lift-off: a step-over swing finds no room.
-    ctx, refit = _refit(G1 | {"strategies": ["brachistochrone"]}, "brachistochrone")
+    # G1 at its own lift-off pitch under the paper's hip, lowered from the step's start: the
+    # step-over swing finds no room (and the rear ankle fails first, in double support).
+    own = G1 | {"strategies": ["brachistochrone"], "foot": {"theta_l": 0.0}, "timing": {}}
+    ctx, refit = _refit(own, "brachistochrone")
     assert refit.misses
     timing = ctx.config.timing
     for miss in refit.misses:
