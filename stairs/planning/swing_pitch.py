@@ -6,11 +6,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from stairs.planning.full_model import real_ankles
 from stairs.planning.leg_limits import ANKLE_ROOM, thigh_shank_angles
 from stairs.planning.time_law import smoothstep
 from stairs.robot.sagittal_geometry import SagittalGeometry
 
-__all__ = ["PITCH_RAMP", "PITCH_WINDOW", "ankle_clamp", "held_pitch", "leg_angles", "real_ankle"]
+__all__ = ["PITCH_RAMP", "PITCH_WINDOW", "ankle_clamp", "held_pitch", "leg_angles"]
 
 PITCH_RAMP = (0.15, 0.4)
 """[s] after lift-off and before touch-down, the foot's pitch blends from its own law into
@@ -24,14 +25,9 @@ would take the ankle past its limits, and gone twice as far."""
 _SLACK = 0.005  # [rad] the saturated angle stays this much more inside
 
 
-def real_ankle(a: np.ndarray, pitch: np.ndarray, g: SagittalGeometry) -> np.ndarray:
-    """The real ankle (m, 2) [m] above the sole point ``a``, along the foot's normal."""
-    return a + g.ankle_height * np.stack([np.sin(pitch), np.cos(pitch)], axis=-1)
-
-
 def leg_angles(a: np.ndarray, pitch: np.ndarray, hip: np.ndarray, g: SagittalGeometry) -> tuple[np.ndarray, np.ndarray]:
     """Shank lean and knee bend [rad] of the leg from ``hip`` to the foot at ``a``, ``pitch``."""
-    real = real_ankle(a, pitch, g)
+    real = real_ankles(a, pitch, g.ankle_height)
     return thigh_shank_angles(hip[:, 0] - real[:, 0], hip[:, 1] - real[:, 1], g, clip=True)
 
 

@@ -11,13 +11,14 @@ import numpy as np
 
 from stairs.exceptions import InfeasiblePlan
 from stairs.planning.feet import FeetTrajectory
+from stairs.planning.full_model import real_ankles
 from stairs.planning.gait import Step
 from stairs.planning.leg_limits import ANKLE_ROOM
 from stairs.planning.planar_clearance import foot_clearance
 from stairs.planning.planning_context import PlanningContext
 from stairs.planning.swing import BRIDGE_LIFT, SwingPath, foot_points
 from stairs.planning.swing_fit import CLEARANCE_MARGIN, SwingShape
-from stairs.planning.swing_pitch import held_pitch, leg_angles, real_ankle
+from stairs.planning.swing_pitch import held_pitch, leg_angles
 from stairs.planning.time_law import smoothstep
 from stairs.robot.sagittal_geometry import SagittalGeometry
 
@@ -66,8 +67,8 @@ def refit_swings(ctx: PlanningContext, hip: np.ndarray, name: str) -> Refit:
     :data:`~stairs.planning.leg_limits.ANKLE_ROOM` inside its pitch limits as planned is
     kept (for every robot and stair set that planned before, all of them); any other is
     replaced by the nearest shape (theta_c0, cycloid radius, bridge lift from
-    :data:`LIFTS`) that keeps them, with the foot's pitch following the shank (its ankle's
-    angle on a quintic from its lift-off value to its landing value) and the foot
+    :data:`LIFTS`) that keeps them, with the foot's pitch turned with the shank where its own
+    law would not (:func:`~stairs.planning.swing_pitch.held_pitch`) and the foot
     :data:`~stairs.planning.swing_fit.CLEARANCE_MARGIN` clear of the stairs. Only a real
     robot's rigid foot is refitted (the paper's legs have no such limits).
 
@@ -132,7 +133,7 @@ def _breaks(a: np.ndarray, pitch: np.ndarray, hip: np.ndarray, g: SagittalGeomet
     (m, 2) [m] pitched ``pitch`` (m,) [rad] under the hip ``hip`` (m, 2) [m]."""
     lean, knee = leg_angles(a, pitch, hip, g)
     ankle = lean - pitch
-    reach = np.hypot(*(hip - real_ankle(a, pitch, g)).T) - (g.thigh + g.shank)
+    reach = np.hypot(*(hip - real_ankles(a, pitch, g.ankle_height)).T) - (g.thigh + g.shank)
     families = {
         "knee bend": knee - (g.knee_limit - KNEE_ROOM),
         "ankle dorsiflexion": ankle - (g.ankle_dorsiflexion - ANKLE_ROOM),
