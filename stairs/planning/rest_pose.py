@@ -18,7 +18,7 @@ from stairs.robot.parameters import LegGeometry
 from stairs.robot.sagittal_geometry import SagittalGeometry
 from stairs.robot.sagittal_mass import SagittalMass
 
-__all__ = ["ANKLE_MARGIN", "BALANCED_FOOT_MARGIN", "FOOT_MARGIN", "rest_pose"]
+__all__ = ["ANKLE_MARGIN", "BALANCED_FOOT_MARGIN", "FOOT_MARGIN", "highest_rest", "rest_pose"]
 
 ANKLE_MARGIN = 0.05
 """[rad] the rest pose keeps the stance ankle this far inside its dorsiflexion limit (the
@@ -95,6 +95,20 @@ def rest_pose(
     raise RestPoseInfeasible(stairs.rise, stairs.tread, status, *problem.report(worst))
 
 
+def highest_rest(
+    stairs: Stairs, legs: tuple[LegGeometry, LegGeometry], foot: FootParameters, timing: Timing,
+    geometry: SagittalGeometry, over_foot: float | None = None,
+) -> float | None:  # fmt: skip
+    """[m] the highest hip any rest pose :func:`rest_pose` may choose holds (in either of its
+    problems; IPOPT from the highest feasible pose of its grid); None where none holds. A step
+    only lowers the hip from its rest, so no hip of the descent is higher."""
+    margin = FOOT_MARGIN if over_foot is None else max(FOOT_MARGIN, over_foot)
+    wider = (False, True) if geometry.mass is not None else (False,)
+    heights = [_RestProblem(stairs, legs, foot, timing, geometry, math.inf, margin, b).highest() for b in wider]
+    found = [h for h in heights if h is not None]
+    return max(found) if found else None
+
+
 class _RestProblem:
     """The rest pose's constraints, in closed form (numpy, for a grid) and as an NLP (CasADi)."""
 
@@ -169,12 +183,9 @@ class _RestProblem:
     def grid_start(self, rule: HipPose) -> tuple[HipPose | None, HipPose]:
         """The feasible pose of a 2 mm grid nearest to ``rule`` (None: no grid pose is
         feasible), and the grid pose that violates the constraints least."""
-        f = np.arange(self.forward[0], self.forward[1] + 1e-9, _GRID)
-        top = self.height[1] if math.isfinite(self.height[1]) else self.g.hip_height_max
-        h = np.arange(self.height[0], top + 1e-9, _GRID)
-        if f.size == 0 or h.size == 0:  # the bounds alone leave no pose (a ceiling under the squat limit)
+        ff, hh = self._mesh()
+        if ff.size == 0:  # the bounds alone leave no pose (a ceiling under the squat limit)
             return None, HipPose(float(np.clip(rule.forward, *self.forward)), float(self.height[0]))
-        ff, hh = np.meshgrid(f, h, indexing="ij")
         worst = self.violation(ff, hh)
         least = np.unravel_index(int(np.argmin(worst)), worst.shape)
         closest = HipPose(float(ff[least]), float(hh[least]))
@@ -184,9 +195,29 @@ class _RestProblem:
         best = np.unravel_index(int(np.argmin(distance)), distance.shape)
         return HipPose(float(ff[best]), float(hh[best])), closest
 
-    def solve(self, rule: HipPose, start: HipPose | None) -> tuple[HipPose | None, str]:
-        """IPOPT's pose nearest to ``rule`` from ``start`` (or from the rule where the grid has
-        none), and its status; None where it finds none that meets every constraint."""
+    def highest(self) -> float | None:
+        """[m] the highest hip that meets the constraints: IPOPT's, from the grid's highest
+        feasible pose (None: the grid has none)."""
+        ff, hh = self._mesh()
+        ok = self.violation(ff, hh) <= 0.0
+        if not ok.any():
+            return None
+        i = np.argmax(np.where(ok, hh, -np.inf))
+        start = HipPose(float(ff.flat[i]), float(hh.flat[i]))
+        pose, _ = self.solve(start, start, upward=True)
+        return max(start.height, pose.height if pose is not None else -math.inf)
+
+    def _mesh(self) -> tuple[np.ndarray, np.ndarray]:
+        """The grid's hip poses (f, h) [m] inside the bounds, each (n_f, n_h)."""
+        f = np.arange(self.forward[0], self.forward[1] + 1e-9, _GRID)
+        h = np.arange(self.height[0], self.height[1] + 1e-9, _GRID)  # finite: hip_height_max caps it
+        ff, hh = np.meshgrid(f, h, indexing="ij")
+        return ff, hh
+
+    def solve(self, rule: HipPose, start: HipPose | None, upward: bool = False) -> tuple[HipPose | None, str]:
+        """IPOPT's pose nearest to ``rule`` (``upward``: the highest) from ``start`` (or from the
+        rule where the grid has none), and its status; None where it finds none that meets
+        every constraint."""
         import casadi as ca
 
         g = self.g
@@ -194,7 +225,7 @@ class _RestProblem:
         opti = ca.Opti()
         f, h = opti.variable(), opti.variable()
         lean, back = opti.variable(), opti.variable()  # shank forward of vertical, thigh behind it [rad]
-        opti.minimize((f - rule.forward) ** 2 + (h - rule.height) ** 2)
+        opti.minimize(-h if upward else (f - rule.forward) ** 2 + (h - rule.height) ** 2)
         for ox, oz, reach in self.landing:
             opti.subject_to((f - self.d - ox) ** 2 + (h + self.rise - oz) ** 2 <= reach**2)
         if self.mass is not None:

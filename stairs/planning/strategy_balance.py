@@ -16,6 +16,7 @@ from stairs.planning.leg_limits import LegLimits
 from stairs.planning.metrics import support_interval
 from stairs.planning.planning_context import PlanningContext
 from stairs.planning.strategy_body import StrategyBody, hip_path, multibody, strategy_body
+from stairs.planning.weight_transfer import transfer_note
 
 __all__ = ["BALANCE_LOWERING", "balanced"]
 
@@ -74,10 +75,20 @@ def balanced(
         except (TargetOutOfReach, RobotCannotFollow) as err:
             first = first or err
         except InfeasiblePlan as err:  # no lower rest (the squat limit, the ankle): stop lowering
-            raise (closest or first or err) from None
+            raise _explained(closest or first or err, ctx) from None
         if lowered + _LOWERING_STEP > BALANCE_LOWERING + 1e-12:
-            raise (closest or first) from None
+            raise _explained(closest or first, ctx) from None
         lowered += _LOWERING_STEP
+
+
+def _explained(err: InfeasiblePlan | None, ctx: PlanningContext) -> InfeasiblePlan:
+    """``err``, with why no balance exists where the weight transfer bound says so."""
+    if err is None:  # every attempt is recorded as closest or first before the loop ends
+        raise RuntimeError("the balance ended without a refusal")
+    note = transfer_note(ctx, BALANCE_MARGIN) if isinstance(err, Unbalanced) else None
+    if note is not None:
+        err.extend(note)
+    return err
 
 
 def _first(name: str, ctx: PlanningContext, motion: HipMotion) -> _Balanced | InfeasiblePlan:

@@ -110,7 +110,16 @@ class SagittalMass:
                 length = ((upper[0] - lower[0]) ** 2 + (upper[1] - lower[1]) ** 2) ** 0.5
                 up_x, up_z = (upper[0] - lower[0]) / length, (upper[1] - lower[1]) / length
                 moment = moment + seg.mass * (upper[0] + seg.forward * up_z + seg.up * up_x)
-            c, s = np.cos(pitch), np.sin(pitch)
+            c, s = _cos_sin(pitch)
             f = self.foot
             moment = moment + f.mass * (ankle[0] + f.forward * c + f.up * s)
         return moment / self.total
+
+
+def _cos_sin(angle: Any) -> tuple[Any, Any]:
+    """cos and sin of a number, an array or a CasADi expression (numpy's would warn on one)."""
+    if isinstance(angle, (float, int, np.ndarray, np.floating)):
+        return np.cos(angle), np.sin(angle)
+    import casadi as ca
+
+    return ca.cos(angle), ca.sin(angle)

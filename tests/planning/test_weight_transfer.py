@@ -1,0 +1,158 @@
+"""How far the CoM can go over the rear foot with both feet flat: the bound and the refusal it explains."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from stairs.exceptions import Unbalanced
+from stairs.planning.adaptive_height import adaptive_pose
+from stairs.planning.balance import BALANCE_MARGIN
+from stairs.planning.hip_motion import HipPose
+from stairs.planning.leg_limits import thigh_shank_angles
+from stairs.planning.planner_config import PlannerConfig
+from stairs.planning.request import parse_request
+from stairs.planning.rest_pose import BALANCED_FOOT_MARGIN, highest_rest, rest_pose
+from stairs.planning.weight_transfer import weight_transfer
+
+# G1 as it plans its default stairs one-mass (docs/robots.md): landing flat, the hip lowering
+# after lift-off.
+G1 = {"robot": {"name": "g1"}, "foot": {"theta_l": 0.0, "theta_b": 0.8}, "timing": {"t_lower": 1.5}}
+
+
+def _config(request: dict) -> PlannerConfig:
+    return parse_request({**request, "balance": "multibody"}).to_config()
+
+
+def _rest_args(config: PlannerConfig) -> tuple:
+    legs = (config.robot.parameters.leg(1), config.robot.parameters.leg(2))
+    return config.stairs(), legs, config.foot, config.timing, config.robot.joint_geometry
+
+
+def test_g1s_com_stays_behind_its_rear_toe_with_both_feet_flat_on_its_default_stairs() -> None:
+    import pinocchio as pin
+
+    from stairs.planning.stairs import TOE_SETBACK
+    from stairs.robot.sole_targets import sole_targets
+    from stairs.robot.whole_body_ik import WholeBodyIK
+
+    config = _config(G1)
+    robot, g, stairs = config.robot, config.robot.joint_geometry, config.stairs()
+    bound = weight_transfer(stairs.rise, stairs.tread, g, 0.0, BALANCE_MARGIN)
+    assert bound.status == "Solve_Succeeded"
+    assert bound.toe == g.foot_front
+    assert bound.gap(BALANCE_MARGIN) > 0.1  # 11 cm short of the margin past the toe
+    assert 0.0 <= bound.com - bound.grid_com < 0.003  # IPOPT polishes the grid's best, to its spacing
+    # Independently: the pose is one the robot takes. At it the rear ankle and the front knee
+    # are at their limits, where the whole-body IK stops, so a tenth of the way back to the
+    # rest: the IK puts both soles flat on their treads with the hip there (it refuses poses
+    # beyond the joint limits), and Pinocchio's CoM is the closed form's, just behind the bound.
+    rest = rest_pose(adaptive_pose(*_rest_args(config)[:4]), *_rest_args(config), over_foot=BALANCED_FOOT_MARGIN)
+    f, h = 0.9 * np.array(bound.hip) + 0.1 * np.array([rest.forward, rest.height])
+    ankle, tip = -TOE_SETBACK - g.foot_front, np.array([stairs.tread - TOE_SETBACK, -stairs.rise])
+    points = {
+        "A1": np.array([[ankle, 0.0]]), "S1": np.array([[ankle + g.foot_front, 0.0]]),
+        "A2": (tip - np.array([g.foot_front, 0.0]))[None], "S2": tip[None],
+    }  # fmt: skip
+    targets = sole_targets(points, g.leg_y, robot.sole_offsets)
+    base = np.array([[ankle + f - g.hip_offset[0], 0.0, h - g.hip_offset[1]]])
+    q = WholeBodyIK(robot).solve(base, ([pin.SE3(targets[0][0])], [pin.SE3(targets[1][0])]), np.zeros(1)).q[0]
+    com = pin.centerOfMass(robot.model, robot.model.createData(), q)[0] - ankle
+    front = (stairs.tread, -stairs.rise + g.ankle_height)
+    lean, _ = thigh_shank_angles(np.array(f), np.array(h - g.ankle_height), g)
+    lean_f, _ = thigh_shank_angles(np.array(f - front[0]), np.array(h - front[1]), g)
+    knees = (
+        (g.shank * np.sin(lean), g.ankle_height + g.shank * np.cos(lean)),
+        (front[0] + g.shank * np.sin(lean_f), front[1] + g.shank * np.cos(lean_f)),
+    )
+    closed = g.mass.com_x((f, h), ((knees[0], (0.0, g.ankle_height), 0.0), (knees[1], front, 0.0)))
+    assert com == pytest.approx(float(closed), abs=1e-6)
+    assert bound.com - 0.01 < com < bound.com
+
+
+def test_no_pose_the_rear_legs_own_forward_kinematics_reaches_puts_the_com_further() -> None:
+    """The rear leg sampled the other way round (joint angles to hip, 5 mrad apart, within the
+    joints' limits), the front leg by the law of cosines, flat: no sample with its CoM behind
+    the front toe (ahead of it nothing holds the robot still: the hip vaulted over the front
+    foot) beats the bound."""
+    config = _config(G1)
+    g, stairs = config.robot.joint_geometry, config.stairs()
+    bound = weight_transfer(stairs.rise, stairs.tread, g, 0.0, BALANCE_MARGIN)
+    lean, back = np.meshgrid(
+        np.arange(-g.ankle_plantarflexion, g.ankle_dorsiflexion, 0.005), np.arange(-np.pi / 2, np.pi, 0.005)
+    )
+    ok = (lean + back >= 0.0) & (lean + back <= g.knee_limit)
+    lean, back = lean[ok], back[ok]
+    f = g.shank * np.sin(lean) - g.thigh * np.sin(back)
+    h = g.ankle_height + g.shank * np.cos(lean) + g.thigh * np.cos(back)
+    front = (stairs.tread, -stairs.rise + g.ankle_height)
+    lean_f, knee_f = thigh_shank_angles(f - front[0], h - front[1], g)
+    ok = (lean_f >= -g.ankle_plantarflexion) & (lean_f <= g.ankle_dorsiflexion) & (knee_f <= g.knee_limit)
+    knee_r = (g.shank * np.sin(lean), g.ankle_height + g.shank * np.cos(lean))
+    knee_l = (front[0] + g.shank * np.sin(lean_f), front[1] + g.shank * np.cos(lean_f))
+    com = g.mass.com_x((f, h), ((knee_r, (0.0, g.ankle_height), 0.0), (knee_l, front, 0.0)))
+    ok &= com <= stairs.tread + g.foot_front - BALANCE_MARGIN
+    assert ok.sum() > 1000
+    assert com[ok].max() <= bound.com + 1e-6
+    assert com[ok].max() > bound.com - 0.005  # and the sampling comes near it
+
+
+def test_talos_hands_its_weight_over_on_its_default_stairs() -> None:
+    """TALOS balances there (docs/robots.md): the bound must let it, with its own landing pitch."""
+    config = _config({"robot": {"name": "talos_legs"}})
+    g, stairs = config.robot.joint_geometry, config.stairs()
+    landing = config.foot.landing().theta_b
+    ceiling = highest_rest(*_rest_args(config), over_foot=BALANCED_FOOT_MARGIN)
+    bound = weight_transfer(stairs.rise, stairs.tread, g, landing, BALANCE_MARGIN, ceiling)
+    assert bound.gap(BALANCE_MARGIN) < 0.0
+    assert bound.com <= stairs.tread + g.foot_front - BALANCE_MARGIN + 1e-6  # never past the front toe
+    assert bound.hip[1] <= ceiling + 1e-6
+    assert 0.0 <= bound.front_pitch <= landing + 1e-6
+
+
+def test_the_highest_rest_is_above_every_rest_pose_chosen() -> None:
+    """A rule far above any the legs hold is moved to the feasible rest nearest to it: no higher
+    than highest_rest, and within the grid's 2 mm of it."""
+    config = _config(G1)
+    args = _rest_args(config)
+    top = highest_rest(*args, over_foot=BALANCED_FOOT_MARGIN)
+    rule = adaptive_pose(*args[:4])
+    for forward in (rule.forward, 0.0):
+        pose = rest_pose(HipPose(forward, 5.0), *args, over_foot=BALANCED_FOOT_MARGIN)
+        assert pose.height <= top + 1e-6  # IPOPT's tolerance on both
+    assert pose.height > top - 0.002
+
+
+def test_the_crossing_speed_is_the_capture_point_of_the_linear_pendulum() -> None:
+    config = _config(G1)
+    g, stairs = config.robot.joint_geometry, config.stairs()
+    bound = weight_transfer(stairs.rise, stairs.tread, g, 0.0, BALANCE_MARGIN)
+    v = bound.crossing_speed(BALANCE_MARGIN, 0.5)
+    # From the best pose at that speed the capture point lands exactly on the margin past the toe.
+    assert bound.com + v / math.sqrt(9.81 / 0.5) == pytest.approx(bound.toe + BALANCE_MARGIN, rel=1e-3)
+
+
+def test_a_robot_without_its_mass_measured_has_no_bound() -> None:
+    from dataclasses import replace
+
+    g = _config(G1).robot.joint_geometry
+    with pytest.raises(ValueError, match="mass"):
+        weight_transfer(0.17, 0.29, replace(g, mass=None), 0.0, BALANCE_MARGIN)
+
+
+def test_g1s_balance_refusal_says_the_weight_cannot_be_handed_over() -> None:
+    from stairs.planning.planner import plan
+
+    config = parse_request({**G1, "strategies": ["virtual_slope"], "balance": "multibody"}).to_config()
+    with pytest.raises(Unbalanced) as err:
+        plan(config)
+    g, stairs = config.robot.joint_geometry, config.stairs()
+    ceiling = highest_rest(*_rest_args(config), over_foot=BALANCED_FOOT_MARGIN)
+    bound = weight_transfer(stairs.rise, stairs.tread, g, 0.0, BALANCE_MARGIN, ceiling)
+    message = str(err.value)
+    assert err.value.field == "balance"
+    assert f"reaches at most {1e3 * bound.com:.1f} mm ahead of the rear ankle" in message
+    assert f"{1e3 * bound.gap(BALANCE_MARGIN):.1f} mm short of 10 mm past the rear toe" in message
+    assert f"highest rest ({ceiling:.3f} m)" in message
