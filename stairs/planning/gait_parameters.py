@@ -143,6 +143,15 @@ class FootParameters:
                 "use null to derive it from the stairs",
             )
 
+    def with_pitch(self, name: str, pitch: float) -> FootParameters:
+        """A copy with its lift-off (``name`` ``theta_b``) or touch-down (``theta_l``) pitch
+        set to ``pitch`` [rad], validated as built."""
+        if name == "theta_b":
+            return replace(self, theta_b=pitch)
+        if name == "theta_l":
+            return replace(self, theta_l=pitch)
+        raise ValueError(f"unknown foot pitch {name!r}; valid choices: theta_b, theta_l")
+
     def landing(self) -> FootParameters:
         """The foot as it lands (its lift-off reversed in time): at theta_l where given."""
         return self if self.theta_l is None else replace(self, theta_b=self.theta_l, theta_l=None)

@@ -28,9 +28,10 @@ __all__ = ["LIMITS", "PlannerConfig", "plan", "planning_context"]
 
 def plan(config: PlannerConfig, retry_budget_s: float = math.inf) -> Plan:
     """Plan the descent of ``config`` with every requested hip strategy; where it is refused,
-    again at each lift-off pitch of ``config.theta_b_alternatives`` in turn, the first that
-    plans answered (its pitch in the plan's ``foot``, the refusal in its warnings, the refused
-    plans' time in its timing as ``refused_lift_off``).
+    again at each lift-off pitch of ``config.theta_b_alternatives`` in turn, then at each
+    touch-down pitch of ``config.theta_l_alternatives``, the first that plans answered (its
+    pitch in the plan's ``foot``, the refusal in its warnings, the refused plans' time in its
+    timing as ``refused_lift_off`` or ``refused_landing``).
 
     Args:
         retry_budget_s: how long [s] the refused plans may have taken for one more alternative
@@ -39,35 +40,40 @@ def plan(config: PlannerConfig, retry_budget_s: float = math.inf) -> Plan:
     Raises:
         RequestError: a field is malformed (raised when ``config`` is built).
         InfeasiblePlan: the stairs cannot be descended as asked; the message says why (the
-            refusal at ``foot.theta_b``, naming the alternatives refused, or not tried).
+            refusal as asked, naming the alternatives refused, or not tried).
     """
     start = time.perf_counter()
     try:
         return _plan(config)
     except InfeasiblePlan as refusal:
-        if not config.theta_b_alternatives:
+        candidates = [("theta_b", p) for p in config.theta_b_alternatives]
+        candidates += [("theta_l", p) for p in config.theta_l_alternatives]
+        if not candidates:
             raise
-        tried = []
-        for k, pitch in enumerate(config.theta_b_alternatives):
+        tried: dict[str, list[str]] = {}
+        for k, (name, pitch) in enumerate(candidates):
             spent = time.perf_counter() - start
             if spent > retry_budget_s:
-                rest = ", ".join(f"{p:.4g}" for p in config.theta_b_alternatives[k:])
-                tried.append(f"{rest} rad not tried (the refusals took {spent:.1f} s of {retry_budget_s:.1f} s)")
+                for left in dict.fromkeys(n for n, _ in candidates[k:]):
+                    rest = ", ".join(f"{p:.4g}" for n, p in candidates[k:] if n == left)
+                    note = f"{rest} rad not tried (the refusals took {spent:.1f} s of {retry_budget_s:.1f} s)"
+                    tried.setdefault(left, []).append(note)
                 break
-            other = replace(config, foot=replace(config.foot, theta_b=pitch), theta_b_alternatives=())
+            foot = config.foot.with_pitch(name, pitch)
+            other = replace(config, foot=foot, theta_b_alternatives=(), theta_l_alternatives=())
             try:
                 result = _plan(other)
             except InfeasiblePlan as err:
-                tried.append(f"{pitch:.4g} rad refused ({err.code} on {err.field})")
+                tried.setdefault(name, []).append(f"{pitch:.4g} rad refused ({err.code} on {err.field})")
                 continue
             result.warnings.insert(
                 0,
-                f"foot.theta_b: planned at {pitch:.4g} rad of foot.theta_b_alternatives; at "
-                f"{config.foot.theta_b:.4g} rad: {refusal}",
+                f"foot.{name}: planned at {pitch:.4g} rad of foot.{name}_alternatives; at "
+                f"{getattr(config.foot, name):.4g} rad: {refusal}",
             )
-            result.timing["refused_lift_off"] = spent
+            result.timing["refused_lift_off" if name == "theta_b" else "refused_landing"] = spent
             return result
-        refusal.extend(f"at foot.theta_b_alternatives: {', '.join(tried)}")
+        refusal.extend("; ".join(f"at foot.{name}_alternatives: {', '.join(notes)}" for name, notes in tried.items()))
         raise
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 from stairs.exceptions import RequestError
 from stairs.ik import SOLVERS, make_solver
@@ -48,6 +48,9 @@ class PlannerConfig:
         theta_b_alternatives: further lift-off pitches ``foot.theta_b`` [rad] that :func:`plan`
             tries in turn where the plan at ``foot.theta_b`` is refused (a request fills in the
             robot's own where it leaves theta_b to the robot).
+        theta_l_alternatives: further touch-down pitches ``foot.theta_l`` [rad] of a rigid foot,
+            tried in turn after those, at ``foot.theta_b`` (a request fills in the robot's own
+            where it leaves theta_l to the robot).
     """
 
     robot: Robot = field(default_factory=PaperRobot)
@@ -62,6 +65,7 @@ class PlannerConfig:
     ik_seed: int = 0
     balance: str | None = None
     theta_b_alternatives: tuple[float, ...] = ()
+    theta_l_alternatives: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         if not isinstance(self.robot, Robot):
@@ -100,16 +104,18 @@ class PlannerConfig:
                 f"must end {MIN_PHASE_SAMPLES} samples before lift-off (timing.t2 = {self.timing.t2:g} s) so that the "
                 f"foot has time to roll, got {self.foot.heel_hold:g} s",
             )
-        for i, pitch in enumerate(self.theta_b_alternatives):
-            try:
-                replace(self.foot, theta_b=pitch)
-            except RequestError as err:
-                raise RequestError(f"foot.theta_b_alternatives.{i}", err.reason) from None
-            if pitch in (self.foot.theta_b, *self.theta_b_alternatives[:i]):
-                # Each alternative costs a plan: one planned already would be planned again.
-                raise RequestError(
-                    f"foot.theta_b_alternatives.{i}", f"repeats a lift-off pitch already tried ({pitch!r} rad)"
-                )
+        for name, pitches, what in (("theta_b", self.theta_b_alternatives, "lift-off"),
+                                    ("theta_l", self.theta_l_alternatives, "touch-down")):  # fmt: skip
+            for i, pitch in enumerate(pitches):
+                try:
+                    self.foot.with_pitch(name, pitch)
+                except RequestError as err:
+                    raise RequestError(f"foot.{name}_alternatives.{i}", err.reason) from None
+                if pitch in (getattr(self.foot, name), *pitches[:i]):
+                    # Each alternative costs a plan: one planned already would be planned again.
+                    raise RequestError(
+                        f"foot.{name}_alternatives.{i}", f"repeats a {what} pitch already tried ({pitch!r} rad)"
+                    )
         if not 0 <= self.ik_seed < 2**63:
             raise RequestError("ik_seed", f"must be within [0, 2^63), got {self.ik_seed}")
         t = self.timing

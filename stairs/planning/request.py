@@ -44,7 +44,8 @@ MAX_SECONDS = 60.0
 """Latest instant of the step timing accepted, in [s]."""
 
 MAX_THETA_B_ALTERNATIVES = 4
-"""Most lift-off pitches ``foot.theta_b_alternatives`` may list: each refused one costs a plan."""
+"""Most lift-off pitches ``foot.theta_b_alternatives`` may list, and touch-down pitches
+``foot.theta_l_alternatives``: each refused one costs a plan."""
 
 
 _DEFAULT_TIMING = Timing()
@@ -117,6 +118,10 @@ class FootSpec(_Strict):
     """Further lift-off pitches [rad], tried in turn where the plan at theta_b is refused (the
     first that plans is answered, its theta_b in the result's ``foot`` and ``warnings``);
     unset with theta_b unset, the robot's own (TALOS: 0.9, 0.75), else none."""
+    theta_l_alternatives: Annotated[tuple[Angle, ...], Field(max_length=MAX_THETA_B_ALTERNATIVES)] = ()
+    """Further touch-down pitches [rad] of a rigid foot, tried in turn (after theta_b's) where the
+    plan at theta_l is refused, at the request's theta_b; unset with theta_l unset, the robot's
+    own (G1: 0), else none."""
 
 
 class OutputsSpec(_Strict):
@@ -219,9 +224,13 @@ class PlanRequest(_Strict):
                 update["theta_b_alternatives"] = self.robot.default_toe_off_alternatives()
         if "theta_l" not in self.foot.model_fields_set:
             update["theta_l"] = self.robot.default_landing()
+            if "theta_l_alternatives" not in self.foot.model_fields_set:
+                update["theta_l_alternatives"] = self.robot.default_landing_alternatives()
         if "heel_hold" not in self.foot.model_fields_set:
             update["heel_hold"] = RIGID_HEEL_HOLD
         object.__setattr__(self, "foot", self.foot.model_copy(update=update))  # frozen: set once, here
+        if "t_lower" not in self.timing.model_fields_set and self.robot.lowers_at_lift_off():
+            object.__setattr__(self, "timing", self.timing.model_copy(update={"t_lower": self.timing.t2}))
         return self
 
     def to_config(self) -> PlannerConfig:
@@ -236,6 +245,7 @@ class PlanRequest(_Strict):
         robot = self.robot.resolve()
         foot = self.foot.model_dump()
         alternatives = tuple(foot.pop("theta_b_alternatives"))
+        landings = tuple(foot.pop("theta_l_alternatives"))
         foot["rigid"] = not robot.toe_joint
         return PlannerConfig(
             robot=robot,
@@ -250,6 +260,7 @@ class PlanRequest(_Strict):
             ik_seed=self.ik_seed,
             balance=self.balance,
             theta_b_alternatives=alternatives,
+            theta_l_alternatives=landings,
         )
 
 

@@ -168,6 +168,15 @@ class RobotSpec(_Strict):
         """The robot's default ``foot.theta_l`` [rad] (None: it lands at ``foot.theta_b``)."""
         return REAL_ROBOTS[self.name].landing if self.name in REAL_ROBOTS else None
 
+    def default_landing_alternatives(self) -> tuple[float, ...]:
+        """The robot's default ``foot.theta_l_alternatives`` [rad] (none but a catalogue robot's)."""
+        return REAL_ROBOTS[self.name].landing_alternatives if self.name in REAL_ROBOTS else ()
+
+    def lowers_at_lift_off(self) -> bool:
+        """Whether the robot's default ``timing.t_lower`` is ``timing.t2`` (its hip held until
+        the rear foot lifts off), else null (the paper's hip, lowering from the step's start)."""
+        return self.name in REAL_ROBOTS and REAL_ROBOTS[self.name].lowers_at_lift_off
+
     def resolve(self) -> Robot:
         """The robot itself, built once per request; errors of the robot layer name their
         request field (``robot.links.l1``, ``robot.urdf``, ``robot.legs.0.knee``)."""

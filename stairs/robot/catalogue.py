@@ -73,7 +73,10 @@ REAL_ROBOTS: dict[str, RobotDescription] = {
             )
             for s in ("left", "right")
         ),
-        toe_off=0.3,
+        toe_off=0.8,
+        landing=0.3,
+        landing_alternatives=(0.0,),
+        lowers_at_lift_off=True,
     ),
     "human": RobotDescription(
         "human",

@@ -50,6 +50,13 @@ class RobotDescription:
             ``foot.theta_b_alternatives``), tried in turn where the plan at ``toe_off`` is
             refused: deep treads put the hip far ahead of the rear foot at lift-off, so its
             ankle needs a steeper one (TALOS, measured in docs/robots.md).
+        landing_alternatives: further touch-down pitches [rad] (the default
+            ``foot.theta_l_alternatives``), tried in turn where the plan at ``landing`` is
+            refused: a high rise leaves a short leg no rest pose at a pitched landing, a low
+            one no balance at a flat one (G1, docs/robots.md).
+        lowers_at_lift_off: the hip holds its rest height until the rear foot lifts off (the
+            default ``timing.t_lower`` is then ``timing.t2``); a short leg folds past its
+            joints' limits under a hip that lowers from the step's start (G1).
     """
 
     name: str
@@ -59,6 +66,8 @@ class RobotDescription:
     toe_joint: bool = False
     landing: float | None = None
     toe_off_alternatives: tuple[float, ...] = ()
+    landing_alternatives: tuple[float, ...] = ()
+    lowers_at_lift_off: bool = False
 
     def check(self, model: pin.Model) -> None:
         """Raise InvalidRobotModel (``legs.<side>.<what>``, with the valid names) unless every

@@ -261,14 +261,27 @@ def test_the_returned_configuration_gives_the_returned_multibody_zmp_to_anyone(b
     assert doc["balance"]["evaluations"] >= 2
 
 
-@pytest.mark.parametrize(("robot", "strategy"), [("human", "circular"), ("talos_legs", "virtual_slope")])
-def test_a_real_robot_balanced_gives_anyone_its_zmp_from_its_configuration(robot: str, strategy: str) -> None:
-    """The human and TALOS on the default stairs at 1 kHz, their ZMP recomputed from the result
-    document with the model example-robot-data loads (TALOS was 26 mm short before its rigid
-    feet held their heels down as the other foot lands, and landed at their own pitch)."""
+@pytest.mark.parametrize(
+    ("robot", "strategy", "stairs"),
+    [
+        ("human", "circular", {}),
+        ("talos_legs", "virtual_slope", {}),
+        ("g1", "virtual_slope", {"rise": 0.10, "tread": 0.25}),
+    ],
+)
+def test_a_real_robot_balanced_gives_anyone_its_zmp_from_its_configuration(
+    robot: str, strategy: str, stairs: dict
+) -> None:
+    """The human and TALOS on the default stairs, G1 on 0.10 x 0.25 m (its default stairs have no
+    balanced hand-over, tests/planning/test_weight_transfer.py), at 1 kHz, their ZMP recomputed
+    from the result document with the model example-robot-data loads (TALOS was 26 mm short
+    before its rigid feet held their heels down as the other foot lands, and landed at their
+    own pitch)."""
     import example_robot_data
 
     request = {**BALANCED_REQUEST, "rate_hz": 1000, "robot": {"name": robot}, "strategies": [strategy]}
+    if stairs:
+        request["stairs"] = stairs
     result = plan(parse_request(request).to_config())
     doc = result_document(parse_request(request), result)["plans"][strategy]
     assert doc["balance"]["residual"] == 0.0

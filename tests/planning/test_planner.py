@@ -252,3 +252,36 @@ def test_where_every_lift_off_pitch_is_refused_the_refusal_is_the_asked_ones_nam
     assert hurried.value.reason.startswith(
         asked.value.reason + "; at foot.theta_b_alternatives: 0.9, 0.75 rad not tried"
     )
+
+
+def test_g1s_pitched_landing_gives_way_to_its_flat_one_on_its_default_stairs() -> None:
+    """G1's own landing pitch (0.3 rad) leaves it no rest pose on the default stairs (IPOPT's
+    proof, tests/planning/test_rest_pose.py); its own alternative, landing flat, plans them
+    (one-mass: its balanced plan has no hand-over, tests/planning/test_weight_transfer.py), and
+    the plan and its document say so. Where no time is left for it, the refusal says that."""
+    from stairs.exceptions import RestPoseInfeasible
+    from stairs.planning.request import parse_request
+    from stairs.planning.result_document import result_document
+
+    base = {"robot": {"name": "g1"}, "strategies": ["virtual_slope"], "balance": "lipm", "rate_hz": 200}
+    with pytest.raises(RestPoseInfeasible) as asked:
+        plan(parse_request({**base, "foot": {"theta_l": 0.3}}).to_config())
+    request = parse_request(base)
+    result = plan(request.to_config())
+    assert result.foot is not None
+    assert (result.foot.theta_l, result.foot.theta_b) == (0.0, 0.8)
+    assert (
+        result.warnings[0] == f"foot.theta_l: planned at 0 rad of foot.theta_l_alternatives; at 0.3 rad: {asked.value}"
+    )
+    assert result.timing["refused_landing"] > 0.0
+    sp = result.plans["virtual_slope"]
+    assert sp.metrics.min_foot_clearance >= 0.01 - 1e-9
+    doc = result_document(request, result)
+    assert (doc["foot"]["theta_l"], doc["request"]["foot"]["theta_l"]) == (0.0, 0.3)
+    assert doc["request"]["foot"]["theta_l_alternatives"] == [0.0]
+    assert doc["request"]["timing"]["t_lower"] == 1.5  # its hip held until lift-off
+    with pytest.raises(RestPoseInfeasible) as hurried:
+        plan(request.to_config(), retry_budget_s=0.0)
+    assert str(hurried.value).startswith(
+        f"{asked.value}; at foot.theta_l_alternatives: 0 rad not tried (the refusals took "
+    )

@@ -82,10 +82,28 @@ def test_a_real_robot_plans_with_a_rigid_foot_and_its_toe_off_angle() -> None:
     assert not parse_request({}).to_config().foot.rigid
     # Its landing pitch and heel hold: the robot's defaults, or the caller's.
     assert (config.foot.theta_l, config.foot.heel_hold) == (REAL_ROBOTS["talos_legs"].landing, RIGID_HEEL_HOLD)
-    g1 = parse_request({"robot": {"name": "g1"}, "foot": {"heel_hold": 0.3}}).to_config().foot
-    assert (g1.theta_l, g1.heel_hold) == (None, 0.3)  # G1 lands at its toe-off pitch
+    romeo = parse_request({"robot": {"name": "romeo"}, "foot": {"heel_hold": 0.3}}).to_config().foot
+    assert (romeo.theta_l, romeo.heel_hold) == (None, 0.3)  # Romeo lands at its toe-off pitch
     paper = parse_request({}).to_config().foot
     assert (paper.theta_l, paper.heel_hold) == (None, 0.0)
+
+
+def test_g1s_own_gait_holds_its_hip_until_lift_off_and_tries_a_flat_landing_too() -> None:
+    from stairs.robot.catalogue import REAL_ROBOTS
+
+    g1 = REAL_ROBOTS["g1"]
+    request = parse_request({"robot": {"name": "g1"}, "timing": {"t2": 1.4}})
+    config = request.to_config()
+    assert (config.foot.theta_b, config.foot.theta_l) == (g1.toe_off, g1.landing)
+    assert config.theta_l_alternatives == g1.landing_alternatives == (0.0,)
+    assert config.timing.t_lower == 1.4  # its own t2: held until the rear foot lifts off
+    assert request.timing.t_lower == 1.4  # and so in the normalised request the results carry
+    # The caller's choices are kept: a landing pitch of its own drops the robot's alternatives,
+    # a null t_lower is the paper's hip.
+    own = parse_request({"robot": {"name": "g1"}, "foot": {"theta_l": 0.1}, "timing": {"t_lower": None}}).to_config()
+    assert (own.foot.theta_l, own.theta_l_alternatives, own.timing.t_lower) == (0.1, (), None)
+    talos = parse_request({"robot": {"name": "talos_legs"}}).to_config()
+    assert (talos.theta_l_alternatives, talos.timing.t_lower) == ((), None)
 
 
 @pytest.mark.parametrize(
@@ -93,6 +111,7 @@ def test_a_real_robot_plans_with_a_rigid_foot_and_its_toe_off_angle() -> None:
     [
         ({"theta_l": 0.3}, "foot.theta_l", "a toe-foot lands as it lifts off and turns about S from the start: must be None, got 0.3"),
         ({"heel_hold": 0.2}, "foot.heel_hold", "a toe-foot lands as it lifts off and turns about S from the start: must be 0.0, got 0.2"),
+        ({"theta_l_alternatives": [0.1]}, "foot.theta_l_alternatives.0", "a toe-foot lands as it lifts off and turns about S from the start: must be None, got 0.1"),
     ],
 )  # fmt: skip
 def test_the_paper_robots_toe_foot_has_no_landing_pitch_or_heel_hold(foot: dict, field: str, message: str) -> None:
@@ -108,6 +127,9 @@ def test_the_paper_robots_toe_foot_has_no_landing_pitch_or_heel_hold(foot: dict,
         ({"heel_hold": -0.1}, "foot.heel_hold", "Input should be greater than or equal to 0 (got -0.1)"),
         ({"heel_hold": 1.45}, "foot.heel_hold",
          "must end 5 samples before lift-off (timing.t2 = 1.5 s) so that the foot has time to roll, got 1.45 s"),
+        ({"theta_l_alternatives": [0.0, 1.6]}, "foot.theta_l_alternatives.1", "must be in [0, pi/2) rad, got 1.6"),
+        ({"theta_l": 0.2, "theta_l_alternatives": [0.2]}, "foot.theta_l_alternatives.0",
+         "repeats a touch-down pitch already tried (0.2 rad)"),
     ],
 )  # fmt: skip
 def test_a_rigid_foots_landing_pitch_and_heel_hold_are_checked(foot: dict, field: str, message: str) -> None:

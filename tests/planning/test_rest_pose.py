@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -149,11 +151,20 @@ def test_the_planner_starts_from_the_held_rest_pose() -> None:
     from stairs.planning.planner import plan
 
     # At the paper's rule G1's stance ankle gave way at t = 0; from the held rest it stands,
-    # and the motion between rests is what still asks its ankles too much (refused later).
+    # and at its landing pitch the motion between rests is what still asks its ankles too much
+    # (refused later: its landing ankle, at 2.65 s). Its flat landing, its own alternative,
+    # plans these stairs from its own held rest.
+    config = _config("g1", 0.14, 0.29)
+    landing = replace(config, foot=replace(config.foot, theta_l=0.3), theta_l_alternatives=())
     with pytest.raises(RobotCannotFollow) as err:
-        plan(_config("g1", 0.14, 0.29))
+        plan(landing)
     assert err.value.time is not None
     assert err.value.time > 0.0
+    flat = plan(replace(config, strategies=("virtual_slope",)))
+    assert flat.foot is not None
+    assert flat.foot.theta_l == 0.0
+    rule, *rest = _problem(replace(config, foot=flat.foot, theta_l_alternatives=()))
+    assert flat.plans["virtual_slope"].pose == rest_pose(rule, *rest, config.robot.joint_geometry)
 
 
 def test_a_rest_behind_the_heel_keeps_the_full_bodys_com_over_the_foot_and_both_ankles_in_limits() -> None:

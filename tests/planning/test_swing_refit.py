@@ -108,9 +108,14 @@ def test_a_refitted_swings_pitch_joins_its_lift_off_and_landing_c2() -> None:
 
 
 def test_where_no_shape_holds_the_leg_the_swing_stays_and_the_refusal_says_so() -> None:
-    # G1 at its own lift-off pitch under the paper's hip, lowered from the step's start: the
-    # step-over swing finds no room (and the rear ankle fails first, in double support).
-    own = G1 | {"strategies": ["brachistochrone"], "foot": {"theta_l": 0.0}, "timing": {}}
+    # G1 at a shallow lift-off pitch (its own until 2026-12-16) under the paper's hip, lowered
+    # from the step's start: the step-over swing finds no room (and the rear ankle fails first,
+    # in double support).
+    own = G1 | {
+        "strategies": ["brachistochrone"],
+        "foot": {"theta_l": 0.0, "theta_b": 0.3},
+        "timing": {"t_lower": None},
+    }
     ctx, refit = _refit(own, "brachistochrone")
     assert refit.misses
     timing = ctx.config.timing
