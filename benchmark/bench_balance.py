@@ -8,7 +8,8 @@ plan (``lipm``) and the balanced one (``multibody``) and prints a markdown table
 ZMP margin of each (the least distance inside the support polygon, in m; 0.01 is asked), the
 balance's QP steps and full evaluations, the wall time of each plan (after an untimed one that
 warms the process's caches: swing fits, networks), the lift-off pitch planned where the robot's
-own was refused and one of its ``foot.theta_b_alternatives`` planned, and for a refusal its
+own was refused and one of its ``foot.theta_b_alternatives`` planned (the landing pitch, where one
+of its ``foot.theta_l_alternatives`` did), and for a refusal its
 code, field and reason (which sample, which constraint). Nothing is asserted: the tests hold the
 properties; this is the table docs/robots.md quotes. ``--t-lower`` plans every request with
 ``timing.t_lower`` [s] (the hip's height held until then, see docs/model.md).
@@ -53,6 +54,8 @@ def _run(request: dict) -> tuple[float, str, object]:
     outcome = "planned"
     if result.foot is not None and result.foot.theta_b != config.foot.theta_b:  # an alternative planned
         outcome = f"planned at theta_b {result.foot.theta_b:g} rad"
+    if result.foot is not None and result.foot.theta_l != config.foot.theta_l:  # a landing alternative planned
+        outcome = f"planned at theta_l {result.foot.theta_l:g} rad"
     return time.perf_counter() - start, outcome, next(iter(result.plans.values()))
 
 

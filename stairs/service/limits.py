@@ -113,9 +113,9 @@ class ServiceLimits:
 
     def retry_budget(self, request: PlanRequest) -> float:
         """How long [s] the refused plans of ``request`` may have taken for one more of its
-        ``foot.theta_b_alternatives`` to be tried: what :attr:`max_request_s` leaves beyond the
-        estimate of one plan, so that the retries never take a request past the time limit
-        it was admitted under."""
+        ``foot.theta_b_alternatives`` or ``foot.theta_l_alternatives`` to be tried: what
+        :attr:`max_request_s` leaves beyond the estimate of one plan, so that the retries never
+        take a request past the time limit it was admitted under."""
         return max(0.0, self.max_request_s - self.estimate(request))
 
     def estimate(self, request: PlanRequest) -> float:
