@@ -86,7 +86,8 @@ class Plan:
         timing: stage name -> seconds spent, measured in-process.
         warnings: what the caller should know (reduced hip height, ZMP outside support, ...).
         foot: the foot angles planned with (the configuration's, or the lift-off pitch of
-            ``theta_b_alternatives`` that planned); None where not recorded.
+            ``theta_b_alternatives``, or the touch-down pitch of ``theta_l_alternatives``, that
+            planned); None where not recorded.
     """
 
     robot: Robot

@@ -14,6 +14,7 @@ from stairs.ik import make_solver
 from stairs.planning.adaptive_height import adaptive_pose
 from stairs.planning.feet import FeetTrajectory
 from stairs.planning.gait import step_sequence
+from stairs.planning.gait_parameters import FootParameters
 from stairs.planning.plan_result import Plan
 from stairs.planning.planner_config import LIMITS, PlannerConfig
 from stairs.planning.planning_context import PlanningContext
@@ -66,15 +67,24 @@ def plan(config: PlannerConfig, retry_budget_s: float = math.inf) -> Plan:
             except InfeasiblePlan as err:
                 tried.setdefault(name, []).append(f"{pitch:.4g} rad refused ({err.code} on {err.field})")
                 continue
+            before = "".join(f" (at foot.{n}_alternatives: {', '.join(v)})" for n, v in tried.items())
             result.warnings.insert(
                 0,
-                f"foot.{name}: planned at {pitch:.4g} rad of foot.{name}_alternatives; at "
-                f"{getattr(config.foot, name):.4g} rad: {refusal}",
+                f"foot.{name}: planned at {pitch:.4g} rad of foot.{name}_alternatives{before}; at "
+                f"{_asked(config.foot, name)}: {refusal}",
             )
+            # Every refused plan's time, the lift-off alternatives' too where a landing one planned.
             result.timing["refused_lift_off" if name == "theta_b" else "refused_landing"] = spent
             return result
         refusal.extend("; ".join(f"at foot.{name}_alternatives: {', '.join(notes)}" for name, notes in tried.items()))
         raise
+
+
+def _asked(foot: FootParameters, name: str) -> str:
+    """The pitch the request asked for, as the warnings name it."""
+    if name == "theta_l" and foot.theta_l is None:
+        return f"its lift-off pitch ({foot.theta_b:.4g} rad)"  # a foot without theta_l lands as it lifted off
+    return f"{getattr(foot, name):.4g} rad"
 
 
 def _plan(config: PlannerConfig) -> Plan:

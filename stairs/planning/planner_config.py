@@ -111,7 +111,9 @@ class PlannerConfig:
                     self.foot.with_pitch(name, pitch)
                 except RequestError as err:
                     raise RequestError(f"foot.{name}_alternatives.{i}", err.reason) from None
-                if pitch in (getattr(self.foot, name), *pitches[:i]):
+                # theta_l None lands at theta_b: that is the pitch already planned.
+                current = self.foot.landing().theta_b if name == "theta_l" else self.foot.theta_b
+                if pitch in (current, *pitches[:i]):
                     # Each alternative costs a plan: one planned already would be planned again.
                     raise RequestError(
                         f"foot.{name}_alternatives.{i}", f"repeats a {what} pitch already tried ({pitch!r} rad)"

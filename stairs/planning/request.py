@@ -229,6 +229,11 @@ class PlanRequest(_Strict):
         if "heel_hold" not in self.foot.model_fields_set:
             update["heel_hold"] = RIGID_HEEL_HOLD
         object.__setattr__(self, "foot", self.foot.model_copy(update=update))  # frozen: set once, here
+        return self
+
+    @model_validator(mode="after")
+    def _the_robots_hip_lowering(self) -> PlanRequest:
+        # In the normalised request too, as the foot's defaults above.
         if "t_lower" not in self.timing.model_fields_set and self.robot.lowers_at_lift_off():
             object.__setattr__(self, "timing", self.timing.model_copy(update={"t_lower": self.timing.t2}))
         return self

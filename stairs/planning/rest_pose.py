@@ -99,9 +99,11 @@ def highest_rest(
     stairs: Stairs, legs: tuple[LegGeometry, LegGeometry], foot: FootParameters, timing: Timing,
     geometry: SagittalGeometry, over_foot: float | None = None,
 ) -> float | None:  # fmt: skip
-    """[m] the highest hip any rest pose :func:`rest_pose` may choose holds (in either of its
-    problems; IPOPT from the highest feasible pose of its grid); None where none holds. A step
-    only lowers the hip from its rest, so no hip of the descent is higher."""
+    """[m] the highest hip that either of :func:`rest_pose`'s problems holds (IPOPT from the
+    highest feasible pose of its grid); None where neither holds one. Every pose those problems
+    choose is at most this high; the rule, which :func:`rest_pose` keeps where it holds the
+    stance ankle, is not bound by it (without ``over_foot`` it may rest past the toe, outside
+    the problems: TALOS's, 0.650 m against 0.642)."""
     margin = FOOT_MARGIN if over_foot is None else max(FOOT_MARGIN, over_foot)
     wider = (False, True) if geometry.mass is not None else (False,)
     heights = [_RestProblem(stairs, legs, foot, timing, geometry, math.inf, margin, b).highest() for b in wider]

@@ -107,7 +107,8 @@ def result_document(request: PlanRequest, plan: Plan, timing: dict[str, float] |
         "request": request.model_dump(mode="json"),
         "robot": robot,
         # The foot angles planned: the request's, or the lift-off pitch of its
-        # theta_b_alternatives that planned (the warnings say why).
+        # theta_b_alternatives, or the touch-down pitch of its theta_l_alternatives, that planned
+        # (the warnings say why).
         "foot": _foot(plan.foot) if plan.foot is not None else request.foot.model_dump(mode="json"),
         "stairs": {
             "rise": stairs.rise,

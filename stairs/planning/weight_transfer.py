@@ -30,6 +30,9 @@ __all__ = ["WeightTransfer", "transfer_note", "weight_transfer"]
 
 _GRID = 0.002  # [m] spacing of the exhaustive grid over the hip (forward, height) IPOPT starts from
 _PITCH_STEP = 0.05  # [rad] of the front foot's pitch on that grid
+# [m] how far short the bound must fall for a refusal to say so: its optimum and its ceiling are
+# a grid's polished by IPOPT, each certain to about the grid's spacing, not global maxima.
+_SLACK = 0.005
 
 
 @dataclass(frozen=True)
@@ -166,22 +169,23 @@ def _grid(
 def transfer_note(ctx: PlanningContext, margin: float) -> str | None:
     """Why a rigid-footed robot's balance failed, where :func:`weight_transfer` says so: its
     CoM cannot reach ``margin`` [m] past the rear toe before the rear heel must rise, with the
-    front foot pitched at most its landing pitch and the hip no higher than its highest rest
-    (a step only lowers it); None where it can, or the robot's mass or foot says nothing."""
+    front foot pitched at most its landing pitch and the hip no higher than its rest (the
+    plan's, or the highest the rest problems hold: a step only lowers the hip from it), by more
+    than _SLACK; None where it can, or the robot's mass or foot says nothing."""
     g = ctx.robot.joint_geometry
     foot = ctx.config.foot
     if g is None or g.mass is None or not foot.rigid:
         return None
     landing = foot.landing().theta_b
-    ceiling = highest_rest(ctx.stairs, ctx.legs, foot, ctx.config.timing, g, ctx.config.rest_over_foot)
-    if ceiling is None:
-        return None
+    highest = highest_rest(ctx.stairs, ctx.legs, foot, ctx.config.timing, g, ctx.config.rest_over_foot)
+    ceiling = max(ctx.initial.height, highest if highest is not None else -math.inf)
     bound = weight_transfer(ctx.stairs.rise, ctx.stairs.tread, g, landing, margin, ceiling)
-    if bound.gap(margin) <= 0.0 or not math.isfinite(bound.com):  # no pose at all: the rest refuses that
+    if bound.gap(margin) <= _SLACK or not math.isfinite(bound.com):  # no pose at all: the rest refuses that
         return None
     return (
-        f"with both feet flat (the front one pitched at most {landing:g} rad, as it lands) and the hip no higher "
-        f"than its highest rest ({ceiling:.3f} m), the full model's CoM reaches at most {1e3 * bound.com:.1f} mm "
+        f"with the rear foot flat, the front one on its tread (pitched at most {landing:g} rad, as it lands) and "
+        f"the hip no higher than its highest rest ({ceiling:.3f} m), the full model's CoM reaches at most "
+        f"{1e3 * bound.com:.1f} mm "
         f"ahead of the rear ankle (IPOPT: {bound.status}), {1e3 * bound.gap(margin):.1f} mm short of "
         f"{1e3 * margin:g} mm past the rear toe, where the support starts once the rear heel rises: the weight "
         "cannot be handed over standing still on these stairs (docs/robots.md, weight transfer)"

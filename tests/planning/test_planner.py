@@ -285,3 +285,36 @@ def test_g1s_pitched_landing_gives_way_to_its_flat_one_on_its_default_stairs() -
     assert str(hurried.value).startswith(
         f"{asked.value}; at foot.theta_l_alternatives: 0 rad not tried (the refusals took "
     )
+
+
+def test_a_landing_alternative_names_what_was_asked_and_what_was_refused_before_it(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Romeo lands at its lift-off pitch (no theta_l of its own); a plan stubbed to refuse all but
+    one landing pitch: the warning names the asked landing as the lift-off pitch and the lift-off
+    alternative refused on the way."""
+    from types import SimpleNamespace
+
+    from stairs.exceptions import InfeasiblePlan
+    from stairs.planning import planner
+    from stairs.planning.request import parse_request
+
+    foot = {"theta_b": 0.3, "theta_b_alternatives": [0.5], "theta_l_alternatives": [0.1]}
+    config = parse_request({"robot": {"name": "romeo"}, "foot": foot}).to_config()
+    assert config.foot.theta_l is None
+    tried = []
+
+    def stub(c: object) -> object:
+        tried.append((c.foot.theta_b, c.foot.theta_l))
+        if c.foot.theta_l != 0.1:
+            raise InfeasiblePlan("stairs.rise", "no rest")
+        return SimpleNamespace(warnings=[], timing={})
+
+    monkeypatch.setattr(planner, "_plan", stub)
+    result = planner.plan(config)
+    assert tried == [(0.3, None), (0.5, None), (0.3, 0.1)]
+    assert result.warnings == [
+        "foot.theta_l: planned at 0.1 rad of foot.theta_l_alternatives (at foot.theta_b_alternatives: 0.5 rad "
+        "refused (infeasible on stairs.rise)); at its lift-off pitch (0.3 rad): stairs.rise: no rest"
+    ]
+    assert result.timing["refused_landing"] >= 0.0

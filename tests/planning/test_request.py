@@ -130,6 +130,8 @@ def test_the_paper_robots_toe_foot_has_no_landing_pitch_or_heel_hold(foot: dict,
         ({"theta_l_alternatives": [0.0, 1.6]}, "foot.theta_l_alternatives.1", "must be in [0, pi/2) rad, got 1.6"),
         ({"theta_l": 0.2, "theta_l_alternatives": [0.2]}, "foot.theta_l_alternatives.0",
          "repeats a touch-down pitch already tried (0.2 rad)"),
+        ({"theta_l": None, "theta_l_alternatives": [0.6]}, "foot.theta_l_alternatives.0",
+         "repeats a touch-down pitch already tried (0.6 rad)"),  # null lands at theta_b, TALOS's 0.6
     ],
 )  # fmt: skip
 def test_a_rigid_foots_landing_pitch_and_heel_hold_are_checked(foot: dict, field: str, message: str) -> None:

@@ -1,8 +1,6 @@
-"""How far the CoM can go over the rear foot with both feet flat: the bound and the refusal it explains."""
+"""How far the CoM can go over the rear foot before its heel rises: the bound and the refusal it explains."""
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 import pytest
@@ -125,13 +123,28 @@ def test_the_highest_rest_is_above_every_rest_pose_chosen() -> None:
     assert pose.height > top - 0.002
 
 
-def test_the_crossing_speed_is_the_capture_point_of_the_linear_pendulum() -> None:
+def test_the_crossing_speed_is_the_least_that_carries_the_pendulum_past_the_toe() -> None:
+    """The linear pendulum integrated from the bound's CoM with the ZMP held at the margin past
+    the rear toe: 1 % faster than the crossing speed it passes that point, 1 % slower it falls
+    back short of it."""
     config = _config(G1)
     g, stairs = config.robot.joint_geometry, config.stairs()
     bound = weight_transfer(stairs.rise, stairs.tread, g, 0.0, BALANCE_MARGIN)
-    v = bound.crossing_speed(BALANCE_MARGIN, 0.5)
-    # From the best pose at that speed the capture point lands exactly on the margin past the toe.
-    assert bound.com + v / math.sqrt(9.81 / 0.5) == pytest.approx(bound.toe + BALANCE_MARGIN, rel=1e-3)
+    height, zmp = 0.45, bound.toe + BALANCE_MARGIN
+    v = bound.crossing_speed(BALANCE_MARGIN, height)
+    omega2, dt = 9.81 / height, 1e-4
+
+    def farthest(speed: float) -> float:
+        x, xd = bound.com, speed
+        for _ in range(40_000):  # 4 s, semi-implicit Euler
+            xd += omega2 * (x - zmp) * dt
+            x += xd * dt
+            if x > zmp or xd < 0.0:
+                break
+        return x
+
+    assert farthest(1.01 * v) > zmp
+    assert farthest(0.99 * v) < zmp
 
 
 def test_a_robot_without_its_mass_measured_has_no_bound() -> None:
@@ -149,10 +162,25 @@ def test_g1s_balance_refusal_says_the_weight_cannot_be_handed_over() -> None:
     with pytest.raises(Unbalanced) as err:
         plan(config)
     g, stairs = config.robot.joint_geometry, config.stairs()
-    ceiling = highest_rest(*_rest_args(config), over_foot=BALANCED_FOOT_MARGIN)
+    rest = rest_pose(adaptive_pose(*_rest_args(config)[:4]), *_rest_args(config), over_foot=BALANCED_FOOT_MARGIN)
+    ceiling = max(rest.height, highest_rest(*_rest_args(config), over_foot=BALANCED_FOOT_MARGIN))
     bound = weight_transfer(stairs.rise, stairs.tread, g, 0.0, BALANCE_MARGIN, ceiling)
     message = str(err.value)
     assert err.value.field == "balance"
     assert f"reaches at most {1e3 * bound.com:.1f} mm ahead of the rear ankle" in message
     assert f"{1e3 * bound.gap(BALANCE_MARGIN):.1f} mm short of 10 mm past the rear toe" in message
     assert f"highest rest ({ceiling:.3f} m)" in message
+
+
+def test_the_note_speaks_only_where_the_bound_falls_short() -> None:
+    """The context of a plan: G1 landing flat on its default stairs gets the note, TALOS on its
+    default stairs (it hands its weight over: above) none, nor the paper robot (its toe-foot)."""
+    from stairs.planning.planner import planning_context
+    from stairs.planning.weight_transfer import transfer_note
+
+    g1 = planning_context(parse_request({**G1, "balance": "multibody", "rate_hz": 100}).to_config())
+    note = transfer_note(g1, BALANCE_MARGIN)
+    assert note is not None
+    assert "mm short of 10 mm past the rear toe" in note
+    for request in ({"robot": {"name": "talos_legs"}, "rate_hz": 100}, {"balance": "multibody", "rate_hz": 100}):
+        assert transfer_note(planning_context(parse_request(request).to_config()), BALANCE_MARGIN) is None
