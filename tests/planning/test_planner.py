@@ -243,8 +243,12 @@ def test_where_every_lift_off_pitch_is_refused_the_refusal_is_the_asked_ones_nam
     with pytest.raises(InfeasiblePlan) as err:
         plan(parse_request({**request, "foot": {"theta_b": 0.6, "theta_b_alternatives": [0.9]}}).to_config())
     assert (type(err.value), err.value.field) == (type(asked.value), asked.value.field)
-    note = "; at foot.theta_b_alternatives: 0.9 rad refused (infeasible on robot.name)"
-    assert err.value.reason == asked.value.reason + note
+    # Each alternative refused is named with what stopped it: its reason's first clause.
+    note = (
+        "; at foot.theta_b_alternatives: 0.9 rad refused (infeasible on robot.name: solver 'whole-body' failed for leg "
+    )
+    assert err.value.reason.startswith(asked.value.reason + note)
+    assert err.value.reason.endswith(" after 50 iterations)")
     # With no time left for another plan, none is tried, and the refusal says so.
     both = {"theta_b": 0.6, "theta_b_alternatives": [0.9, 0.75]}
     with pytest.raises(InfeasiblePlan) as hurried:
@@ -315,6 +319,6 @@ def test_a_landing_alternative_names_what_was_asked_and_what_was_refused_before_
     assert tried == [(0.3, None), (0.5, None), (0.3, 0.1)]
     assert result.warnings == [
         "foot.theta_l: planned at 0.1 rad of foot.theta_l_alternatives (at foot.theta_b_alternatives: 0.5 rad "
-        "refused (infeasible on stairs.rise)); at its lift-off pitch (0.3 rad): stairs.rise: no rest"
+        "refused (infeasible on stairs.rise: no rest)); at its lift-off pitch (0.3 rad): stairs.rise: no rest"
     ]
     assert result.timing["refused_landing"] >= 0.0
