@@ -64,7 +64,13 @@ def rest_pose(
       ankle's dorsiflexion) at most the limit less :data:`ANKLE_MARGIN`, knee bend between
       ``KNEE_LIMIT`` and the knee's limit;
     - the hip over the stance foot (:data:`FOOT_MARGIN` inside heel and toe), above the squat
-      limit and at most ``ceiling`` [m] (where the strategy's path had to be lowered).
+      limit and at most ``ceiling`` [m] (where the strategy's path had to be lowered);
+    - below a ceiling, where the rest is the touch-down pose itself, the landing leg's real
+      chain reaching its real ankle (its toe on the next tread's setback, the foot at the
+      landing pitch) with that ankle within its plantar flexion less :data:`ANKLE_MARGIN`; a
+      rule that holds the stance ankle is kept only if it holds this too. (Without a ceiling
+      the planar reach check stands for it: the strategy then lowers the path for the real
+      legs' reach, and asks again.)
 
     With ``over_foot`` [m] (the ``multibody`` balance: :data:`BALANCED_FOOT_MARGIN`) the rule
     is kept only where its hip is that far inside the stance foot too, and the NLP keeps it so.
@@ -82,9 +88,18 @@ def rest_pose(
     constraint's value at the grid's least violating pose: the proof, to the grid's 2 mm, that
     this gait cannot hold the robot on these stairs.
     """
-    if geometry is None or (rule.height <= ceiling and _holds(rule, geometry, over_foot)):
+    if geometry is None:
         return rule
     margin = FOOT_MARGIN if over_foot is None else max(FOOT_MARGIN, over_foot)
+    if rule.height <= ceiling and _holds(rule, geometry, over_foot):
+        narrow = _RestProblem(stairs, legs, foot, timing, geometry, ceiling, margin)
+        if not narrow.landing_ankle:
+            return rule
+        value, _, top = narrow.values(np.array(rule.forward), np.array(rule.height))[
+            "landing ankle plantar flexion [rad]"
+        ]
+        if value <= top:  # False where the landing leg cannot reach (NaN)
+            return rule
     wider = (False, True) if geometry.mass is not None else (False,)
     for behind_heel in wider:
         problem = _RestProblem(stairs, legs, foot, timing, geometry, ceiling, margin, behind_heel)
@@ -138,6 +153,10 @@ class _RestProblem:
         # reaches a thigh further back, for the grid, and the landing ankle, which a hip far
         # behind stretches, is a constraint of its own.
         self.mass = g.mass if behind_heel else None  # the wider problem's, where the mass is measured
+        # The landing ankle binds in the wider problem, and wherever the rest is the touch-down
+        # pose itself: below a ceiling (the strategy's path lowered for the legs' real reach;
+        # above it the planar reach check, then that lowering, stand for it).
+        self.landing_ankle = behind_heel or math.isfinite(ceiling)
         self.heel = -g.foot_back + foot_margin
         self.forward = (self.heel - (g.thigh if self.mass is not None else 0.0), g.foot_front - foot_margin)
         self.height = (SQUAT_LIMIT * min(leg.reach for leg in legs), min(ceiling, geometry.hip_height_max))
@@ -157,10 +176,12 @@ class _RestProblem:
         out["stance ankle dorsiflexion [rad]"] = (lean, -g.ankle_plantarflexion, g.ankle_dorsiflexion - ANKLE_MARGIN)
         out["stance knee bend [rad]"] = (knee, KNEE_LIMIT, g.knee_limit)
         out["hip over the stance foot [m]"] = (f, *self.forward)
-        if self.mass is not None:
-            lean_l, _ = thigh_shank_angles(f - self.ankle[0], h - self.ankle[1], g)
+        # The landing leg's real chain at touch-down (NaN where it cannot reach its real ankle).
+        lean_l, _ = thigh_shank_angles(f - self.ankle[0], h - self.ankle[1], g)
+        if self.landing_ankle:
             plantar = g.ankle_plantarflexion - ANKLE_MARGIN
             out["landing ankle plantar flexion [rad]"] = (self.pitch - lean_l, -np.inf, plantar)
+        if self.mass is not None:
             com = self._com(self.mass, f, h, lean, lean_l, np)
             out["CoM ahead of the stance heel [m]"] = (com, self.heel, np.inf)
         out["hip height [m]"] = (h, *self.height)
@@ -230,7 +251,7 @@ class _RestProblem:
         opti.minimize(-h if upward else (f - rule.forward) ** 2 + (h - rule.height) ** 2)
         for ox, oz, reach in self.landing:
             opti.subject_to((f - self.d - ox) ** 2 + (h + self.rise - oz) ** 2 <= reach**2)
-        if self.mass is not None:
+        if self.landing_ankle:
             # The landing leg's chain from its ankle at touch-down, as the stance leg's below.
             lean_l, back_l = opti.variable(), opti.variable()
             opti.subject_to(f - self.ankle[0] == g.shank * ca.sin(lean_l) - g.thigh * ca.sin(back_l))
@@ -243,6 +264,7 @@ class _RestProblem:
             )
             opti.set_initial(lean_l, float(guess_lean))
             opti.set_initial(back_l, float(guess_knee - guess_lean))
+        if self.mass is not None:
             opti.subject_to(self._com(self.mass, f, h, lean, lean_l, ca) >= self.heel)
         opti.subject_to(f == g.shank * ca.sin(lean) - g.thigh * ca.sin(back))
         opti.subject_to(h - g.ankle_height == g.shank * ca.cos(lean) + g.thigh * ca.cos(back))

@@ -246,26 +246,26 @@ def test_the_real_broad_phase_bound_holds_and_keeps_every_near_sample(real_plan:
 
 
 def test_a_landing_pitch_too_large_for_talos_is_refused_at_its_plantar_flexion_limit() -> None:
-    from stairs.exceptions import RobotCannotFollow
+    from stairs.exceptions import Unbalanced
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request
 
     # The landing leg reaches forward and down, its foot pointing down at theta_l: 0.5 lands.
-    # No lift-off alternatives: the refusal at the robot's own lift-off, its hint last.
+    # At 0.55 the rest pose, lowered for the legs' real reach, holds the landing ankle at
+    # touch-down (the whole-body IK refused it at t = 3.09 s before the rest pose knew that
+    # ankle), so the one-mass plan stands, every joint in its limits; its balance needs the hip
+    # where that ankle passes its limit in step 1's swing, and is refused naming it.
     foot = {"theta_l": 0.55, "theta_b_alternatives": []}
     request = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100, "foot": foot}
-    with pytest.raises(RobotCannotFollow) as err:
+    with pytest.raises(Unbalanced) as err:
         plan(parse_request(request).to_config())
-    assert err.value.leg == 1
+    assert err.value.limit == "leg 1 ankle plantar flexion"
     assert 2.5 < err.value.time < 3.5  # in the swing of step 1 (t2 = 1.5 s to t3 = 3.5 s)
-    assert "leg_left_5_joint (0.768 rad, limits [-1.309, 0.768])" in str(err.value)
-    # Its hint, then what the swing's refit found: it breaks the ankle there too, near touch-down.
-    hint, refit = str(err.value).split("; circular: the swing of leg 1 (step 1, tread 0 to 1) cannot keep")
-    assert hint.endswith(
-        "(its plantar-flexion limit: the foot points down too far; a smaller foot.theta_l (its pitch at touch-down) "
-        "or foot.theta_b (at lift-off) keeps it flatter)"
-    )
-    assert "breaks its ankle plantar flexion by" in refit
+    one_mass = plan(parse_request({**request, "balance": "lipm"}).to_config())
+    q = one_mass.plans["circular"].configuration
+    model = one_mass.robot.model
+    assert np.all(q[:, 7:] >= model.lowerPositionLimit[7:] - 1e-9)
+    assert np.all(q[:, 7:] <= model.upperPositionLimit[7:] + 1e-9)
 
 
 @pytest.mark.parametrize("case", ["paper", "upright", "turned", "turning"])

@@ -147,19 +147,19 @@ def test_stairs_no_rest_pose_fits_are_refused_with_the_optimisers_proof(name: st
 
 
 def test_the_planner_starts_from_the_held_rest_pose() -> None:
-    from stairs.exceptions import RobotCannotFollow
     from stairs.planning.planner import plan
 
-    # At the paper's rule G1's stance ankle gave way at t = 0; from the held rest it stands,
-    # and at its landing pitch the motion between rests is what still asks its ankles too much
-    # (refused later: its landing ankle, at 2.65 s). Its flat landing, its own alternative,
+    # At the paper's rule G1's stance ankle gave way at t = 0. At its landing pitch the rest,
+    # lowered for the landing leg's real reach, is the touch-down pose itself, and none holds
+    # the landing ankle as well (IPOPT's proof, naming it; the whole-body IK refused that
+    # ankle at 2.65 s before the rest pose knew it). Its flat landing, its own alternative,
     # plans these stairs from its own held rest.
     config = _config("g1", 0.14, 0.29)
     landing = replace(config, foot=replace(config.foot, theta_l=0.3), theta_l_alternatives=())
-    with pytest.raises(RobotCannotFollow) as err:
+    with pytest.raises(RestPoseInfeasible) as err:
         plan(landing)
-    assert err.value.time is not None
-    assert err.value.time > 0.0
+    bounds = err.value.bounds["landing ankle plantar flexion [rad]"]
+    assert err.value.values["landing ankle plantar flexion [rad]"] > bounds[1]
     flat = plan(replace(config, strategies=("virtual_slope",)))
     assert flat.foot is not None
     assert flat.foot.theta_l == 0.0
