@@ -14,6 +14,7 @@ from stairs.planning.hip_motion import HipPose
 from stairs.planning.leg_limits import thigh_shank_angles
 from stairs.planning.stairs import Stairs
 from stairs.planning.swing import lift_off
+from stairs.planning.touch_down import front_ankle, pose_com
 from stairs.robot.parameters import LegGeometry
 from stairs.robot.sagittal_geometry import SagittalGeometry
 from stairs.robot.sagittal_mass import SagittalMass
@@ -144,10 +145,7 @@ class _RestProblem:
         # (h = 0): its toe on the next tread's setback as the stance toe is on this one, the
         # foot pitched toes-down at the landing pitch (the hip holds still at touch-down).
         self.pitch = foot.landing().theta_b
-        c, s = math.cos(self.pitch), math.sin(self.pitch)
-        self.ankle = (
-            self.d + g.foot_front * (1.0 - c) + g.ankle_height * s, -self.rise + g.foot_front * s + g.ankle_height * c
-        )  # fmt: skip
+        self.ankle = front_ankle(self.rise, self.d, g, self.pitch, math)
         # Behind the heel (the wider problem) the bound is on the CoM: the trunk and the legs
         # may carry it over the foot with the hip behind it (G1); the hip's own box then
         # reaches a thigh further back, for the grid, and the landing ankle, which a hip far
@@ -191,10 +189,7 @@ class _RestProblem:
         """The full model's CoM x [m] from the stance ankle at the touch-down pose: the hip at
         (f, h), the stance and landing shanks leaning ``lean``, ``lean_l`` [rad] from their
         ankles (numbers with ``ops`` = numpy, CasADi expressions with ``ops`` = casadi)."""
-        g = self.g
-        knee_s = (g.shank * ops.sin(lean), g.ankle_height + g.shank * ops.cos(lean))
-        knee_l = (self.ankle[0] + g.shank * ops.sin(lean_l), self.ankle[1] + g.shank * ops.cos(lean_l))
-        return mass.com_x((f, h), ((knee_s, (0.0, g.ankle_height), 0.0), (knee_l, self.ankle, self.pitch)))
+        return pose_com(self.g, mass, (f, h), (lean, lean_l), self.ankle, self.pitch, ops)
 
     def violation(self, f: np.ndarray, h: np.ndarray) -> np.ndarray:
         """The largest violation of any constraint (inf where the stance leg cannot reach)."""

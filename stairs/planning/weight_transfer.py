@@ -13,13 +13,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from stairs.planning.full_model import GRAVITY
 from stairs.planning.leg_limits import thigh_shank_angles
 from stairs.planning.rest_pose import highest_rest
+from stairs.planning.touch_down import front_ankle, pose_com
 from stairs.robot.sagittal_geometry import SagittalGeometry
 from stairs.robot.sagittal_mass import SagittalMass
 
@@ -94,7 +95,7 @@ def weight_transfer(
     f, h, pitch = opti.variable(), opti.variable(), opti.variable()
     lean, back, lean_f, back_f = (opti.variable() for _ in range(4))
     ankle = (0.0, g.ankle_height)
-    front = _front_ankle(rise, tread, g, pitch, ca)
+    front = front_ankle(rise, tread, g, pitch, ca)
     for (ax, az), sl, bk, foot in ((ankle, lean, back, 0.0), (front, lean_f, back_f, pitch)):
         opti.subject_to(f - ax == g.shank * ca.sin(sl) - g.thigh * ca.sin(bk))
         opti.subject_to(h - az == g.shank * ca.cos(sl) + g.thigh * ca.cos(bk))
@@ -103,13 +104,13 @@ def weight_transfer(
     opti.subject_to(opti.bounded(0.0, pitch, landing))
     if math.isfinite(ceiling):
         opti.subject_to(h <= ceiling)
-    com = _com(g, mass, f, h, lean, lean_f, front, pitch, ca)
+    com = pose_com(g, mass, (f, h), (lean, lean_f), front, pitch, ca)
     opti.subject_to(com <= tread + g.foot_front - margin)
     opti.minimize(-com)
     bf, bh, bp = best[1]
     for var, value in ((f, bf), (h, bh), (pitch, bp)):
         opti.set_initial(var, value)
-    for (ax, az), sl, bk in ((ankle, lean, back), (_front_ankle(rise, tread, g, bp, np), lean_f, back_f)):
+    for (ax, az), sl, bk in ((ankle, lean, back), (front_ankle(rise, tread, g, bp, np), lean_f, back_f)):
         s, k = thigh_shank_angles(np.array(bf - ax), np.array(bh - az), g, clip=True)
         opti.set_initial(sl, float(s))
         opti.set_initial(bk, float(k - s))
@@ -124,22 +125,6 @@ def weight_transfer(
     return WeightTransfer(com_x, g.foot_front, (fx, hz), p, status, best[0])
 
 
-def _front_ankle(rise: float, tread: float, g: SagittalGeometry, pitch: Any, ops: Any) -> tuple[Any, Any]:
-    """The front foot's real ankle (x, z) [m] from the rear ankle and sole: its toe on the next
-    tread at the rear toe's place, the foot pitched toes-down about it by ``pitch`` [rad]."""
-    c, s = ops.cos(pitch), ops.sin(pitch)
-    return tread + g.foot_front * (1.0 - c) + g.ankle_height * s, -rise + g.foot_front * s + g.ankle_height * c
-
-
-def _com(
-    g: SagittalGeometry, mass: SagittalMass, f: Any, h: Any, lean: Any, lean_f: Any, front: Any, pitch: Any, ops: Any
-) -> Any:
-    """The CoM x [m] with both chains' knees from their shank leans (numbers or CasADi)."""
-    knee_r = (g.shank * ops.sin(lean), g.ankle_height + g.shank * ops.cos(lean))
-    knee_f = (front[0] + g.shank * ops.sin(lean_f), front[1] + g.shank * ops.cos(lean_f))
-    return mass.com_x((f, h), ((knee_r, (0.0, g.ankle_height), 0.0), (knee_f, front, pitch)))
-
-
 def _grid(
     rise: float, tread: float, g: SagittalGeometry, mass: SagittalMass, landing: float, margin: float, ceiling: float
 ) -> tuple[float, tuple[float, float, float]]:
@@ -152,13 +137,13 @@ def _grid(
     rear = (lean >= -g.ankle_plantarflexion) & (lean <= g.ankle_dorsiflexion) & (knee <= g.knee_limit)
     best: tuple[float, tuple[float, float, float]] = (-math.inf, (0.0, g.ankle_height, 0.0))
     for pitch in np.linspace(0.0, landing, 1 + math.ceil(landing / _PITCH_STEP)):
-        front = _front_ankle(rise, tread, g, float(pitch), np)
+        front = front_ankle(rise, tread, g, float(pitch), np)
         lean_f, knee_f = thigh_shank_angles(ff - front[0], hh - front[1], g)
         ok = rear & (lean_f - pitch >= -g.ankle_plantarflexion) & (lean_f - pitch <= g.ankle_dorsiflexion)
         ok &= knee_f <= g.knee_limit  # NaN (out of reach) compares False
         if not ok.any():
             continue
-        com = _com(g, mass, ff, hh, np.nan_to_num(lean), np.nan_to_num(lean_f), front, float(pitch), np)
+        com = pose_com(g, mass, (ff, hh), (np.nan_to_num(lean), np.nan_to_num(lean_f)), front, float(pitch), np)
         com = np.where(ok & (com <= tread + g.foot_front - margin), com, -np.inf)
         i = np.unravel_index(int(np.argmax(com)), com.shape)
         if com[i] > best[0]:
