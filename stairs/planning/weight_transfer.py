@@ -6,7 +6,9 @@ plan can only keep it there if the CoM is there too, or is moving towards it fas
 :attr:`WeightTransfer.crossing_speed`). Before the heel rises, both feet are flat, the trunk
 upright: the rear ankle's dorsiflexion and the front leg's reach bound how far forward the hip,
 and with it the CoM, can go. :func:`weight_transfer` finds that bound by optimisation; where it
-lies behind the rear toe, the gait cannot hand the weight over quasi-statically on these stairs.
+lies behind the rear toe, the gait cannot hand the weight over quasi-statically on these stairs,
+and where it lies behind the midpoint of the rear heel and toe (each with the margin), not from
+rest over the rear foot either (:meth:`WeightTransfer.moving_gap`).
 """
 
 from __future__ import annotations
@@ -45,6 +47,7 @@ class WeightTransfer:
             behind it).
         toe: [m] the rear toe ahead of the rear ankle: where the support starts once the rear
             heel rises.
+        heel: [m] the rear heel behind the rear ankle: where the support starts before.
         hip: (forward, height) [m] of the hip at that pose, from the rear ankle and the rear sole.
         front_pitch: [rad] the front foot's pitch (toes down, about its toe on its tread) there.
         status: IPOPT's return status.
@@ -54,6 +57,7 @@ class WeightTransfer:
 
     com: float
     toe: float
+    heel: float
     hip: tuple[float, float]
     front_pitch: float
     status: str
@@ -68,6 +72,27 @@ class WeightTransfer:
         pose, to pass ``margin`` ahead of the rear toe with the ZMP held there: the linear
         inverted pendulum of CoM ``height`` [m], whose capture point x + v/omega must reach it."""
         return max(0.0, self.gap(margin)) * math.sqrt(GRAVITY / height)
+
+    def moving_gap(self, margin: float) -> float:
+        """[m] how far the capture point falls short of ``margin`` ahead of the rear toe as the
+        rear heel rises, at best, where the CoM has been at rest over the rear foot since the
+        other foot last stood behind it (<= 0: none).
+
+        The linear pendulum's capture point xi = x + v/omega moves as d(xi)/dt = omega (xi - p),
+        with p, the ZMP, no further back than a = ``margin`` past the rear heel while that foot
+        is the rearmost. While the CoM moves forward, u = xi - x >= 0 grows at omega (x - p) <=
+        omega (x - a) while x - a grows at omega u, so (x - a)^2 - u^2 never falls: from rest
+        (u = 0, x >= a) u <= x - a, and xi <= 2 x - a at the bound's x, whatever the height."""
+        farthest = 2.0 * self.com - (margin - self.heel)
+        return self.toe + margin - farthest
+
+    def unstopped_speed(self, margin: float, height: float) -> float:
+        """[m/s] the least speed the CoM must have kept all along, where it has not stopped since
+        the other foot last stood behind the rear one and still reaches the crossing speed at the
+        bound's x (0: it need not): (x - a)^2 - u^2 never falls (:meth:`moving_gap`), so
+        u^2 >= gap^2 - (x - a)^2 before, on the pendulum of CoM ``height`` [m]."""
+        least = self.gap(margin) ** 2 - (self.com - (margin - self.heel)) ** 2
+        return math.sqrt(max(0.0, least) * GRAVITY / height)
 
 
 def weight_transfer(
@@ -122,7 +147,7 @@ def weight_transfer(
     except RuntimeError:
         status, found = str(opti.stats().get("return_status", "failed")), best
     com_x, (fx, hz, p) = max(found, best, key=lambda c: c[0])
-    return WeightTransfer(com_x, g.foot_front, (fx, hz), p, status, best[0])
+    return WeightTransfer(com_x, g.foot_front, g.foot_back, (fx, hz), p, status, best[0])
 
 
 def _grid(
@@ -167,11 +192,24 @@ def transfer_note(ctx: PlanningContext, margin: float) -> str | None:
     bound = weight_transfer(ctx.stairs.rise, ctx.stairs.tread, g, landing, margin, ceiling)
     if bound.gap(margin) <= _SLACK or not math.isfinite(bound.com):  # no pose at all: the rest refuses that
         return None
-    return (
+    still = (
         f"with the rear foot flat, the front one on its tread (pitched at most {landing:g} rad, as it lands) and "
         f"the hip no higher than its highest rest ({ceiling:.3f} m), the full model's CoM reaches at most "
         f"{1e3 * bound.com:.1f} mm "
         f"ahead of the rear ankle (IPOPT: {bound.status}), {1e3 * bound.gap(margin):.1f} mm short of "
         f"{1e3 * margin:g} mm past the rear toe, where the support starts once the rear heel rises: the weight "
-        "cannot be handed over standing still on these stairs (docs/robots.md, weight transfer)"
+        "cannot be handed over standing still on these stairs"
+    )
+    if bound.moving_gap(margin) <= _SLACK:
+        return f"{still} (docs/robots.md, weight transfer)"
+    # The pendulum's height: the highest the CoM can be (the hip at its ceiling, the trunk's
+    # CoM above it, upright), so that the least speed said is never overstated.
+    since = ctx.config.timing.t3 - ctx.config.timing.t2 + foot.heel_hold
+    speed = bound.unstopped_speed(margin, ceiling + g.mass.trunk.up)
+    return (
+        f"{still}, nor moving: from rest over the rear foot the linear pendulum's capture point reaches at most "
+        f"{1e3 * (bound.toe + margin - bound.moving_gap(margin)):.1f} mm ahead of the rear ankle as the heel rises "
+        f"({1e3 * bound.moving_gap(margin):.1f} mm short), and a CoM that has not stopped since the other foot "
+        f"lifted off ({since:g} s before) would have had to keep {speed:.2f} m/s or more all along "
+        f"({speed * since:.2f} m) (docs/robots.md, weight transfer)"
     )

@@ -97,6 +97,32 @@ def test_no_pose_the_rear_legs_own_forward_kinematics_reaches_puts_the_com_furth
     assert com[ok].max() > bound.com - 0.005  # and the sampling comes near it
 
 
+def test_g1s_poses_with_both_feet_down_leave_a_gap_no_hip_height_or_landing_pitch_closes() -> None:
+    """Whatever the hip's height (no ceiling) and the front foot's pitch (0 to 0.3 rad), no pose
+    with the rear foot flat and the front one on its tread puts G1's CoM between 30 and 300 mm
+    ahead of the rear ankle: the poses behind (the rest's) and the vaulted ones ahead (the rear
+    leg straight, the hip over the front foot) are apart, so no motion hands the weight over."""
+    from stairs.planning.touch_down import front_ankle, pose_com
+
+    config = _config(G1)
+    g, stairs = config.robot.joint_geometry, config.stairs()
+    ff, hh = np.meshgrid(np.arange(-0.6, 0.9, 0.002), np.arange(g.ankle_height, 0.70, 0.002), indexing="ij")
+    lean, knee = thigh_shank_angles(ff, hh - g.ankle_height, g)
+    rear = (lean >= -g.ankle_plantarflexion) & (lean <= g.ankle_dorsiflexion) & (knee <= g.knee_limit)
+    behind, ahead = 0, 0
+    for pitch in np.arange(0.0, 0.301, 0.02):
+        front = front_ankle(stairs.rise, stairs.tread, g, float(pitch), np)
+        lean_f, knee_f = thigh_shank_angles(ff - front[0], hh - front[1], g)
+        ok = rear & (lean_f - pitch >= -g.ankle_plantarflexion) & (lean_f - pitch <= g.ankle_dorsiflexion)
+        ok &= knee_f <= g.knee_limit
+        com = pose_com(g, g.mass, (ff, hh), (np.nan_to_num(lean), np.nan_to_num(lean_f)), front, float(pitch), np)
+        assert not (ok & (com > 0.03) & (com < 0.30)).any()
+        behind += int((ok & (com <= 0.03)).sum())
+        ahead += int((ok & (com >= 0.30)).sum())
+    assert behind > 1000  # both sides are there
+    assert ahead > 10
+
+
 def test_talos_hands_its_weight_over_on_its_default_stairs() -> None:
     """TALOS balances there (docs/robots.md): the bound must let it, with its own landing pitch."""
     config = _config({"robot": {"name": "talos_legs"}})
@@ -147,6 +173,59 @@ def test_the_crossing_speed_is_the_least_that_carries_the_pendulum_past_the_toe(
     assert farthest(0.99 * v) < zmp
 
 
+def _pendulum(x: float, u: float, zmp, until: float, omega: float, dt: float = 1e-4) -> tuple[float, float]:
+    """The linear pendulum (u = v / omega [m]) integrated with the ZMP ``zmp(x)`` [m] until its
+    CoM passes ``until`` [m] or stops; its capture point there and the least u on the way."""
+    least = u
+    for _ in range(200_000):  # 20 s, semi-implicit Euler
+        u += omega * (x - zmp(x)) * dt
+        x += omega * u * dt
+        least = min(least, u)
+        if x >= until or u < 0.0:
+            break
+    return x + u, least
+
+
+def test_from_rest_over_the_rear_foot_the_capture_point_stays_within_the_moving_bound() -> None:
+    """From rest anywhere over the rear foot, with the ZMP anywhere ahead of the heel's margin
+    (held there: the fastest; or wandering), the capture point as the CoM reaches the bound's x
+    never passes 2 x - a, and from just ahead of a with the ZMP held at a it comes within 1 mm."""
+    config = _config(G1)
+    g, stairs = config.robot.joint_geometry, config.stairs()
+    bound = weight_transfer(stairs.rise, stairs.tread, g, 0.0, BALANCE_MARGIN)
+    a, omega = BALANCE_MARGIN - bound.heel, np.sqrt(9.81 / 0.45)
+    farthest = bound.toe + BALANCE_MARGIN - bound.moving_gap(BALANCE_MARGIN)
+    assert farthest == pytest.approx(2.0 * bound.com - a)
+    assert bound.moving_gap(BALANCE_MARGIN) > 0.04  # G1, its hip at any height: 45.5 mm short
+    rng = np.random.default_rng(7)
+    best = -np.inf
+    for start in np.linspace(a + 1e-4, bound.com - 1e-3, 7):
+        held, _ = _pendulum(start, 0.0, lambda x: a, bound.com, omega)
+        wander = rng.uniform(a, bound.com, 64)
+        wandering, _ = _pendulum(start, 0.0, lambda x, w=wander: w[int(1e4 * abs(x)) % 64], bound.com, omega)
+        assert max(held, wandering) <= farthest + 1e-4
+        best = max(best, held)
+    assert best > farthest - 0.001
+
+
+def test_a_com_that_never_stops_needs_the_unstopped_speed_all_along() -> None:
+    """With the ZMP held at a, the pendulum that reaches the bound's x at the crossing speed
+    passes a at exactly the unstopped speed, its least: 1 % more there and it crosses, 1 % less
+    and it falls short of the margin past the toe."""
+    config = _config(G1)
+    g, stairs = config.robot.joint_geometry, config.stairs()
+    bound = weight_transfer(stairs.rise, stairs.tread, g, 0.0, BALANCE_MARGIN)
+    height = 0.6
+    a, omega = BALANCE_MARGIN - bound.heel, np.sqrt(9.81 / height)
+    speed = bound.unstopped_speed(BALANCE_MARGIN, height)
+    assert speed > 0.3  # G1: 0.38 m/s on the tallest pendulum its hip allows
+    target = bound.toe + BALANCE_MARGIN
+    faster, least = _pendulum(a, 1.01 * speed / omega, lambda x: a, bound.com, omega)
+    slower, _ = _pendulum(a, 0.99 * speed / omega, lambda x: a, bound.com, omega)
+    assert slower < target < faster
+    assert omega * least == pytest.approx(1.01 * speed, rel=1e-3)  # the least speed is a's
+
+
 def test_a_robot_without_its_mass_measured_has_no_bound() -> None:
     from dataclasses import replace
 
@@ -170,6 +249,7 @@ def test_g1s_balance_refusal_says_the_weight_cannot_be_handed_over() -> None:
     assert f"reaches at most {1e3 * bound.com:.1f} mm ahead of the rear ankle" in message
     assert f"{1e3 * bound.gap(BALANCE_MARGIN):.1f} mm short of 10 mm past the rear toe" in message
     assert f"highest rest ({ceiling:.3f} m)" in message
+    assert f"({1e3 * bound.moving_gap(BALANCE_MARGIN):.1f} mm short), and a CoM that has not stopped" in message
 
 
 def test_the_note_speaks_only_where_the_bound_falls_short() -> None:
@@ -182,5 +262,6 @@ def test_the_note_speaks_only_where_the_bound_falls_short() -> None:
     note = transfer_note(g1, BALANCE_MARGIN)
     assert note is not None
     assert "mm short of 10 mm past the rear toe" in note
+    assert "nor moving" in note
     for request in ({"robot": {"name": "talos_legs"}, "rate_hz": 100}, {"balance": "multibody", "rate_hz": 100}):
         assert transfer_note(planning_context(parse_request(request).to_config()), BALANCE_MARGIN) is None
