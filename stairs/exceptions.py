@@ -113,9 +113,21 @@ class InvalidRobotModel(StairsError):
 
 
 class InfeasiblePlan(StairsError):
-    """The request is well formed, but no plan exists for it (stairs, robot, timing)."""
+    """The request is well formed, but no plan exists for it (stairs, robot, timing).
+
+    Attributes:
+        explanation: why no plan can exist, where a proof beyond the failure itself was found
+            (:meth:`explain`; the weight transfer's bound, say), or None; part of the reason too.
+    """
 
     code = "infeasible"
+    explanation: str | None = None
+
+    def explain(self, note: str) -> None:
+        """Append ``note``, a reason no plan can exist, to the reason, and keep it as the
+        :attr:`explanation` (a refused alternative is quoted by its first clause and this)."""
+        self.explanation = note
+        self.extend(note)
 
 
 class Unbalanced(InfeasiblePlan):

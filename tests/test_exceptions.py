@@ -9,6 +9,7 @@ import pytest
 from stairs.exceptions import (
     ERROR_CODES,
     CollisionError,
+    InfeasiblePlan,
     InvalidParameter,
     NoSolutionFound,
     RequestError,
@@ -42,6 +43,23 @@ def test_an_exception_pickles_with_its_data(error: StairsError) -> None:
     assert str(back) == str(error)
     assert back.__dict__ == error.__dict__
     assert (back.code, back.field, back.reason) == (error.code, error.field, error.reason)
+
+
+def _explained() -> InfeasiblePlan:
+    error = InfeasiblePlan("balance", "the ZMP leaves the feet")
+    error.extend("also at 0.5 rad")
+    error.explain("the weight cannot be handed over")
+    return error
+
+
+def test_an_explanation_is_kept_apart_and_in_the_reason_and_pickles() -> None:
+    error = _explained()
+    assert error.explanation == "the weight cannot be handed over"
+    assert error.reason == "the ZMP leaves the feet; also at 0.5 rad; the weight cannot be handed over"
+    assert str(error) == f"balance: {error.reason}"
+    back = pickle.loads(pickle.dumps(error))
+    assert (back.explanation, str(back)) == (error.explanation, str(error))
+    assert InfeasiblePlan("balance", "x").explanation is None
 
 
 def test_every_code_is_listed() -> None:

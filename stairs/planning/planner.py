@@ -65,8 +65,9 @@ def plan(config: PlannerConfig, retry_budget_s: float = math.inf) -> Plan:
             try:
                 result = _plan(other)
             except InfeasiblePlan as err:
-                # Its reason's first clause: what stopped it (the rest say what else was tried).
-                first = err.reason.split("; ")[0]
+                # Its reason's first clause: what stopped it (the rest say what else was tried),
+                # and why nothing could have passed, where that was proved.
+                first = err.reason.split("; ")[0] + (f"; {err.explanation}" if err.explanation else "")
                 tried.setdefault(name, []).append(f"{pitch:.4g} rad refused ({err.code} on {err.field}: {first})")
                 continue
             before = "".join(f" (at foot.{n}_alternatives: {', '.join(v)})" for n, v in tried.items())

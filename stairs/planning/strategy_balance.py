@@ -87,7 +87,7 @@ def _explained(err: InfeasiblePlan | None, ctx: PlanningContext) -> InfeasiblePl
         raise RuntimeError("the balance ended without a refusal")
     note = transfer_note(ctx, BALANCE_MARGIN) if isinstance(err, Unbalanced) else None
     if note is not None:
-        err.extend(note)
+        err.explain(note)
     return err
 
 

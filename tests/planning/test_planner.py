@@ -291,6 +291,35 @@ def test_g1s_pitched_landing_gives_way_to_its_flat_one_on_its_default_stairs() -
     )
 
 
+def test_a_refused_alternative_is_quoted_by_its_first_clause_and_its_explanation(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """G1's flat landing, where every plan is refused: the flat landing's refusal is quoted by
+    what stopped it and the proof that nothing could pass (the weight transfer's, for a
+    balance), not by the clauses between (what the balance tried)."""
+    from stairs.exceptions import InfeasiblePlan
+    from stairs.planning import planner
+    from stairs.planning.request import parse_request
+
+    config = parse_request({"robot": {"name": "g1"}, "balance": "multibody"}).to_config()
+
+    def stub(c: object) -> object:
+        if c.foot.theta_l == 0.0:
+            err = InfeasiblePlan("balance", "the ZMP stays 131 mm out")
+            err.extend("least at t = 10.9 s")
+            err.explain("the weight cannot be handed over")
+            raise err
+        raise InfeasiblePlan("stairs.rise", "no rest; the landing ankle")
+
+    monkeypatch.setattr(planner, "_plan", stub)
+    with pytest.raises(InfeasiblePlan) as refused:
+        planner.plan(config)
+    assert refused.value.reason == (
+        "no rest; the landing ankle; at foot.theta_l_alternatives: 0 rad refused (infeasible on balance: the ZMP "
+        "stays 131 mm out; the weight cannot be handed over)"
+    )
+
+
 def test_a_landing_alternative_names_what_was_asked_and_what_was_refused_before_it(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
