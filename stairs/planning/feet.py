@@ -15,10 +15,20 @@ from stairs.planning.swing_fit import SwingShape, fit_swing
 from stairs.planning.time_law import smoothstep
 from stairs.robot.parameters import LegGeometry
 
-__all__ = ["AIRBORNE", "FLAT", "SOLE_PIVOT", "TOE_PIVOT", "FeetTrajectory", "PhaseEvent"]
+__all__ = ["AIRBORNE", "CYCLOID", "FLAT", "SOLE_PIVOT", "TOE_PIVOT", "FeetTrajectory", "PhaseEvent", "cycloid_instant"]
 
 # Contact states of a foot, used for the support polygon.
 FLAT, SOLE_PIVOT, TOE_PIVOT, AIRBORNE = 0, 1, 2, 3
+
+CYCLOID = "swing: cycloid"
+"""The event of a swing's Bezier bridge giving way to its cycloid (its instant is the shape's)."""
+
+
+def cycloid_instant(path: SwingPath, timing: Timing) -> float:
+    """[s] from the step's start at which ``path``'s bridge gives way to its cycloid: its
+    blend phase, through the swing's time law (the quintic smoothstep over [t2, t3])."""
+    phases = np.linspace(0.0, 1.0, 2001)  # on which the time law is inverted
+    return timing.t2 + (timing.t3 - timing.t2) * float(np.interp(path.blend, smoothstep(phases), phases))
 
 
 @dataclass(frozen=True)
@@ -59,6 +69,19 @@ class FeetTrajectory:
             self, ankle=self.ankle[:, index], sole=self.sole[:, index], toe=self.toe[:, index],
             contact=self.contact[:, index],
         )  # fmt: skip
+
+    def with_swing(self, k: int, step: Step, path: SwingPath, timing: Timing) -> tuple[PhaseEvent, ...]:
+        """The events with step ``step``'s swing (the ``k``-th) replaced by ``path``: its
+        cycloid's instant moved to the new shape's, every other event as it is."""
+        t0 = (step.index - 1) * timing.t3
+        old = t0 + cycloid_instant(self.swings[k], timing)
+        moved = [
+            PhaseEvent(t0 + cycloid_instant(path, timing), e.leg, e.name)
+            if e.name == CYCLOID and e.leg == step.swing_leg and abs(e.time - old) < 1e-9
+            else e
+            for e in self.events
+        ]
+        return tuple(sorted(moved, key=lambda e: (e.time, e.leg)))
 
     def points(self, legs: tuple[LegGeometry, LegGeometry]) -> dict[str, np.ndarray]:
         """Each foot's A, S and T (n, 2) [m] on its targets (``A1`` ... ``T2``, as the planar
@@ -113,7 +136,6 @@ class FeetTrajectory:
         swings = []
         shapes: list[SwingShape] = []
         events: list[PhaseEvent] = []
-        s_grid = np.linspace(0.0, 1.0, 2001)
         for k, step in enumerate(steps):
             w = step.swing_leg - 1
             origin, target = stairs.ankle(step.swing_from), stairs.ankle(step.swing_to)
@@ -149,7 +171,6 @@ class FeetTrajectory:
             toe[w, land] = lands[w][2][land]
             contact[w, land] = contact_land[land]
             t0 = (step.index - 1) * period
-            t_blend = timing.t2 + (timing.t3 - timing.t2) * float(np.interp(path.blend, smoothstep(s_grid), s_grid))
             if foot.rigid:
                 turns = [
                     PhaseEvent(t0 + foot.heel_hold, step.swing_leg, "lift-off: foot rotation about T"),
@@ -165,7 +186,7 @@ class FeetTrajectory:
             events += [
                 *turns,
                 PhaseEvent(t0 + timing.t2, step.swing_leg, "swing: Bezier bridge"),
-                PhaseEvent(t0 + t_blend, step.swing_leg, "swing: cycloid"),
+                PhaseEvent(t0 + cycloid_instant(path, timing), step.swing_leg, CYCLOID),
                 PhaseEvent(t0 + period + timing.t2 - foot.heel_hold, step.swing_leg, "stance: foot flat"),
             ]
         events.sort(key=lambda e: (e.time, e.leg))

@@ -8,7 +8,7 @@ import numpy as np
 
 from stairs.planning.balance import BalanceReport
 from stairs.planning.coal_collision import FootDistance
-from stairs.planning.feet import FeetTrajectory
+from stairs.planning.feet import FeetTrajectory, PhaseEvent
 from stairs.planning.gait_parameters import FootParameters
 from stairs.planning.hip_motion import HipPose
 from stairs.planning.metrics import Metrics
@@ -50,6 +50,8 @@ class StrategyPlan:
         balance: how the ``multibody`` balance went (None with ``lipm``).
         swings: each step's swing as this strategy planned it: the feet's, or refitted to its
             hip (:func:`~stairs.planning.swing_refit.refit_swings`).
+        events: the feet's phase changes as this strategy planned them (a refitted swing's
+            cycloid begins at its own shape's instant).
     """
 
     strategy: str
@@ -72,6 +74,7 @@ class StrategyPlan:
     zmp_plane_z: np.ndarray
     balance: BalanceReport | None = None
     swings: tuple[SwingShape, ...] = ()
+    events: tuple[PhaseEvent, ...] = ()
 
 
 @dataclass(frozen=True)

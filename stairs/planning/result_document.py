@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from stairs.planning.feet import PhaseEvent
 from stairs.planning.gait_parameters import FootParameters
 from stairs.planning.plan_result import Plan, StrategyPlan
 from stairs.planning.request import PlanRequest
@@ -72,12 +73,17 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
             max_hip_shift=sp.balance.shift,
         )
     out["swings"] = [_swing(k + 1, shape) for k, shape in enumerate(sp.swings)]
+    out["events"] = _events(sp.events)
     out["hip"] = {
         "rest_height": sp.pose.height,
         "rest_forward": sp.pose.forward,
         "curves": list(sp.curves),
     }
     return out
+
+
+def _events(events: tuple[PhaseEvent, ...]) -> list[dict[str, Any]]:
+    return [{"t": e.time, "leg": e.leg, "phase": e.name} for e in events]
 
 
 def _swing(step: int, shape: SwingShape) -> dict[str, Any]:
@@ -119,7 +125,8 @@ def result_document(request: PlanRequest, plan: Plan, timing: dict[str, float] |
         },
         "plans": {name: _strategy(sp, request) for name, sp in plan.plans.items()},
         "paper_table_iv": {k: PAPER_TABLE_IV[k] for k in plan.plans if k in PAPER_TABLE_IV},
-        "events": [{"t": e.time, "leg": e.leg, "phase": e.name} for e in plan.feet.events],
+        # The feet as fitted, before any strategy's refit (each strategy's own: plans.<s>.events).
+        "events": _events(plan.feet.events),
         "swings": [_swing(k + 1, shape) for k, shape in enumerate(plan.feet.shapes)],
         "timing": dict(timing if timing is not None else plan.timing),
         "warnings": list(plan.warnings),

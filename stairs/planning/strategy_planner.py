@@ -90,6 +90,7 @@ def _planned(name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose) 
         zmp_plane_z=ground_plane(points, ctx.feet.contact),
         balance=balance,
         swings=ctx.feet.shapes,
+        events=ctx.feet.events,
     )
 
 

@@ -83,6 +83,7 @@ def refit_swings(ctx: PlanningContext, hip: np.ndarray, name: str) -> Refit:
     feet = ctx.feet
     ankle, sole = feet.ankle.copy(), feet.sole.copy()
     swings, shapes = list(feet.swings), list(feet.shapes)
+    events = feet.events
     notes: list[str] = []
     misses: list[str] = []
     for k, swing in enumerate(_swings(ctx)):
@@ -98,6 +99,7 @@ def refit_swings(ctx: PlanningContext, hip: np.ndarray, name: str) -> Refit:
             continue
         ankle[w, rows[1:-1]] = path.ankle(swing.s[1:-1])
         sole[w, rows[1:-1]] = pitch[1:-1]
+        events = replace(feet, events=events).with_swing(k, swing.step, path, ctx.config.timing)
         swings[k] = path
         changed = {"theta_c0": path.theta_c0 - shapes[k].theta_c0, "radius": path.radius - shapes[k].radius}
         adapted = tuple(n for n, d in changed.items() if abs(d) > 1e-9) + (("lift",) if lift != BRIDGE_LIFT else ())
@@ -110,7 +112,9 @@ def refit_swings(ctx: PlanningContext, hip: np.ndarray, name: str) -> Refit:
         )
     if not notes:
         return Refit(feet, [], misses)
-    refitted = replace(feet, ankle=ankle, sole=sole, toe=sole.copy(), swings=tuple(swings), shapes=tuple(shapes))
+    refitted = replace(
+        feet, ankle=ankle, sole=sole, toe=sole.copy(), swings=tuple(swings), shapes=tuple(shapes), events=events
+    )
     return Refit(refitted, notes, misses)
 
 

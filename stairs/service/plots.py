@@ -37,12 +37,12 @@ def _robot(ax: plt.Axes, sp: StrategyPlan, i: int, alpha: float = 1.0) -> None:
         ax.plot(chain[:, 0], chain[:, 1], "-o", color=_LEG_COLORS[leg], lw=1.5, ms=2, alpha=alpha)
 
 
-def _step_window(plan: Plan, sp: StrategyPlan, index: int) -> np.ndarray:
+def _step_window(sp: StrategyPlan, index: int) -> np.ndarray:
     """Samples of step ``index`` (1-based)."""
     t = sp.t
     # A step starts with its lift-off's first turn: about S (toe-foot) or about T (rigid foot).
     first = ("lift-off: sole", "lift-off: foot")
-    starts = sorted({e.time for e in plan.feet.events if e.name.startswith(first)})
+    starts = sorted({e.time for e in sp.events if e.name.startswith(first)})
     start = starts[index - 1]
     end = starts[index] if index < len(starts) else t[-1]
     return np.flatnonzero((t >= start) & (t <= end))
@@ -51,10 +51,10 @@ def _step_window(plan: Plan, sp: StrategyPlan, index: int) -> np.ndarray:
 def _swing_ankle(plan: Plan, sp: StrategyPlan, path: Path) -> None:
     step = 2 if len(plan.feet.swings) > 2 else 1
     leg = 1 if step % 2 else 2
-    rows = _step_window(plan, sp, step)
+    rows = _step_window(sp, step)
     ankle = sp.targets[f"A{leg}"][rows]
     t = sp.t[rows]
-    names = [e for e in plan.feet.events if e.leg == leg and t[0] <= e.time <= t[-1]]
+    names = [e for e in sp.events if e.leg == leg and t[0] <= e.time <= t[-1]]
     fig, ax = plt.subplots(figsize=(8, 4))
     _stairs(ax, plan)
     bounds = [e.time for e in names] + [t[-1]]
@@ -73,7 +73,7 @@ def _swing_ankle(plan: Plan, sp: StrategyPlan, path: Path) -> None:
 def _swing_leg(plan: Plan, sp: StrategyPlan, path: Path) -> None:
     step = 2 if len(plan.feet.swings) > 2 else 1
     leg = 1 if step % 2 else 2
-    rows = _step_window(plan, sp, step)
+    rows = _step_window(sp, step)
     fig, ax = plt.subplots(figsize=(8, 6))
     _stairs(ax, plan)
     for i in rows[:: max(1, rows.size // 14)]:

@@ -257,7 +257,7 @@ def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_pa
         f"/{name}/zmp/multibody_x", indexes=anim, columns=rr.Scalars.columns(scalars=multibody), recording=rec
     )
 
-    events = plan.feet.events
+    events = sp.events
     rr.send_columns(
         f"/{name}/events",
         indexes=[rr.TimeColumn("t", duration=[e.time for e in events])],

@@ -69,6 +69,34 @@ def test_g1_plans_its_default_stairs_with_its_step_over_swings_refitted(g1_plan)
         assert np.all(distance.depth == 0.0)
 
 
+def test_a_refitted_swings_cycloid_begins_at_its_own_shapes_instant(g1_plan) -> None:  # type: ignore[no-untyped-def]
+    """The refitted swings' cycloid events move to where each new path's time law reaches its
+    blend phase; every other event stays, and the document's strategy carries them."""
+    from stairs.planning.feet import CYCLOID
+    from stairs.planning.time_law import smoothstep
+
+    ctx, refit = _refit(G1, "virtual_slope")
+    timing, nominal = ctx.config.timing, ctx.feet.events
+    changed = [k for k, (a, b) in enumerate(zip(ctx.feet.swings, refit.feet.swings, strict=True)) if a is not b]
+    assert changed == [1, 2, 3]  # steps 2, 3, 4
+    moved = set(refit.feet.events) - set(nominal)
+    assert len(moved) == len(changed)
+    assert len(set(nominal) - set(refit.feet.events)) == len(changed)
+    for k in changed:
+        step = ctx.steps[k]
+        t0 = (step.index - 1) * timing.t3
+        (event,) = [e for e in moved if e.leg == step.swing_leg and t0 < e.time < t0 + timing.t3]
+        assert event.name == CYCLOID
+        phase = smoothstep(np.array((event.time - t0 - timing.t2) / (timing.t3 - timing.t2)))
+        assert float(phase) == pytest.approx(refit.feet.swings[k].blend, abs=1e-6)
+        assert abs(refit.feet.swings[k].blend - ctx.feet.swings[k].blend) > 1e-3  # a new instant indeed
+    assert g1_plan.plans["virtual_slope"].events == refit.feet.events
+    document = result_document(parse_request(G1), g1_plan)
+    ours = document["plans"]["virtual_slope"]["events"]
+    assert ours == [{"t": e.time, "leg": e.leg, "phase": e.name} for e in refit.feet.events]
+    assert document["events"] == [{"t": e.time, "leg": e.leg, "phase": e.name} for e in nominal]
+
+
 def test_g1s_refitted_swings_keep_its_knees_and_ankles_inside_their_limits(g1_plan) -> None:  # type: ignore[no-untyped-def]
     """On the full model's joints (the whole-body IK's q, Pinocchio's limits), not the planar chain."""
     model = g1_plan.robot.full_model

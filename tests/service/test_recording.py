@@ -106,7 +106,7 @@ def test_static_parts_and_series_equal_the_result_json(chunks: dict[str, list], 
         np.testing.assert_array_equal(points[:, 0], sp.zmp_x_multibody[::step].astype(np.float32))  # rerun's positions
         np.testing.assert_array_equal(points[:, 2], sp.zmp_plane_z[::step].astype(np.float32))
         texts = [row[0] for row in _column(chunks[f"/{name}/events"], "TextLog:text")]
-        assert texts == [f"leg {e.leg}: {e.name}" for e in small_plan.feet.events]
+        assert texts == [f"leg {e.leg}: {e.name}" for e in sp.events]  # the strategy's own (a refit moves its cycloids)
 
 
 def test_metrics_document_names_every_strategy(chunks: dict[str, list], small_plan: Plan) -> None:
