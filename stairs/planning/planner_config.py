@@ -32,6 +32,11 @@ MAX_SAMPLES = 2_000_000
 class PlannerConfig:
     """Everything the planner needs, validated when built.
 
+    Built by hand it holds what it is given and the paper's defaults otherwise: a real robot's
+    own foot pitches, heel hold, hip lowering and pitch alternatives (``stairs robots``) are
+    the request's defaults, which :meth:`~stairs.planning.request.PlanRequest.to_config` fills
+    in (``parse_request({"robot": {"name": "g1"}}).to_config()``).
+
     Attributes:
         robot: the robot, resolved once (the paper's biped by default).
         rise: stair rise in [m]. tread: stair tread in [m]. steps: number of rises.
@@ -95,7 +100,10 @@ class PlannerConfig:
             make_solver(str(self.ik))  # raises the error that lists the valid names
         if not self.robot.toe_joint and not self.foot.rigid:
             raise RequestError(
-                "foot", f"{self.robot.name} has no toe joint: its foot must be rigid (FootParameters.rigid)"
+                "foot",
+                f"{self.robot.name} has no toe joint: its foot must be rigid (FootParameters.rigid); "
+                f"parse_request({{'robot': {{'name': {self.robot.name!r}}}}}).to_config() fills in the robot's own "
+                "foot, timing and alternatives",
             )
         roll = self.timing.t2 - self.foot.heel_hold  # [s] the rigid foot's roll about its toe
         if self.foot.heel_hold > 0.0 and roll * self.rate_hz < MIN_PHASE_SAMPLES:

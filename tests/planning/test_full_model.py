@@ -223,10 +223,19 @@ def test_a_real_robot_without_a_toe_joint_needs_a_rigid_foot() -> None:
     from stairs.exceptions import RequestError
     from stairs.planning.gait_parameters import FootParameters
     from stairs.planning.planner import PlannerConfig
+    from stairs.planning.request import parse_request
 
     with pytest.raises(RequestError) as err:
         PlannerConfig(robot=RealRobot.load("talos_legs"), foot=FootParameters(theta_a=0.0))
-    assert str(err.value) == "foot: talos_legs has no toe joint: its foot must be rigid (FootParameters.rigid)"
+    assert str(err.value) == (
+        "foot: talos_legs has no toe joint: its foot must be rigid (FootParameters.rigid); parse_request({'robot': "
+        "{'name': 'talos_legs'}}).to_config() fills in the robot's own foot, timing and alternatives"
+    )
+    # and the way it names builds one, with the robot's own lift-off pitch and alternatives
+    config = parse_request({"robot": {"name": "talos_legs"}}).to_config()
+    assert config.foot.rigid
+    assert config.foot.theta_b == pytest.approx(0.6)
+    assert config.theta_b_alternatives == (0.9, 0.75)
 
 
 def test_the_real_broad_phase_bound_holds_and_keeps_every_near_sample(real_plan: Plan) -> None:
