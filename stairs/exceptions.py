@@ -8,6 +8,7 @@ from typing import Any
 __all__ = [
     "ERROR_CODES",
     "CollisionError",
+    "ContactLost",
     "InfeasiblePlan",
     "InvalidParameter",
     "InvalidRobotModel",
@@ -287,3 +288,40 @@ class RobotCannotFollow(NoSolutionFound):
 
     code = "infeasible"
     at = "robot.name"
+
+
+class ContactLost(InfeasiblePlan):
+    """The feet would have to pull on the stairs, or slide: the contact force the motion needs
+    (the full model's, from RNEA) carries too little of the robot's weight, or leans past the
+    friction cone.
+
+    Attributes:
+        strategy: the hip strategy.
+        constraint: ``"normal load"`` (the vertical force over the weight, at least ``bound``)
+            or ``"friction"`` (the horizontal force over the vertical one, at most ``bound``).
+        value: its value at the worst sample (the load [1], or the ratio [1]; inf where the
+            feet would pull).
+        bound: what it must meet.
+        index: that sample. time: its time, in [s].
+    """
+
+    def __init__(self, strategy: str, constraint: str, value: float, bound: float, index: int, time: float) -> None:
+        self.strategy = strategy
+        self.constraint = constraint
+        self.value = value
+        self.bound = bound
+        self.index = index
+        self.time = time
+        if constraint == "normal load":
+            what = (
+                f"the feet carry {value:.3f} of the robot's weight at t = {time:.4f} s (sample {index}), at least "
+                f"{bound:g} required: the hip drops too fast for the stairs to hold it up (a negative load pulls)"
+            )
+        else:
+            what = (
+                f"the contact force leans {value:.3f} (horizontal over vertical) at t = {time:.4f} s (sample {index}), "
+                f"at most {bound:g} (the friction assumed): the feet would slide"
+            )
+        super().__init__(
+            "balance", f"{strategy}: {what}; slower timing (timing.t_lower, timing.t_stop) or other stairs"
+        )

@@ -9,6 +9,7 @@ import pytest
 from stairs.exceptions import (
     ERROR_CODES,
     CollisionError,
+    ContactLost,
     InfeasiblePlan,
     InvalidParameter,
     NoSolutionFound,
@@ -28,6 +29,7 @@ from stairs.service.limits import LimitExceeded
         RequestError(None, "not an object"),
         TargetOutOfReach(2, 17, 0.91, 0.8, time=1.25, shortest=0.2),
         CollisionError(1, 2.5, -0.003),
+        ContactLost("circular", "normal load", -0.2, 0.5, 17, 2.95),
         InvalidParameter("l1", 3.0, "must be in (0, 2] m, got 3.0"),
         NoSolutionFound("neural", 1, 4, "did not converge", time=0.004),
         RobotCannotFollow("talos_legs", 2, 0, "knee at its limit"),
@@ -65,7 +67,7 @@ def test_an_explanation_is_kept_apart_and_in_the_reason_and_pickles() -> None:
 def test_every_code_is_listed() -> None:
     from stairs.service.server import _NotJson
 
-    codes = {c.code for c in (RequestError, CollisionError, InvalidParameter, NoSolutionFound, RobotCannotFollow, LimitExceeded,
+    codes = {c.code for c in (RequestError, CollisionError, ContactLost, InvalidParameter, NoSolutionFound, RobotCannotFollow, LimitExceeded,
                               NoFinalReply, _NotJson)}  # fmt: skip
     assert codes <= set(ERROR_CODES)
     assert StairsError.code not in ERROR_CODES  # the base class's placeholder is never reported

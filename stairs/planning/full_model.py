@@ -10,7 +10,7 @@ import pinocchio as pin
 from stairs.planning.feet import AIRBORNE
 from stairs.robot.base_wrench import BaseWrench
 
-__all__ = ["GRAVITY", "ground_plane", "multibody_zmp", "real_ankles"]
+__all__ = ["GRAVITY", "contact_wrench", "ground_plane", "multibody_zmp", "real_ankles"]
 
 GRAVITY = 9.81
 """In [m/s^2], as in the planner's pendulum."""
@@ -50,12 +50,20 @@ def multibody_zmp(
     if com is None:
         data = model.createData()
         com = np.array([pin.centerOfMass(model, data, qi) for qi in q]).reshape(n, 3)
-    v = _velocities(model, q, t)
-    a = np.asarray(np.gradient(v, t, axis=0)) if n > 1 else np.zeros_like(v)
-    wrench = _dynamics(model).wrench(q, v, a)
+    wrench = contact_wrench(model, q, t)
     z0 = ground_plane(points, contact)
     zmp = (z0 * wrench[:, 0] - wrench[:, 4]) / wrench[:, 2]
     return com, zmp
+
+
+def contact_wrench(model: pin.Model, q: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """(n, 6) the contact wrench (force [N], then moment about the world origin [N m]) that the
+    motion ``q`` (n, nq) at times ``t`` (n,) [s] needs, gravity included: RNEA's base wrench
+    (:class:`~stairs.robot.base_wrench.BaseWrench`), velocities and accelerations as central
+    differences of ``q`` (one-sided at the ends)."""
+    v = _velocities(model, q, t)
+    a = np.asarray(np.gradient(v, t, axis=0)) if q.shape[0] > 1 else np.zeros_like(v)
+    return _dynamics(model).wrench(q, v, a)
 
 
 def ground_plane(points: dict[str, np.ndarray], contact: np.ndarray) -> np.ndarray:

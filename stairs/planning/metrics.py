@@ -73,6 +73,10 @@ class Metrics:
             masses and inertias, from the rate of centroidal momentum), in [m].
         max_com_hip_distance: largest distance between the true centre of mass of the full
             model and the hip, which the one-mass model assumes to coincide, in [m].
+        min_normal_load: least vertical contact force over the robot's weight [1] (the full
+            model's, RNEA; below 0 the feet would pull on the stairs).
+        max_friction_ratio: largest horizontal over vertical contact force [1]: the least
+            friction coefficient the motion needs (inf where the vertical force is <= 0).
     """
 
     initial_hip_height: float
@@ -88,6 +92,8 @@ class Metrics:
     zmp_margin: float
     zmp_margin_multibody: float
     max_com_hip_distance: float
+    min_normal_load: float
+    max_friction_ratio: float
 
     def as_dict(self) -> dict[str, float]:
         return {k: float(v) for k, v in asdict(self).items()}

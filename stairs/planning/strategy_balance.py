@@ -8,8 +8,9 @@ from dataclasses import replace
 
 import numpy as np
 
-from stairs.exceptions import InfeasiblePlan, RobotCannotFollow, TargetOutOfReach, Unbalanced
+from stairs.exceptions import ContactLost, InfeasiblePlan, RobotCannotFollow, TargetOutOfReach, Unbalanced
 from stairs.planning.balance import BALANCE_MARGIN, BalanceReport, balance_hip
+from stairs.planning.contact_forces import ContactForces
 from stairs.planning.full_model import GRAVITY, ground_plane
 from stairs.planning.hip_motion import HipMotion, HipPose
 from stairs.planning.leg_limits import LegLimits
@@ -72,8 +73,15 @@ def balanced(
                 if closest is None or refusal.margin > closest.margin:
                     closest = refusal
                 first = first or refusal
+                # Feet unloaded (below 0 pulling on the stairs: no ZMP to speak of): no hip x
+                # mends it, the load is the height curve's (g plus the CoM's vertical acceleration).
+                pulled = ContactForces.of(ctx.robot.full_model, moved_body.q_full, ctx.t).lost(name, ctx.t)
+                if pulled is not None and pulled.constraint == "normal load":
+                    raise pulled
         except (TargetOutOfReach, RobotCannotFollow) as err:
             first = first or err
+        except ContactLost:
+            raise
         except InfeasiblePlan as err:  # no lower rest (the squat limit, the ankle): stop lowering
             raise _explained(closest or first or err, ctx) from None
         if lowered + _LOWERING_STEP > BALANCE_LOWERING + 1e-12:

@@ -9,6 +9,7 @@ import numpy as np
 
 from stairs.exceptions import CollisionError, InfeasiblePlan
 from stairs.planning.adaptive_height import KNEE_LIMIT
+from stairs.planning.contact_forces import ContactForces
 from stairs.planning.feet import AIRBORNE
 from stairs.planning.full_model import ground_plane
 from stairs.planning.hip_motion import HipMotion, HipPose
@@ -60,6 +61,10 @@ def _planned(name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose) 
         body = strategy_body(name, ctx, motion)
         com, zmp_multibody = multibody(ctx, body)
     joints, iterations, residual, points, q_full = body
+    contact = ContactForces.of(ctx.robot.full_model, q_full, ctx.t)
+    lost = contact.lost(name, ctx.t)
+    if lost is not None and ctx.config.balance == "multibody":
+        raise lost
     clearance, distances = _swing_checks(ctx, points, q_full, residual)
     targets = {"A1": ctx.feet.ankle[0], "A2": ctx.feet.ankle[1]}
     if pose.height < ctx.initial.height - 1e-9:
@@ -67,7 +72,11 @@ def _planned(name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose) 
             f"{name}: hip rest height lowered from the adaptive {ctx.initial.height:.4f} m to {pose.height:.4f} m "
             f"above the stance tread so that both legs stay within reach (knee >= {KNEE_LIMIT} rad)"
         )
-    metrics, support = _metrics(name, ctx, motion, pose, joints, points, targets, clearance, com, zmp_multibody)
+    metrics, support = _metrics(
+        name, ctx, motion, pose, joints, points, targets, clearance, com, zmp_multibody, contact
+    )
+    if lost is not None:  # lipm: the paper's plan, answered with what it gets wrong
+        ctx.warnings.append(f"{name}: the contact force leaves its bounds: {lost.reason.split(': ', 1)[1]}")
     ctx.clock.lap("metrics")
     return StrategyPlan(
         strategy=name,
@@ -129,6 +138,7 @@ def _metrics(
     clearance: np.ndarray,
     com: np.ndarray,
     zmp_multibody: np.ndarray,
+    contact: ContactForces,
 ) -> tuple[Metrics, np.ndarray]:
     """The plan's metrics and its support interval (2, n) [m]; ZMP warnings go to ``ctx``."""
     feet, t = ctx.feet, ctx.t
@@ -161,6 +171,8 @@ def _metrics(
         zmp_margin=margin,
         zmp_margin_multibody=margin_multibody,
         max_com_hip_distance=float(np.max(np.linalg.norm(com - hip_xyz, axis=1))),
+        min_normal_load=float(np.min(contact.load)),
+        max_friction_ratio=float(np.max(contact.friction)),
     )
     if margin < 0.0:
         ctx.warnings.append(f"{name}: the one-mass ZMP leaves the support polygon by {-margin:.4f} m")

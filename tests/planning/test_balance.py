@@ -11,6 +11,7 @@ import pytest
 
 from stairs.exceptions import RequestError, RobotCannotFollow, TargetOutOfReach
 from stairs.planning.balance import BALANCE_MARGIN, balance_hip
+from stairs.planning.contact_forces import FRICTION, MIN_LOAD
 from stairs.planning.full_model import GRAVITY
 from stairs.planning.plan_result import Plan
 from stairs.planning.planner import PlannerConfig, plan, planning_context
@@ -19,7 +20,7 @@ from stairs.planning.result_document import result_document
 from stairs.planning.strategy_body import hip_path, strategy_body
 from stairs.robot.parameters import BipedParameters
 from stairs.robot.urdf import to_urdf
-from tests.planning.centroidal_zmp import centroidal_zmp
+from tests.planning.centroidal_zmp import centroidal_force, centroidal_zmp
 
 
 def _cart_table(t: np.ndarray, height: float) -> object:
@@ -295,6 +296,14 @@ def test_a_real_robot_balanced_gives_anyone_its_zmp_from_its_configuration(
     assert float(np.min(np.minimum(zmp - lo, hi - zmp)[inner])) >= BALANCE_MARGIN
     assert doc["metrics"]["max_ik_error"] < 1e-9
     assert doc["metrics"]["min_foot_clearance"] > 0.0
+    # The contact force by Newton's law on the same configuration: loaded feet, inside the cone.
+    force = centroidal_force(model, t, q)[inner]
+    load = force[:, 2] / (pin.computeTotalMass(model) * GRAVITY)
+    friction = np.hypot(force[:, 0], force[:, 1]) / force[:, 2]
+    assert doc["metrics"]["min_normal_load"] == pytest.approx(load.min(), abs=0.01)
+    assert doc["metrics"]["max_friction_ratio"] == pytest.approx(friction.max(), abs=0.01)
+    assert load.min() >= MIN_LOAD
+    assert friction.max() <= FRICTION
 
 
 def test_a_balance_that_needs_a_lower_rest_lowers_it_and_keeps_every_knee_bent() -> None:
