@@ -299,10 +299,10 @@ class ContactLost(InfeasiblePlan):
         strategy: the hip strategy.
         constraint: ``"normal load"`` (the vertical force over the weight, at least ``bound``)
             or ``"friction"`` (the horizontal force over the vertical one, at most ``bound``).
-        value: its value at the worst sample (the load [1], or the ratio [1]; inf where the
-            feet would pull).
+        value: its value at the worst sample (the load [1], or the ratio [1]).
         bound: what it must meet.
         index: that sample. time: its time, in [s].
+        what: the clause that says so (the reason's, between the strategy and the advice).
     """
 
     def __init__(self, strategy: str, constraint: str, value: float, bound: float, index: int, time: float) -> None:
@@ -322,6 +322,7 @@ class ContactLost(InfeasiblePlan):
                 f"the contact force leans {value:.3f} (horizontal over vertical) at t = {time:.4f} s (sample {index}), "
                 f"at most {bound:g} (the friction assumed): the feet would slide"
             )
+        self.what = what
         super().__init__(
             "balance", f"{strategy}: {what}; slower timing (timing.t_lower, timing.t_stop) or other stairs"
         )

@@ -20,8 +20,9 @@ force between the feet is not planned."""
 
 MIN_LOAD = 0.5
 """Least vertical contact force, over the robot's weight [1]: the feet stay loaded, the CoM never
-dropping faster than half of free fall (the default plans keep 0.94 or more). Below 0 the feet
-would have to pull on the stairs, and the ZMP, the moment over a vertical force, means nothing."""
+accelerating downwards at more than half of g (the balanced plans of the balance grid keep 0.89
+or more, docs/robots.md). Below 0 the feet would have to pull on the stairs, and the ZMP, the
+moment over a vertical force, means nothing."""
 
 
 @dataclass(frozen=True)
@@ -30,7 +31,8 @@ class ContactForces:
 
     Attributes:
         load: (n,) vertical force over the robot's weight [1] (1 standing still).
-        friction: (n,) horizontal force over vertical force [1] (inf where that is <= 0).
+        friction: (n,) horizontal force over vertical force [1] (inf where that is <= 0; the
+            result document writes inf as null).
     """
 
     load: np.ndarray
@@ -52,8 +54,9 @@ class ContactForces:
     ) -> ContactLost | None:
         """The refusal where the load falls below ``min_load`` (first) or the friction ratio
         passes ``mu`` at some sample of times ``t`` [s], naming the worst one; None where neither."""
-        i = int(np.argmin(self.load))
-        if self.load[i] < min_load:
+        # A non-finite load (a motion whose differences blew up) is the worst of all.
+        i = int(np.argmax(~np.isfinite(self.load))) if not np.all(np.isfinite(self.load)) else int(np.argmin(self.load))
+        if not self.load[i] >= min_load:
             return ContactLost(strategy, "normal load", float(self.load[i]), min_load, i, float(t[i]))
         j = int(np.argmax(self.friction))
         if self.friction[j] > mu:

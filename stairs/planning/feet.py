@@ -21,7 +21,7 @@ __all__ = ["AIRBORNE", "CYCLOID", "FLAT", "SOLE_PIVOT", "TOE_PIVOT", "FeetTrajec
 FLAT, SOLE_PIVOT, TOE_PIVOT, AIRBORNE = 0, 1, 2, 3
 
 CYCLOID = "swing: cycloid"
-"""The event of a swing's Bezier bridge giving way to its cycloid (its instant is the shape's)."""
+"""The event of a swing's Bezier bridge giving way to its cycloid (named once: a refit moves it)."""
 
 
 def cycloid_instant(path: SwingPath, timing: Timing) -> float:
@@ -70,7 +70,7 @@ class FeetTrajectory:
             contact=self.contact[:, index],
         )  # fmt: skip
 
-    def with_swing(self, k: int, step: Step, path: SwingPath, timing: Timing) -> tuple[PhaseEvent, ...]:
+    def events_with_swing(self, k: int, step: Step, path: SwingPath, timing: Timing) -> tuple[PhaseEvent, ...]:
         """The events with step ``step``'s swing (the ``k``-th) replaced by ``path``: its
         cycloid's instant moved to the new shape's, every other event as it is."""
         t0 = (step.index - 1) * timing.t3

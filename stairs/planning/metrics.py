@@ -76,7 +76,8 @@ class Metrics:
         min_normal_load: least vertical contact force over the robot's weight [1] (the full
             model's, RNEA; below 0 the feet would pull on the stairs).
         max_friction_ratio: largest horizontal over vertical contact force [1]: the least
-            friction coefficient the motion needs (inf where the vertical force is <= 0).
+            friction coefficient the motion needs (inf, null in the result document, where the
+            vertical force is <= 0 somewhere).
     """
 
     initial_hip_height: float

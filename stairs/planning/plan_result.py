@@ -72,9 +72,9 @@ class StrategyPlan:
     configuration: np.ndarray | None
     foot_distance: tuple[FootDistance, FootDistance]
     zmp_plane_z: np.ndarray
+    events: tuple[PhaseEvent, ...]
     balance: BalanceReport | None = None
     swings: tuple[SwingShape, ...] = ()
-    events: tuple[PhaseEvent, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,7 @@ from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.rest_pose import BALANCED_FOOT_MARGIN
 from stairs.planning.stairs import Stairs
+from stairs.robot.catalogue import REAL_ROBOTS
 from stairs.robot.paper_robot import PaperRobot
 from stairs.robot.robot import Robot
 
@@ -99,11 +100,15 @@ class PlannerConfig:
         if self.ik not in SOLVERS:
             make_solver(str(self.ik))  # raises the error that lists the valid names
         if not self.robot.toe_joint and not self.foot.rigid:
+            # A catalogue robot's defaults are a request's; a URDF robot has none of its own.
+            advice = (
+                f"; parse_request({{'robot': {{'name': {self.robot.name!r}}}}}).to_config() fills in the robot's own "
+                "foot, timing and alternatives"
+                if self.robot.name in REAL_ROBOTS
+                else ""
+            )
             raise RequestError(
-                "foot",
-                f"{self.robot.name} has no toe joint: its foot must be rigid (FootParameters.rigid); "
-                f"parse_request({{'robot': {{'name': {self.robot.name!r}}}}}).to_config() fills in the robot's own "
-                "foot, timing and alternatives",
+                "foot", f"{self.robot.name} has no toe joint: its foot must be rigid (FootParameters.rigid){advice}"
             )
         roll = self.timing.t2 - self.foot.heel_hold  # [s] the rigid foot's roll about its toe
         if self.foot.heel_hold > 0.0 and roll * self.rate_hz < MIN_PHASE_SAMPLES:

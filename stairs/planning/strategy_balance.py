@@ -38,7 +38,8 @@ def balanced(
     the adaptive height's lever, and a lower hip leaves the legs room to move forward and back),
     up to BALANCE_LOWERING in all: the path, rest, body, CoM (n, 3) and multibody ZMP x (n,) [m]
     and the report. Raises where the legs cannot follow the one-mass plan on the coarse samples
-    (as ``lipm`` refuses it, see :func:`_first`), or the refusal of the attempt that came closest."""
+    (as ``lipm`` refuses it, see :func:`_first`), ContactLost where an attempt's feet would pull
+    on the stairs, or the refusal of the attempt that came closest."""
     attempt: _Balanced | InfeasiblePlan | None = _first(name, ctx, motion)
     lowered = 0.0
     # What to refuse with when no height works: the attempt that came closest to the margin
@@ -73,10 +74,12 @@ def balanced(
                 if closest is None or refusal.margin > closest.margin:
                     closest = refusal
                 first = first or refusal
-                # Feet unloaded (below 0 pulling on the stairs: no ZMP to speak of): no hip x
-                # mends it, the load is the height curve's (g plus the CoM's vertical acceleration).
+                # Feet that would pull on the stairs: the ZMP, a moment over that force, means
+                # nothing, and no hip x or lower rest mends it (the load is the height curve's: g
+                # plus the CoM's vertical acceleration). A load merely under MIN_LOAD goes on: a
+                # balanced path is checked for it after (strategy_planner).
                 pulled = ContactForces.of(ctx.robot.full_model, moved_body.q_full, ctx.t).lost(name, ctx.t)
-                if pulled is not None and pulled.constraint == "normal load":
+                if pulled is not None and pulled.constraint == "normal load" and not pulled.value >= 0.0:
                     raise pulled
         except (TargetOutOfReach, RobotCannotFollow) as err:
             first = first or err

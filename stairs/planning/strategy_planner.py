@@ -76,7 +76,7 @@ def _planned(name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose) 
         name, ctx, motion, pose, joints, points, targets, clearance, com, zmp_multibody, contact
     )
     if lost is not None:  # lipm: the paper's plan, answered with what it gets wrong
-        ctx.warnings.append(f"{name}: the contact force leaves its bounds: {lost.reason.split(': ', 1)[1]}")
+        ctx.warnings.append(f"{name}: the contact force leaves its bounds: {lost.what}")
     ctx.clock.lap("metrics")
     return StrategyPlan(
         strategy=name,

@@ -99,7 +99,7 @@ def refit_swings(ctx: PlanningContext, hip: np.ndarray, name: str) -> Refit:
             continue
         ankle[w, rows[1:-1]] = path.ankle(swing.s[1:-1])
         sole[w, rows[1:-1]] = pitch[1:-1]
-        events = replace(feet, events=events).with_swing(k, swing.step, path, ctx.config.timing)
+        events = replace(feet, events=events).events_with_swing(k, swing.step, path, ctx.config.timing)
         swings[k] = path
         changed = {"theta_c0": path.theta_c0 - shapes[k].theta_c0, "radius": path.radius - shapes[k].radius}
         adapted = tuple(n for n, d in changed.items() if abs(d) > 1e-9) + (("lift",) if lift != BRIDGE_LIFT else ())

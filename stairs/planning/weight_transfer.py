@@ -82,15 +82,17 @@ class WeightTransfer:
         with p, the ZMP, no further back than a = ``margin`` past the rear heel while that foot
         is the rearmost. While the CoM moves forward, u = xi - x >= 0 grows at omega (x - p) <=
         omega (x - a) while x - a grows at omega u, so (x - a)^2 - u^2 never falls: from rest
-        (u = 0, x >= a) u <= x - a, and xi <= 2 x - a at the bound's x, whatever the height."""
+        (u = 0, x >= a) u <= x - a, and xi <= 2 X - a at the bound's X, for any constant pendulum
+        height (omega), the rate of the centroidal angular momentum neglected."""
         farthest = 2.0 * self.com - (margin - self.heel)
         return self.toe + margin - farthest
 
     def unstopped_speed(self, margin: float, height: float) -> float:
         """[m/s] the least speed the CoM must have kept all along, where it has not stopped since
         the other foot last stood behind the rear one and still reaches the crossing speed at the
-        bound's x (0: it need not): (x - a)^2 - u^2 never falls (:meth:`moving_gap`), so
-        u^2 >= gap^2 - (x - a)^2 before, on the pendulum of CoM ``height`` [m]."""
+        bound's X (0: it need not): (x - a)^2 - u^2 never falls (:meth:`moving_gap`), so before
+        u^2 >= gap^2 - (X - a)^2 + (x - a)^2, least where x = a, on the pendulum of CoM
+        ``height`` [m]."""
         least = self.gap(margin) ** 2 - (self.com - (margin - self.heel)) ** 2
         return math.sqrt(max(0.0, least) * GRAVITY / height)
 
@@ -181,7 +183,9 @@ def transfer_note(ctx: PlanningContext, margin: float) -> str | None:
     CoM cannot reach ``margin`` [m] past the rear toe before the rear heel must rise, with the
     front foot pitched at most its landing pitch and the hip no higher than its rest (the
     plan's, or the highest the rest problems hold: a step only lowers the hip from it), by more
-    than _SLACK; None where it can, or the robot's mass or foot says nothing."""
+    than _SLACK, and where the capture point from rest cannot reach there either
+    (:meth:`WeightTransfer.moving_gap`, by more than _SLACK too), that it cannot moving; None
+    where it can, or the robot's mass or foot says nothing."""
     g = ctx.robot.joint_geometry
     foot = ctx.config.foot
     if g is None or g.mass is None or not foot.rigid:
@@ -211,5 +215,5 @@ def transfer_note(ctx: PlanningContext, margin: float) -> str | None:
         f"{1e3 * (bound.toe + margin - bound.moving_gap(margin)):.1f} mm ahead of the rear ankle as the heel rises "
         f"({1e3 * bound.moving_gap(margin):.1f} mm short), and a CoM that has not stopped since the other foot "
         f"lifted off ({since:g} s before) would have had to keep {speed:.2f} m/s or more all along "
-        f"({speed * since:.2f} m) (docs/robots.md, weight transfer)"
+        f"({speed * since:.2f} m travelled in that time) (docs/robots.md, weight transfer)"
     )

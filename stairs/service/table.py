@@ -21,7 +21,7 @@ _COLUMNS = (
     ("zmp_margin", "ZMP margin [m]", "{:.4f}"),
     ("zmp_margin_multibody", "multibody ZMP margin [m]", "{:.4f}"),
     ("max_com_hip_distance", "CoM-hip [m]", "{:.3f}"),
-    ("min_normal_load", "least load [weight]", "{:.2f}"),
+    ("min_normal_load", "least load [x weight]", "{:.2f}"),
     ("max_friction_ratio", "friction needed", "{:.2f}"),
 )
 

@@ -62,6 +62,10 @@ def test_the_refusal_names_the_worst_sample_of_the_first_bound_broken() -> None:
     assert slides is not None
     assert (slides.constraint, slides.index, slides.value, slides.bound) == ("friction", 1, 0.6, FRICTION)
     assert ContactForces(np.array([1.0, MIN_LOAD]), np.array([0.0, FRICTION])).lost("circular", t[:2]) is None
+    # a load that is no number (differences that blew up) is the worst, and named as a load
+    broken = ContactForces(np.array([0.2, np.nan, 1.0]), np.array([0.1, np.inf, 0.1])).lost("circular", t[:3])
+    assert broken is not None
+    assert (broken.constraint, broken.index) == ("normal load", 1)
 
 
 def test_a_one_mass_plan_that_drops_its_hip_too_fast_is_answered_with_the_warning() -> None:

@@ -69,7 +69,7 @@ def test_g1_plans_its_default_stairs_with_its_step_over_swings_refitted(g1_plan)
         assert np.all(distance.depth == 0.0)
 
 
-def test_a_refitted_swings_cycloid_begins_at_its_own_shapes_instant(g1_plan) -> None:  # type: ignore[no-untyped-def]
+def test_a_refitted_swings_cycloid_begins_at_its_own_shapes_instant(g1_plan, tmp_path) -> None:  # type: ignore[no-untyped-def]
     """The refitted swings' cycloid events move to where each new path's time law reaches its
     blend phase; every other event stays, and the document's strategy carries them."""
     from stairs.planning.feet import CYCLOID
@@ -95,6 +95,20 @@ def test_a_refitted_swings_cycloid_begins_at_its_own_shapes_instant(g1_plan) -> 
     ours = document["plans"]["virtual_slope"]["events"]
     assert ours == [{"t": e.time, "leg": e.leg, "phase": e.name} for e in refit.feet.events]
     assert document["events"] == [{"t": e.time, "leg": e.leg, "phase": e.name} for e in nominal]
+    # The recording's phases are the strategy's own too.
+    from rerun.chunk import RrdReader
+
+    from stairs.service.recording import build_recording
+
+    path = tmp_path / "g1.rrd"
+    path.write_bytes(build_recording(g1_plan))
+    texts = [
+        row[0]
+        for chunk in RrdReader(path).store().stream().to_chunks()
+        if str(chunk.entity_path) == "/virtual_slope/events" and "TextLog:text" in chunk.to_record_batch().schema.names
+        for row in chunk.to_record_batch().column("TextLog:text").to_pylist()
+    ]
+    assert [t for t in texts if t.startswith("leg ")] == [f"leg {e.leg}: {e.name}" for e in refit.feet.events]
 
 
 def test_g1s_refitted_swings_keep_its_knees_and_ankles_inside_their_limits(g1_plan) -> None:  # type: ignore[no-untyped-def]

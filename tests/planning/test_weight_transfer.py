@@ -175,21 +175,20 @@ def test_the_crossing_speed_is_the_least_that_carries_the_pendulum_past_the_toe(
 
 def _pendulum(x: float, u: float, zmp, until: float, omega: float, dt: float = 1e-4) -> tuple[float, float]:
     """The linear pendulum (u = v / omega [m]) integrated with the ZMP ``zmp(x)`` [m] until its
-    CoM passes ``until`` [m] or stops; its capture point there and the least u on the way."""
-    least = u
+    CoM passes ``until`` [m] or stops; its capture point there and where its CoM got to."""
     for _ in range(200_000):  # 20 s, semi-implicit Euler
         u += omega * (x - zmp(x)) * dt
         x += omega * u * dt
-        least = min(least, u)
         if x >= until or u < 0.0:
             break
-    return x + u, least
+    return x + u, x
 
 
 def test_from_rest_over_the_rear_foot_the_capture_point_stays_within_the_moving_bound() -> None:
-    """From rest anywhere over the rear foot, with the ZMP anywhere ahead of the heel's margin
-    (held there: the fastest; or wandering), the capture point as the CoM reaches the bound's x
-    never passes 2 x - a, and from just ahead of a with the ZMP held at a it comes within 1 mm."""
+    """From rest anywhere over the rear foot, with the ZMP anywhere between the heel's margin and
+    the CoM (held at the margin: the fastest; or wandering behind the CoM, which then always
+    reaches the bound's X), the capture point there never passes 2 X - a, and from just ahead
+    of a with the ZMP held at a it comes within 1 mm."""
     config = _config(G1)
     g, stairs = config.robot.joint_geometry, config.stairs()
     bound = weight_transfer(stairs.rise, stairs.tread, g, 0.0, BALANCE_MARGIN)
@@ -201,17 +200,20 @@ def test_from_rest_over_the_rear_foot_the_capture_point_stays_within_the_moving_
     best = -np.inf
     for start in np.linspace(a + 1e-4, bound.com - 1e-3, 7):
         held, _ = _pendulum(start, 0.0, lambda x: a, bound.com, omega)
-        wander = rng.uniform(a, bound.com, 64)
-        wandering, _ = _pendulum(start, 0.0, lambda x, w=wander: w[int(1e4 * abs(x)) % 64], bound.com, omega)
+        share = rng.uniform(0.0, 1.0, 64)
+        wandering, reached = _pendulum(
+            start, 0.0, lambda x, w=share, s=start: a + w[int(1e4 * abs(x)) % 64] * (min(x, s) - a), bound.com, omega
+        )
+        assert reached >= bound.com  # a ZMP behind the CoM never stops it
         assert max(held, wandering) <= farthest + 1e-4
         best = max(best, held)
     assert best > farthest - 0.001
 
 
 def test_a_com_that_never_stops_needs_the_unstopped_speed_all_along() -> None:
-    """With the ZMP held at a, the pendulum that reaches the bound's x at the crossing speed
-    passes a at exactly the unstopped speed, its least: 1 % more there and it crosses, 1 % less
-    and it falls short of the margin past the toe."""
+    """With the ZMP held at a, the pendulum that passes a at exactly the unstopped speed (its
+    least on the way: it only speeds up) reaches the bound's X with its capture point on the
+    margin past the toe; 1 % more there and it crosses, 1 % less and it falls short."""
     config = _config(G1)
     g, stairs = config.robot.joint_geometry, config.stairs()
     bound = weight_transfer(stairs.rise, stairs.tread, g, 0.0, BALANCE_MARGIN)
@@ -220,10 +222,11 @@ def test_a_com_that_never_stops_needs_the_unstopped_speed_all_along() -> None:
     speed = bound.unstopped_speed(BALANCE_MARGIN, height)
     assert speed > 0.3  # G1: 0.38 m/s on the tallest pendulum its hip allows
     target = bound.toe + BALANCE_MARGIN
-    faster, least = _pendulum(a, 1.01 * speed / omega, lambda x: a, bound.com, omega)
+    exact, _ = _pendulum(a, speed / omega, lambda x: a, bound.com, omega, dt=1e-5)
+    faster, _ = _pendulum(a, 1.01 * speed / omega, lambda x: a, bound.com, omega)
     slower, _ = _pendulum(a, 0.99 * speed / omega, lambda x: a, bound.com, omega)
+    assert exact == pytest.approx(target, abs=2e-4)
     assert slower < target < faster
-    assert omega * least == pytest.approx(1.01 * speed, rel=1e-3)  # the least speed is a's
 
 
 def test_a_robot_without_its_mass_measured_has_no_bound() -> None:
@@ -250,6 +253,11 @@ def test_g1s_balance_refusal_says_the_weight_cannot_be_handed_over() -> None:
     assert f"{1e3 * bound.gap(BALANCE_MARGIN):.1f} mm short of 10 mm past the rear toe" in message
     assert f"highest rest ({ceiling:.3f} m)" in message
     assert f"({1e3 * bound.moving_gap(BALANCE_MARGIN):.1f} mm short), and a CoM that has not stopped" in message
+    # the speed on the tallest pendulum the hip allows, kept since the other foot lifted off
+    since = config.timing.t3 - config.timing.t2 + config.foot.heel_hold
+    speed = bound.unstopped_speed(BALANCE_MARGIN, ceiling + g.mass.trunk.up)
+    assert f"lifted off ({since:g} s before) would have had to keep {speed:.2f} m/s or more" in message
+    assert f"({speed * since:.2f} m travelled in that time)" in message
 
 
 def test_the_note_speaks_only_where_the_bound_falls_short() -> None:
