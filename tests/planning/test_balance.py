@@ -12,7 +12,7 @@ import pytest
 from stairs.exceptions import RequestError, RobotCannotFollow, TargetOutOfReach
 from stairs.planning.balance import BALANCE_MARGIN, balance_hip
 from stairs.planning.contact_forces import FRICTION, MIN_LOAD
-from stairs.planning.full_model import GRAVITY
+from stairs.planning.full_model import GRAVITY, contact_wrench
 from stairs.planning.plan_result import Plan
 from stairs.planning.planner import PlannerConfig, plan, planning_context
 from stairs.planning.request import parse_request
@@ -21,6 +21,7 @@ from stairs.planning.strategy_body import hip_path, strategy_body
 from stairs.robot.parameters import BipedParameters
 from stairs.robot.urdf import to_urdf
 from tests.planning.centroidal_zmp import centroidal_force, centroidal_zmp
+from tests.planning.contact_cone import contact_points, in_cone
 
 
 def _cart_table(t: np.ndarray, height: float) -> object:
@@ -241,6 +242,11 @@ def test_the_paper_robot_balanced_keeps_its_full_zmp_a_centimetre_inside_its_fee
     lo, hi = sp.support
     assert float(np.min(np.minimum(sp.zmp_x_multibody - lo, hi - sp.zmp_x_multibody))) >= BALANCE_MARGIN
     assert sp.metrics.zmp_margin_multibody >= BALANCE_MARGIN
+    # and exactly: the contact wrench inside the cone of its soles' (1 cm inside) friction cones
+    wrench = contact_wrench(balanced.robot.full_model, sp.configuration, sp.t)[:, [0, 2, 4]]
+    for i in range(0, sp.t.size, 5):
+        contacts = contact_points(sp.points, balanced.feet.contact, balanced.robot.heel, i, BALANCE_MARGIN)
+        assert in_cone(wrench[i], contacts, FRICTION), f"t = {sp.t[i]:.3f} s"
 
 
 def test_the_returned_configuration_gives_the_returned_multibody_zmp_to_anyone(balanced: Plan) -> None:
@@ -304,6 +310,13 @@ def test_a_real_robot_balanced_gives_anyone_its_zmp_from_its_configuration(
     assert doc["metrics"]["max_friction_ratio"] == pytest.approx(friction.max(), abs=0.01)
     assert load.min() >= MIN_LOAD
     assert friction.max() <= FRICTION
+    # Exactly, where the feet stand on two treads too: the contact wrench (RNEA's) is a sum of
+    # forces at the soles' ends (1 cm inside) in their friction cones, every 10th sample.
+    wrench = contact_wrench(result.robot.full_model, q, t)[:, [0, 2, 4]]
+    sp = result.plans[strategy]
+    for i in range(0, t.size, 10):
+        contacts = contact_points(sp.points, result.feet.contact, result.robot.heel, i, BALANCE_MARGIN)
+        assert in_cone(wrench[i], contacts, FRICTION), f"t = {t[i]:.3f} s"
 
 
 def test_a_balance_that_needs_a_lower_rest_lowers_it_and_keeps_every_knee_bent() -> None:
