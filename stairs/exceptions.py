@@ -297,8 +297,10 @@ class ContactLost(InfeasiblePlan):
 
     Attributes:
         strategy: the hip strategy.
-        constraint: ``"normal load"`` (the vertical force over the weight, at least ``bound``)
-            or ``"friction"`` (the horizontal force over the vertical one, at most ``bound``).
+        constraint: ``"normal load"`` (the vertical force over the weight, at least ``bound``),
+            ``"friction"`` (the horizontal force over the vertical one, at most ``bound``) or
+            ``"contact wrench cone"`` (how far inside the cone of the feet's contacts' friction
+            cones the wrench is, relative to its size, at least ``bound`` = 0).
         value: its value at the worst sample (the load [1], or the ratio [1]).
         bound: what it must meet.
         index: that sample. time: its time, in [s].
@@ -317,10 +319,16 @@ class ContactLost(InfeasiblePlan):
                 f"the feet carry {value:.3f} of the robot's weight at t = {time:.4f} s (sample {index}), at least "
                 f"{bound:g} required: the hip drops too fast for the stairs to hold it up (a negative load pulls)"
             )
-        else:
+        elif constraint == "friction":
             what = (
                 f"the contact force leans {value:.3f} (horizontal over vertical) at t = {time:.4f} s (sample {index}), "
                 f"at most {bound:g} (the friction assumed): the feet would slide"
+            )
+        else:
+            what = (
+                f"no forces at the two feet's contacts, each inside its friction cone, sum to the contact wrench at "
+                f"t = {time:.4f} s (sample {index}): it lies {-value:.4f} of its size outside their cone, the soles on "
+                "their treads cannot hold it"
             )
         self.what = what
         super().__init__(

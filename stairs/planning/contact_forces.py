@@ -8,6 +8,8 @@ import numpy as np
 import pinocchio as pin
 
 from stairs.exceptions import ContactLost
+from stairs.planning.contact_cone import cone_slack, contact_points
+from stairs.planning.feet import AIRBORNE
 from stairs.planning.full_model import GRAVITY, contact_wrench
 
 __all__ = ["FRICTION", "MIN_LOAD", "ContactForces"]
@@ -33,10 +35,12 @@ class ContactForces:
         load: (n,) vertical force over the robot's weight [1] (1 standing still).
         friction: (n,) horizontal force over vertical force [1] (inf where that is <= 0; the
             result document writes inf as null).
+        planar: (n, 3) the sagittal wrench: f_x, f_z [N] and n_y [N m] about the world origin.
     """
 
     load: np.ndarray
     friction: np.ndarray
+    planar: np.ndarray
 
     @classmethod
     def of(cls, model: pin.Model, q: np.ndarray, t: np.ndarray) -> ContactForces:
@@ -47,7 +51,7 @@ class ContactForces:
         horizontal = np.hypot(wrench[:, 0], wrench[:, 1])
         friction = np.full(vertical.shape, np.inf)
         np.divide(horizontal, vertical, out=friction, where=vertical > 0.0)
-        return cls(vertical / (pin.computeTotalMass(model) * GRAVITY), friction)
+        return cls(vertical / (pin.computeTotalMass(model) * GRAVITY), friction, wrench[:, [0, 2, 4]])
 
     def lost(
         self, strategy: str, t: np.ndarray, min_load: float = MIN_LOAD, mu: float = FRICTION
@@ -61,4 +65,27 @@ class ContactForces:
         j = int(np.argmax(self.friction))
         if self.friction[j] > mu:
             return ContactLost(strategy, "friction", float(self.friction[j]), mu, j, float(t[j]))
+        return None
+
+    def unheld(
+        self, strategy: str, t: np.ndarray, points: dict[str, np.ndarray], contact: np.ndarray, heel: float,
+        mu: float = FRICTION,
+    ) -> ContactLost | None:  # fmt: skip
+        """The refusal where, with both feet down, no forces at their contacts (``points``,
+        ``contact`` states, ``heel`` [m]: :func:`~stairs.planning.contact_cone.contact_points`)
+        inside friction cones of ``mu`` sum to the sagittal wrench; None where some do at
+        every such sample. The support polygon's test takes the ZMP on the lower sole's plane,
+        exact for coplanar feet; on two treads this is the exact one. (One foot down: that
+        test and :meth:`lost`'s friction are exact already.)"""
+        both = np.all(contact != AIRBORNE, axis=0)
+        if not np.any(both):
+            return None
+        rows = np.flatnonzero(both)
+        sub = {name: value[rows] for name, value in points.items()}
+        found, used = contact_points(sub, contact[:, rows], heel, 0.0)
+        slack = cone_slack(self.planar[rows], found, used, mu)
+        k = int(np.argmin(slack))
+        if slack[k] < 0.0:
+            i = int(rows[k])
+            return ContactLost(strategy, "contact wrench cone", float(slack[k]), 0.0, i, float(t[i]))
         return None

@@ -62,7 +62,7 @@ def _planned(name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose) 
         com, zmp_multibody = multibody(ctx, body)
     joints, iterations, residual, points, q_full = body
     contact = ContactForces.of(ctx.robot.full_model, q_full, ctx.t)
-    lost = contact.lost(name, ctx.t)
+    lost = contact.lost(name, ctx.t) or contact.unheld(name, ctx.t, points, ctx.feet.contact, ctx.robot.heel)
     if lost is not None and ctx.config.balance == "multibody":
         raise lost
     clearance, distances = _swing_checks(ctx, points, q_full, residual)

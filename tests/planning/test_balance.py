@@ -21,7 +21,7 @@ from stairs.planning.strategy_body import hip_path, strategy_body
 from stairs.robot.parameters import BipedParameters
 from stairs.robot.urdf import to_urdf
 from tests.planning.centroidal_zmp import centroidal_force, centroidal_zmp
-from tests.planning.contact_cone import contact_points, in_cone
+from tests.planning.exact_cone import contact_points, in_cone
 
 
 def _cart_table(t: np.ndarray, height: float) -> object:

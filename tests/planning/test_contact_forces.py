@@ -51,38 +51,23 @@ def test_the_force_is_newtons_on_the_whole_robot(default_plan) -> None:  # type:
     assert sp.metrics.max_friction_ratio < FRICTION
 
 
-def test_the_exact_cone_test_tells_a_standing_robot_from_one_outside_its_feet() -> None:
-    """The test helper the balanced plans are checked with (tests/planning/contact_cone.py):
-    its weight over a flat foot is held, a hair beyond the heel or toe is not, a push past the
-    friction is not; two feet on two treads hold what neither holds alone."""
-    from tests.planning.contact_cone import in_cone
-
-    weight, heel, toe = 300.0, (-0.1, 0.0), (0.1, 0.0)
-    for x, held in ((0.0, True), (0.099, True), (0.101, False), (-0.101, False)):
-        assert in_cone(np.array([0.0, weight, -x * weight]), [heel, toe], FRICTION) is held
-    assert in_cone(np.array([0.4 * weight, weight, 0.0]), [heel, toe], FRICTION)
-    assert not in_cone(np.array([0.6 * weight, weight, 0.0]), [heel, toe], FRICTION)
-    # the CoM over the gap between a foot on a tread and one on the tread below, ahead
-    upper, lower = [(-0.1, 0.0), (0.1, 0.0)], [(0.19, -0.17), (0.39, -0.17)]
-    gap = np.array([0.0, weight, -0.15 * weight])
-    assert not in_cone(gap, upper, FRICTION)
-    assert not in_cone(gap, lower, FRICTION)
-    assert in_cone(gap, upper + lower, FRICTION)
+def _forces(load: list[float], friction: list[float]) -> ContactForces:
+    return ContactForces(np.array(load), np.array(friction), np.zeros((len(load), 3)))
 
 
 def test_the_refusal_names_the_worst_sample_of_the_first_bound_broken() -> None:
     t = np.arange(4) * 0.1
-    low = ContactForces(np.array([1.0, 0.4, -0.2, 0.9]), np.array([0.1, 0.2, np.inf, 0.7]))
+    low = _forces([1.0, 0.4, -0.2, 0.9], [0.1, 0.2, np.inf, 0.7])
     err = low.lost("circular", t)
     assert isinstance(err, ContactLost)
     assert (err.code, err.field, err.constraint, err.index) == ("infeasible", "balance", "normal load", 2)
     assert (err.value, err.bound, err.time) == (-0.2, MIN_LOAD, pytest.approx(0.2))
-    slides = ContactForces(np.array([1.0, 0.9]), np.array([0.1, 0.6])).lost("circular", t[:2])
+    slides = _forces([1.0, 0.9], [0.1, 0.6]).lost("circular", t[:2])
     assert slides is not None
     assert (slides.constraint, slides.index, slides.value, slides.bound) == ("friction", 1, 0.6, FRICTION)
-    assert ContactForces(np.array([1.0, MIN_LOAD]), np.array([0.0, FRICTION])).lost("circular", t[:2]) is None
+    assert _forces([1.0, MIN_LOAD], [0.0, FRICTION]).lost("circular", t[:2]) is None
     # a load that is no number (differences that blew up) is the worst, and named as a load
-    broken = ContactForces(np.array([0.2, np.nan, 1.0]), np.array([0.1, np.inf, 0.1])).lost("circular", t[:3])
+    broken = _forces([0.2, np.nan, 1.0], [0.1, np.inf, 0.1]).lost("circular", t[:3])
     assert broken is not None
     assert (broken.constraint, broken.index) == ("normal load", 1)
 
