@@ -301,7 +301,9 @@ class ContactLost(InfeasiblePlan):
             ``"friction"`` (the horizontal force over the vertical one, at most ``bound``) or
             ``"contact wrench cone"`` (how far inside the cone of the feet's contacts' friction
             cones the wrench is, relative to its size, at least ``bound`` = 0).
-        value: its value at the worst sample (the load [1], or the ratio [1]).
+        value: its value at the worst sample (the load [1], the ratio [1], or the cone's slack
+            [1]: the wrench's component along the violated face's inward normal over its size,
+            moments about the contacts' centre).
         bound: what it must meet.
         index: that sample. time: its time, in [s].
         what: the clause that says so (the reason's, between the strategy and the advice).
@@ -327,8 +329,8 @@ class ContactLost(InfeasiblePlan):
         else:
             what = (
                 f"no forces at the two feet's contacts, each inside its friction cone, sum to the contact wrench at "
-                f"t = {time:.4f} s (sample {index}): it lies {-value:.4f} of its size outside their cone, the soles on "
-                "their treads cannot hold it"
+                f"t = {time:.4f} s (sample {index}): it lies {-value:.4f} of its size outside their cone (moments "
+                "about the contacts' centre), the soles on their treads cannot hold it"
             )
         self.what = what
         super().__init__(

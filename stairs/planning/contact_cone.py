@@ -43,16 +43,23 @@ def cone_slack(wrench: np.ndarray, contacts: np.ndarray, used: np.ndarray, mu: f
     The cone is that of the friction cones' edges (mu f, f) and (-mu f, f) at each contact
     (x, z), moment z f_x - x f_z. A face of a cone in 3-D spanned by edges g_i, g_j has normal
     g_i x g_j with every other edge on one side: each pair is tried (at most 28 for four
-    contacts). A sample with one contact has no face (a wedge, not a solid): -inf (the support
-    test refuses those before)."""
+    contacts). A sample whose cone is no solid (one contact, or contacts at one point) has no
+    face to test: -inf (the support test refuses those before). Moments are taken about the
+    contacts' centre, so that the slack does not depend on where the world origin is."""
     n = wrench.shape[0]
-    x, z = contacts[..., 0], contacts[..., 1]
+    count = np.maximum(used.sum(axis=1), 1)
+    centre = np.where(used[..., None], contacts, 0.0).sum(axis=1) / count[:, None]  # (n, 2)
+    x, z = contacts[..., 0] - centre[:, :1], contacts[..., 1] - centre[:, 1:]
+    # the moment about the centre c: n_c = n_o - (z_c f_x - x_c f_z)
+    wrench = np.column_stack(
+        [wrench[:, 0], wrench[:, 1], wrench[:, 2] - (centre[:, 1] * wrench[:, 0] - centre[:, 0] * wrench[:, 1])]
+    )
     edges = np.concatenate(
         [np.stack([s * mu * np.ones_like(x), np.ones_like(x), z * s * mu - x], axis=-1) for s in (-1.0, 1.0)], axis=1
     )  # (n, 8, 3)
     present = np.concatenate([used, used], axis=1)
     slack = np.full(n, np.inf)
-    faced = np.zeros(n, dtype=bool)
+    solid = np.zeros(n, dtype=bool)  # a face with the edges strictly on one side somewhere: a solid cone
     scale = np.linalg.norm(wrench, axis=1)
     for i, j in combinations(range(edges.shape[1]), 2):
         normal = np.cross(edges[:, i], edges[:, j])
@@ -66,5 +73,6 @@ def cone_slack(wrench: np.ndarray, contacts: np.ndarray, used: np.ndarray, mu: f
         side = np.where(inward, 1.0, -1.0)
         value = side * np.einsum("nk,nk->n", normal, wrench) / np.where(face, length * scale, 1.0)
         slack = np.where(face, np.minimum(slack, value), slack)
-        faced |= face
-    return np.where(faced & (used.sum(axis=1) >= 2), slack, -np.inf)
+        solid |= face & ~(inward & outward)
+    # A non-finite wrench (a zero one: 0/0) is no verdict: the worst.
+    return np.where(solid & (used.sum(axis=1) >= 2) & ~np.isnan(slack), slack, -np.inf)

@@ -85,7 +85,7 @@ class ContactForces:
         found, used = contact_points(sub, contact[:, rows], heel, 0.0)
         slack = cone_slack(self.planar[rows], found, used, mu)
         k = int(np.argmin(slack))
-        if slack[k] < 0.0:
+        if slack[k] < -1e-9:  # on a face, to rounding, is inside (the exact test's tolerance)
             i = int(rows[k])
             return ContactLost(strategy, "contact wrench cone", float(slack[k]), 0.0, i, float(t[i]))
         return None

@@ -63,6 +63,12 @@ def test_the_planners_faces_give_the_same_verdicts_on_the_same_cases() -> None:
         ((0.0, weight, -0.15 * weight), [(-0.1, 0.0), (0.1, 0.0)], False),
         ((0.0, weight, -0.15 * weight), [(-0.1, 0.0), (0.1, 0.0), (0.19, -0.17), (0.39, -0.17)], True),
         ((0.0, weight, -0.15 * weight), [(-0.1, 0.0), (0.1, 0.0), (0.39, -0.17)], True),
+        # where the lower sole's height counts (horizontal forces: a projection onto one plane
+        # would refuse the first and hold the second)
+        ((30.0, weight, 27.9), [(-0.1, 0.0), (0.1, 0.0), (0.19, -0.17), (0.39, -0.17)], True),
+        ((-30.0, weight, -114.9), [(-0.1, 0.0), (0.1, 0.0), (0.19, -0.17), (0.39, -0.17)], False),
+        # contacts at one point: a flat cone, no verdict
+        ((0.0, weight, 0.0), [(0.0, 0.0), (0.0, 0.0)], None),
     ]
     contacts = np.zeros((len(cases), 4, 2))
     used = np.zeros((len(cases), 4), dtype=bool)
@@ -71,7 +77,25 @@ def test_the_planners_faces_give_the_same_verdicts_on_the_same_cases() -> None:
         used[k, : len(points)] = True
     wrench = np.array([c[0] for c in cases])
     slack = cone_slack(wrench, contacts, used, FRICTION)
-    assert list(slack >= 0.0) == [c[2] for c in cases]
-    assert all(in_cone(np.array(c[0]), c[1], FRICTION) is c[2] for c in cases)
+    assert list(slack >= 0.0) == [c[2] is True for c in cases]
+    assert slack[-1] == -np.inf
+    assert all(in_cone(np.array(c[0]), c[1], FRICTION) is c[2] for c in cases[:-1])
+    # the world origin does not matter: the same feet and wrench 3 m further on
+    moved = contacts + np.array([3.0, 0.0])
+    shifted = wrench.copy()
+    shifted[:, 2] -= 3.0 * wrench[:, 1]  # the forces moved by d = (3, 0): n_y + (d_z f_x - d_x f_z)
+    np.testing.assert_allclose(cone_slack(shifted, moved, used, FRICTION)[:-1], slack[:-1], atol=1e-12)
     single = cone_slack(wrench[:1], contacts[:1], np.array([[True, False, False, False]]), FRICTION)
     assert single[0] == -np.inf  # one contact: a wedge, no faces
+
+
+def test_the_contacts_are_the_exact_tests_at_every_sample() -> None:
+    """The planner's contact points (vectorised) against the test helper's, at every sample of
+    the paper robot's plan (its feet turn about S) and of TALOS's (flat, with a heel)."""
+    for request in ({}, {"robot": {"name": "talos_legs"}}):
+        result = plan(parse_request({**request, "strategies": ["circular"], "rate_hz": 100}).to_config())
+        sp, contact, heel = result.plans["circular"], result.feet.contact, result.robot.heel
+        found, used = contact_points(sp.points, contact, heel, 0.01)
+        for i in range(sp.t.size):
+            expected = exact_points(sp.points, contact, heel, i, 0.01)
+            assert [tuple(p) for p in found[i][used[i]]] == [tuple(p) for p in expected]
