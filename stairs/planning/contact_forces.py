@@ -59,7 +59,7 @@ class ContactForces:
         """The refusal where the load falls below ``min_load`` (first) or the friction ratio
         passes ``mu`` at some sample of times ``t`` [s], naming the worst one; None where neither."""
         # A non-finite load (a motion whose differences blew up) is the worst of all.
-        i = int(np.argmax(~np.isfinite(self.load))) if not np.all(np.isfinite(self.load)) else int(np.argmin(self.load))
+        i = int(np.argmin(np.where(np.isfinite(self.load), self.load, -np.inf)))
         if not self.load[i] >= min_load:
             return ContactLost(strategy, "normal load", float(self.load[i]), min_load, i, float(t[i]))
         j = int(np.argmax(self.friction))

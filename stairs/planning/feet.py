@@ -15,7 +15,17 @@ from stairs.planning.swing_fit import SwingShape, fit_swing
 from stairs.planning.time_law import smoothstep
 from stairs.robot.parameters import LegGeometry
 
-__all__ = ["AIRBORNE", "CYCLOID", "FLAT", "SOLE_PIVOT", "TOE_PIVOT", "FeetTrajectory", "PhaseEvent", "cycloid_instant"]
+__all__ = [
+    "AIRBORNE",
+    "CYCLOID",
+    "FLAT",
+    "SOLE_PIVOT",
+    "TOE_PIVOT",
+    "FeetTrajectory",
+    "PhaseEvent",
+    "cycloid_instant",
+    "retimed_cycloid",
+]
 
 # Contact states of a foot, used for the support polygon.
 FLAT, SOLE_PIVOT, TOE_PIVOT, AIRBORNE = 0, 1, 2, 3
@@ -29,6 +39,22 @@ def cycloid_instant(path: SwingPath, timing: Timing) -> float:
     blend phase, through the swing's time law (the quintic smoothstep over [t2, t3])."""
     phases = np.linspace(0.0, 1.0, 2001)  # on which the time law is inverted
     return timing.t2 + (timing.t3 - timing.t2) * float(np.interp(path.blend, smoothstep(phases), phases))
+
+
+def retimed_cycloid(
+    events: tuple[PhaseEvent, ...], step: Step, old: SwingPath, new: SwingPath, timing: Timing
+) -> tuple[PhaseEvent, ...]:
+    """``events`` with step ``step``'s swing ``old`` replaced by ``new``: its cycloid's instant
+    moved to the new shape's, every other event as it is."""
+    t0 = (step.index - 1) * timing.t3
+    before = t0 + cycloid_instant(old, timing)
+    moved = [
+        PhaseEvent(t0 + cycloid_instant(new, timing), e.leg, e.name)
+        if e.name == CYCLOID and e.leg == step.swing_leg and abs(e.time - before) < 1e-9
+        else e
+        for e in events
+    ]
+    return tuple(sorted(moved, key=lambda e: (e.time, e.leg)))
 
 
 @dataclass(frozen=True)
@@ -69,19 +95,6 @@ class FeetTrajectory:
             self, ankle=self.ankle[:, index], sole=self.sole[:, index], toe=self.toe[:, index],
             contact=self.contact[:, index],
         )  # fmt: skip
-
-    def events_with_swing(self, k: int, step: Step, path: SwingPath, timing: Timing) -> tuple[PhaseEvent, ...]:
-        """The events with step ``step``'s swing (the ``k``-th) replaced by ``path``: its
-        cycloid's instant moved to the new shape's, every other event as it is."""
-        t0 = (step.index - 1) * timing.t3
-        old = t0 + cycloid_instant(self.swings[k], timing)
-        moved = [
-            PhaseEvent(t0 + cycloid_instant(path, timing), e.leg, e.name)
-            if e.name == CYCLOID and e.leg == step.swing_leg and abs(e.time - old) < 1e-9
-            else e
-            for e in self.events
-        ]
-        return tuple(sorted(moved, key=lambda e: (e.time, e.leg)))
 
     def points(self, legs: tuple[LegGeometry, LegGeometry]) -> dict[str, np.ndarray]:
         """Each foot's A, S and T (n, 2) [m] on its targets (``A1`` ... ``T2``, as the planar

@@ -10,7 +10,7 @@ from typing import NamedTuple
 import numpy as np
 
 from stairs.exceptions import InfeasiblePlan
-from stairs.planning.feet import FeetTrajectory
+from stairs.planning.feet import FeetTrajectory, retimed_cycloid
 from stairs.planning.full_model import real_ankles
 from stairs.planning.gait import Step
 from stairs.planning.leg_limits import ANKLE_ROOM
@@ -99,7 +99,7 @@ def refit_swings(ctx: PlanningContext, hip: np.ndarray, name: str) -> Refit:
             continue
         ankle[w, rows[1:-1]] = path.ankle(swing.s[1:-1])
         sole[w, rows[1:-1]] = pitch[1:-1]
-        events = replace(feet, events=events).events_with_swing(k, swing.step, path, ctx.config.timing)
+        events = retimed_cycloid(events, swing.step, swings[k], path, ctx.config.timing)
         swings[k] = path
         changed = {"theta_c0": path.theta_c0 - shapes[k].theta_c0, "radius": path.radius - shapes[k].radius}
         adapted = tuple(n for n, d in changed.items() if abs(d) > 1e-9) + (("lift",) if lift != BRIDGE_LIFT else ())
