@@ -2,11 +2,8 @@
 # Build: docker build -f deploy/Dockerfile -t stairs .   (or deploy/build-image.sh without a Docker engine)
 ARG BASE_IMAGE=python:3.11-slim
 FROM ${BASE_IMAGE}
-# Optional: a CA bundle for pip where the build network intercepts TLS (deploy/build-image.sh sets it).
+# Optional: a CA bundle for pip and uv where the build network intercepts TLS (deploy/build-image.sh sets it).
 ARG PIP_CERT
-# Optional: a torch wheel index; https://download.pytorch.org/whl/cpu gives a CPU-only image
-# (PyPI's default torch wheel carries CUDA, several GB).
-ARG TORCH_INDEX_URL
 
 # tini forwards SIGTERM to `stairs serve`, which then finishes in-flight requests and exits 0;
 # libgomp1 is the OpenMP runtime that the Pinocchio and CasADi wheels load.
@@ -16,14 +13,21 @@ RUN apt-get update \
     && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /opt/stairs/src
-COPY pyproject.toml README.md ./
+COPY pyproject.toml uv.lock README.md ./
+COPY deploy/uv.txt ./deploy/uv.txt
 COPY stairs ./stairs
 COPY deploy/zenoh/service.json5 /etc/stairs/zenoh.json5
 
-# A virtual environment works on both the official Python image and a plain Debian base.
-RUN python3 -m venv /opt/stairs/venv \
-    && if [ -n "$TORCH_INDEX_URL" ]; then /opt/stairs/venv/bin/pip install --no-cache-dir --index-url "$TORCH_INDEX_URL" "torch>=2.4"; fi \
-    && /opt/stairs/venv/bin/pip install --no-cache-dir . \
+# The image holds exactly uv.lock, as `make install` does, less the development tools: uv comes
+# hash-pinned from deploy/uv.txt into a venv of its own (removed after), --locked refuses a lock
+# that does not match pyproject.toml. A virtual environment works on both the official Python
+# image and a plain Debian base.
+RUN python3 -m venv /opt/uv \
+    && /opt/uv/bin/pip install --no-cache-dir --require-hashes --no-deps -r deploy/uv.txt \
+    && python3 -m venv /opt/stairs/venv \
+    && env ${PIP_CERT:+SSL_CERT_FILE=$PIP_CERT} UV_PROJECT_ENVIRONMENT=/opt/stairs/venv \
+       /opt/uv/bin/uv sync --locked --no-dev --no-editable --no-cache --quiet \
+    && rm -rf /opt/uv \
     && groupadd --system --gid 10001 stairs && useradd --system --uid 10001 --gid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin stairs \
     && mkdir -p /var/cache/stairs && chown 10001:10001 /var/cache/stairs
 

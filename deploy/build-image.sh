@@ -41,10 +41,6 @@ extra=()
 if [ -n "${PIP_CERT:-}" ] && [ -f "$PIP_CERT" ]; then
   extra=(--volume "$PIP_CERT:/run/host-ca.crt:ro" --build-arg PIP_CERT=/run/host-ca.crt)
 fi
-# TORCH_INDEX_URL=https://download.pytorch.org/whl/cpu builds a CPU-only image where that index is reachable.
-if [ -n "${TORCH_INDEX_URL:-}" ]; then
-  extra+=(--build-arg "TORCH_INDEX_URL=$TORCH_INDEX_URL")
-fi
 "${bah[@]}" bud --isolation chroot --format docker --layers=false --build-arg "BASE_IMAGE=$base_image" "${extra[@]}" \
   -f "$repo/deploy/Dockerfile" -t "$image" "$repo"
 # Rebuilding a tag leaves the previous image untagged (8 GB each with vfs): remove those.

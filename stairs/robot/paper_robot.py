@@ -106,5 +106,8 @@ class PaperRobot(Robot):
         p = self.parameters
         links = (("H", "K1", p.m1), ("K1", "A1", p.m2), ("H", "K2", p.m3), ("K2", "A2", p.m4), ("H", "U", p.m5),
                  ("A1", "S1", p.m6), ("S1", "T1", p.m7), ("A2", "S2", p.m8), ("S2", "T2", p.m9))  # fmt: skip
-        xz = sum(0.5 * m * (points[a] + points[b]) for a, b, m in links) / p.total_mass
+        xz = np.zeros_like(points["H"], dtype=float)
+        for a, b, m in links:
+            xz += 0.5 * m * (points[a] + points[b])
+        xz /= p.total_mass
         return np.column_stack([xz[:, 0], np.zeros(xz.shape[0]), xz[:, 1]])

@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from stairs.planning.adaptive_height import adaptive_pose
 from stairs.planning.feet import FeetTrajectory
@@ -71,11 +75,22 @@ def test_the_hip_and_its_zmp_are_at_rest_at_the_start_and_stop_of_each_step() ->
             np.testing.assert_allclose(motion.hip[0], motion.hip[2], atol=1e-8)  # at rest: third order
 
 
+# The held height is the rest plus the curve's height at its own start, zero only in exact
+# arithmetic (a radius times a cosine), so it may differ from the rest in the last bits: 5 ulps
+# at most on the paper's stairs, measured over the three strategies.
+_HELD_ULPS = 8
+
+
 @pytest.mark.parametrize("name", list(STRATEGIES))
-def test_a_hip_lowered_at_t_lower_holds_its_height_until_then_on_the_papers_forward_motion(name: str) -> None:
+@settings(max_examples=15, deadline=None)
+@given(fraction=st.floats(0.02, 0.98))
+def test_a_hip_lowered_at_t_lower_holds_its_height_until_then_on_the_papers_forward_motion(
+    name: str, fraction: float
+) -> None:
     paper = CONFIGS["paper"]
-    lowered = CONFIGS["lowered at lift-off"]
-    p, timing = paper.robot.parameters, lowered.timing
+    t_lower = fraction * paper.timing.t_stop
+    timing = replace(paper.timing, t_lower=t_lower)
+    p = paper.robot.parameters
     legs = (p.leg(1), p.leg(2))
     steps = step_sequence(paper.steps)
     pose = adaptive_pose(paper.stairs(), legs, paper.foot, paper.timing)
@@ -90,8 +105,8 @@ def test_a_hip_lowered_at_t_lower_holds_its_height_until_then_on_the_papers_forw
         step = (t >= k * timing.t3) & (t < (k + 1) * timing.t3)
         z, z_paper = after.hip[step, 1], before.hip[step, 1]
         rest = z_paper[0]
-        holding = tau[step] <= timing.t_lower
-        assert np.all(z[holding] == rest)
+        holding = tau[step] <= t_lower
+        np.testing.assert_array_max_ulp(z[holding], np.full(int(holding.sum()), rest), maxulp=_HELD_ULPS)
         assert np.all(z_paper[holding][1:] < rest)  # the paper's hip is lowering by then
         # It reaches the same rest by t_stop, as low as the paper's hip goes.
         np.testing.assert_allclose(z[tau[step] >= timing.t_stop], z_paper[tau[step] >= timing.t_stop], atol=1e-12)
