@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import abc
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -10,7 +11,11 @@ import numpy as np
 from stairs.exceptions import TargetOutOfReach
 from stairs.robot.parameters import LegGeometry
 
-__all__ = ["IKSolution", "IKSolver"]
+__all__ = ["HIP_BRANCH", "IKSolution", "IKSolver"]
+
+HIP_BRANCH = (-math.pi, math.pi)
+"""[rad] the half-open range [lo, hi) every solver's thigh angle lies in: one branch, on which
+a walking leg (thigh never pointing up) moves without crossing an end."""
 
 # Targets this far beyond full extension are rounding, not a request out of reach.
 _REACH_TOLERANCE = 1e-12
@@ -40,7 +45,8 @@ class IKSolver(abc.ABC):
 
     Targets are relative to the hip, ``(x_A - x_H, z_A - z_H)`` in [m], and the forward
     kinematics is the paper's eq. 26-27. Every solver returns the knee branch of a human leg
-    (knee in front of the hip-ankle line, knee angle >= 0) and raises
+    (knee in front of the hip-ankle line, knee angle >= 0), the thigh angle in
+    :data:`HIP_BRANCH` (so a joint series never jumps by a turn while the leg moves) and raises
     :class:`stairs.exceptions.TargetOutOfReach` for a target beyond the leg's reach.
     """
 
@@ -89,5 +95,5 @@ class IKSolver(abc.ABC):
 
     @staticmethod
     def wrap(angle: np.ndarray) -> np.ndarray:
-        """Angles in [rad] brought into [-pi, pi), the closed form's range on a human leg."""
+        """Angles in [rad] brought into [-pi, pi) (:data:`HIP_BRANCH`)."""
         return (angle + np.pi) % (2.0 * np.pi) - np.pi

@@ -28,8 +28,8 @@ def test_ik_of_fk_is_identity_on_human_branch(hip: float, knee: float, thigh: fl
     target = IKSolver.forward(np.array([hip]), np.array([knee]), leg)
     sol = AnalyticIK().solve(target, leg, 1)
     assert sol.knee[0] == pytest.approx(knee, abs=1e-7)
-    # Angles are equal modulo 2 pi.
-    assert math.remainder(sol.hip[0] - hip, 2 * math.pi) == pytest.approx(0.0, abs=1e-7)
+    # The angle it was given, on the branch every solver returns, not a turn away from it.
+    assert sol.hip[0] == pytest.approx(hip, abs=1e-7)
     assert sol.residual[0] < 1e-12
 
 
