@@ -3,13 +3,56 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator
+import shutil
+import tempfile
 from pathlib import Path
 
 import pytest
 
 from stairs.planning.plan_result import Plan
 from stairs.planning.planner import PlannerConfig, plan
+
+_CACHE = "STAIRS_CACHE_DIR"
+_OLD_CACHE = pytest.StashKey[str | None]()
+_TEMPORARY = pytest.StashKey[bool]()
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """Set in the controlling process, before pytest-xdist starts its workers, so that the
+    workers (and the replicas the tests start) inherit it:
+
+    - one cache of trained IK networks for every worker, never the user's: pytest's own cache
+      folder (``.pytest_cache``), so that a rerun trains nothing (the keys name everything the
+      weights depend on, torch's version included), or a temporary folder where pytest's cache
+      is off; within a run each network is trained once (the cache's lock makes the other
+      workers wait for it);
+    - one thread for torch and OpenMP (Pinocchio's batch calls) per worker: two workers on two
+      cores, each spinning two threads, ran the suite slower than one serial run (measured).
+    """
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        return  # a worker: the controller has set all of it
+    config.stash[_OLD_CACHE] = os.environ.get(_CACHE)
+    cache = getattr(config, "cache", None)
+    if cache is not None:
+        os.environ[_CACHE] = str(cache.mkdir("stairs-networks"))
+    else:
+        os.environ[_CACHE] = tempfile.mkdtemp(prefix="stairs-test-cache-")
+        config.stash[_TEMPORARY] = True
+    if config.getoption("numprocesses", None):
+        for name in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+            os.environ[name] = "1"
+
+
+def pytest_unconfigure(config: pytest.Config) -> None:
+    if _OLD_CACHE not in config.stash:
+        return
+    if config.stash.get(_TEMPORARY, False):
+        shutil.rmtree(os.environ[_CACHE], ignore_errors=True)
+    old = config.stash[_OLD_CACHE]
+    if old is None:
+        del os.environ[_CACHE]
+    else:
+        os.environ[_CACHE] = old
 
 
 @pytest.fixture(scope="session")
@@ -41,19 +84,6 @@ def any_plan(request: pytest.FixtureRequest, default_plan: Plan) -> Plan:
     if request.param == "neural-amortised":
         return default_plan
     return request.getfixturevalue("analytic_plan" if request.param == "analytic" else "neural_plan")
-
-
-@pytest.fixture(scope="session", autouse=True)
-def _ik_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
-    """Trained amortised IK networks go to a per-session folder, never to the user's cache."""
-    path = tmp_path_factory.mktemp("ik-cache")
-    old = os.environ.get("STAIRS_CACHE_DIR")
-    os.environ["STAIRS_CACHE_DIR"] = str(path)
-    yield path
-    if old is None:
-        del os.environ["STAIRS_CACHE_DIR"]
-    else:
-        os.environ["STAIRS_CACHE_DIR"] = old
 
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "docs" / "examples"

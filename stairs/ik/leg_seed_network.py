@@ -92,7 +92,8 @@ class LegSeedNetwork(nn.Module):
         digest = hashlib.sha256()
         for array in (chain.placements, chain.axes, low, high):
             digest.update(np.ascontiguousarray(array, dtype=np.float64).tobytes())
-        digest.update(f"seed={seed};version={_VERSION};width={_WIDTH}".encode())
+        # torch's version too: another release may train other weights from the same seed.
+        digest.update(f"seed={seed};version={_VERSION};width={_WIDTH};torch={torch.__version__}".encode())
         return "leg-seed-" + digest.hexdigest()[:32]
 
     @classmethod
@@ -100,13 +101,7 @@ class LegSeedNetwork(nn.Module):
         """The trained network of this leg and range: from memory, from the disk cache, or
         trained now (about 6 s per leg on this project's 2-core machine) and cached."""
         key = cls.key(chain, low, high, seed)
-        cache = NetworkCache.current()
-        found = cache.get(key, lambda: cls(low.size))
-        if isinstance(found, LegSeedNetwork):
-            return found.eval()
-        net = cls(low.size)
-        net.fit(chain, low, high, seed)
-        cache.put(key, net)
+        net = NetworkCache.current().get_or_train(key, lambda: cls(low.size), lambda n: n.fit(chain, low, high, seed))
         return net.eval()
 
 

@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import logging
 import os
 import pickle
 import tempfile
 import threading
 from collections import OrderedDict
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TypeVar
 
 import torch
 from torch import nn
@@ -19,6 +21,8 @@ from torch import nn
 from stairs.ik.cache_limits import CacheLimits
 
 __all__ = ["NetworkCache", "cache_dir"]
+
+N = TypeVar("N", bound=nn.Module)
 
 _log = logging.getLogger(__name__)
 
@@ -46,6 +50,8 @@ class NetworkCache:
 
     Files are written to a temporary name, flushed and renamed (mode 0644), so concurrent
     workers never read a half-written file; an unreadable file is ignored and retrained.
+    Processes that need the same untrained network at once train it once
+    (:meth:`get_or_train`).
     """
 
     directory: Path
@@ -88,6 +94,48 @@ class NetworkCache:
         _touch(path)
         self.remember(key, net)
         return net
+
+    def get_or_train(self, key: str, make: Callable[[], N], train: Callable[[N], object]) -> N:
+        """The network of ``key`` from memory or disk, else ``make()`` trained by ``train`` and
+        stored (a network of another class under the key is a programming error). The trainer
+        holds ``ik/<key>.lock`` (an advisory lock) while it trains, so another process or thread
+        asking for the same key waits for it and reads its file instead of training a copy (two
+        service workers starting together, two test workers)."""
+        found = self._typed(key, make)
+        if found is not None:
+            return found
+        with self._training(key):
+            found = self._typed(key, make)  # trained by whoever held the lock before us
+            if found is not None:
+                return found
+            net = make()
+            train(net)
+            self.put(key, net)
+            return net
+
+    def _typed(self, key: str, make: Callable[[], N]) -> N | None:
+        blank = make()  # an untrained module: what a file of the key is read into
+        found = self.get(key, lambda: blank)
+        if found is not None and not isinstance(found, type(blank)):
+            raise TypeError(f"the IK network cache holds a {type(found).__name__} under {key}")
+        return found
+
+    @contextlib.contextmanager
+    def _training(self, key: str) -> Iterator[None]:
+        """Hold the key's lock file; where the cache cannot be written, train unlocked."""
+        path = self.path(key).with_suffix(".lock")
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            handle = open(path, "a")  # noqa: SIM115  (held across the yield)
+        except OSError:
+            yield
+            return
+        with handle:
+            fcntl.flock(handle, fcntl.LOCK_EX)
+            try:
+                yield
+            finally:
+                fcntl.flock(handle, fcntl.LOCK_UN)
 
     def remember(self, key: str, net: nn.Module) -> None:
         """Keep ``net`` in memory, dropping the least recently used past the bound."""
@@ -141,6 +189,7 @@ class NetworkCache:
             if p.stem == keep:
                 continue
             p.unlink(missing_ok=True)
+            p.with_suffix(".lock").unlink(missing_ok=True)
             removed.append(p)
             count, size = count - 1, size - nbytes
         return removed

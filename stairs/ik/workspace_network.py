@@ -96,7 +96,8 @@ class WorkspaceNetwork(nn.Module):
     @staticmethod
     def key(leg: LegGeometry, seed: int) -> str:
         """Cache key: a hash of everything the trained weights depend on."""
-        spec = {"thigh": leg.thigh, "shank": leg.shank, "seed": seed, "version": _VERSION}
+        # torch's version too: another release may train other weights from the same seed.
+        spec = {"thigh": leg.thigh, "shank": leg.shank, "seed": seed, "version": _VERSION, "torch": torch.__version__}
         return hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:32]
 
     @classmethod
@@ -104,12 +105,8 @@ class WorkspaceNetwork(nn.Module):
         """The trained network of this leg: from memory, from the disk cache, or trained now
         (a few seconds) and written to the cache for the next process."""
         key = cls.key(leg, seed)
-        cache = NetworkCache.current()
-        cached = cache.get(key, lambda: cls(leg))
-        if not isinstance(cached, WorkspaceNetwork):
-            cached = cls(leg)
-            cached.fit(seed)
-            cache.put(key, cached)  # kept on the CPU; other devices get their own copy
+        # Kept on the CPU; other devices get their own copy.
+        cached = NetworkCache.current().get_or_train(key, lambda: cls(leg), lambda net: net.fit(seed))
         cached.eval()
         if device.type == "cpu":
             return cached
