@@ -12,6 +12,7 @@ from typing import Any
 import pytest
 
 from stairs.service.dispatcher import Dispatcher, Job, WorkerDied
+from tests.service.zenoh_helpers import patient
 
 
 def echo(data: dict[str, Any]) -> Any:
@@ -51,7 +52,7 @@ def _run(jobs: list[dict[str, Any]], workers: int) -> tuple[dict[int, Any], dict
     try:
         for data in jobs:
             dispatcher.submit(Job(str(data["n"]), [], data))
-        assert collect.done.wait(120), f"only {sorted(collect.outcomes)} of {len(jobs)} jobs finished"
+        assert collect.done.wait(patient(120)), f"only {sorted(collect.outcomes)} of {len(jobs)} jobs finished"
         return collect.outcomes, dispatcher.stats()
     finally:
         dispatcher.close()

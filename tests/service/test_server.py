@@ -26,6 +26,7 @@ from tests.service.zenoh_helpers import (
     ask,
     client_session,
     free_port,
+    patient,
     replica,
     router_session,
     wait_for_replicas,
@@ -226,7 +227,7 @@ def test_two_replicas_share_the_load_and_survive_a_kill() -> None:
         assert wait_for_replicas(s, 2) == ["alpha", "beta"]
         client = PlanClient(s, timeout=60)
         # The client's own liveliness subscriber may hear the tokens a moment later.
-        assert client.wait_for_replicas(2, timeout=30) == ["alpha", "beta"]
+        assert client.wait_for_replicas(2, timeout=patient(30)) == ["alpha", "beta"]
         with ThreadPoolExecutor(4) as pool:
             # Each its own id: the same bytes again would be answered from the last answer.
             answers = list(pool.map(lambda k: client.plan({**SMALL, "id": f"share-{k}"}), range(40)))

@@ -23,6 +23,7 @@ from tests.service.zenoh_helpers import (
     client_session,
     free_port,
     info_of,
+    patient,
     replica,
     settled_info,
     worker_pids,
@@ -50,7 +51,7 @@ def test_sigterm_finishes_the_request_answers_new_ones_shutting_down_then_exits_
         tokens = s.liveliness().declare_subscriber("stairs/alive/term", on_token, history=True)
         worker, got = accepted_slow_request(s)
         r.process.send_signal(signal.SIGTERM)
-        assert gone.wait(30)  # the replica withdrew its token: it is draining
+        assert gone.wait(patient(30))  # the replica withdrew its token: it is draining
         info = info_of(s, "term")
         assert (info["closing"], info["in_flight"]) == (True, 1)  # the slow plan is still running
         # A request now is answered at once with a coded error, not silence.
@@ -83,7 +84,7 @@ def test_the_client_moves_on_from_a_replica_that_is_shutting_down_busy_or_broken
         fake = s.declare_queryable("stairs/replica/aaa/plan", closing, complete=True)
         token = s.liveliness().declare_token("stairs/alive/aaa")
         with PlanClient(s, timeout=60) as client:
-            assert client.wait_for_replicas(2, timeout=30) == ["aaa", "zzz"]
+            assert client.wait_for_replicas(2, timeout=patient(30)) == ["aaa", "zzz"]
             answer = client.plan(SMALL)
         assert (answer.replica, answer.attempts) == ("zzz", 2)
         token.undeclare()
@@ -166,7 +167,7 @@ def test_real_robots_are_loaded_before_the_replica_is_ready(monkeypatch: pytest.
     thread = threading.Thread(target=server.run, args=(stop, ready.set))
     thread.start()
     try:
-        assert ready.wait(120)
+        assert ready.wait(patient(120))
         assert _load.cache_info().currsize == len(REAL_ROBOTS)
 
         def no_loading(*args: object, **kwargs: object) -> None:

@@ -26,6 +26,29 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
+def cpu_seconds(pid: int) -> float:
+    """[s] CPU time used so far by process ``pid`` and its live descendants (spawned workers), from
+    /proc; 0 for a process that is gone."""
+    total, todo = 0.0, [pid]
+    tick = os.sysconf("SC_CLK_TCK")
+    while todo:
+        p = todo.pop()
+        try:
+            fields = Path(f"/proc/{p}/stat").read_text().rsplit(")", 1)[1].split()
+            total += (int(fields[11]) + int(fields[12])) / tick  # utime, stime
+            for task in Path(f"/proc/{p}/task").iterdir():
+                todo += [int(c) for c in (task / "children").read_text().split()]
+        except (OSError, IndexError, ValueError):
+            continue  # ended meanwhile
+    return total
+
+
+def patient(seconds: float) -> float:
+    """``seconds`` stretched by how busy the machine is: a wait that holds on an idle machine,
+    times the run queue per core (1-minute load average) when that is over 1."""
+    return seconds * max(1.0, os.getloadavg()[0] / (os.cpu_count() or 1))
+
+
 class Replica:
     """A `stairs serve` process; :meth:`wait_ready` blocks on its ready line."""
 
@@ -49,10 +72,30 @@ class Replica:
             if " ready (" in line:
                 self._ready.set()
 
-    def wait_ready(self, timeout: float = 90.0) -> None:
-        if not self._ready.wait(timeout):
-            self.stop()
-            raise TimeoutError(f"replica not ready after {timeout} s: {''.join(self.lines)}")
+    def wait_ready(self, stall: float = 60.0, cap: float = 900.0) -> None:
+        """Block until the ready line, for as long as the replica is alive and working.
+
+        A fixed timeout failed on a machine at load 8 (90 s not enough to import torch and
+        start): this waits on the line itself, fails at once if the process ends, and gives up
+        only when the replica and its workers have used no CPU for ``stall`` seconds (stuck,
+        not slow) or after ``cap`` seconds in all.
+        """
+        start = last_progress = time.monotonic()
+        used = cpu_seconds(self.process.pid)
+        while not self._ready.wait(0.5):
+            now = time.monotonic()
+            if self.process.poll() is not None:
+                self._reader.join(5.0)
+                raise TimeoutError(f"replica exited ({self.process.returncode}) before ready: {''.join(self.lines)}")
+            spent = cpu_seconds(self.process.pid)
+            if spent > used:
+                used, last_progress = spent, now
+            if now - last_progress > stall or now - start > cap:
+                self.stop()
+                raise TimeoutError(
+                    f"replica not ready after {now - start:.0f} s ({used:.1f} s of CPU, none in the last "
+                    f"{now - last_progress:.0f} s): {''.join(self.lines)}"
+                )
 
     def wait(self, timeout: float) -> int:
         """The exit status, once the process has ended and every line it wrote is in ``lines``."""
@@ -93,7 +136,9 @@ def router_session(port: int) -> Iterator[zenoh.Session]:
 
 
 def wait_for_replicas(session: zenoh.Session, count: int, prefix: str = "stairs", timeout: float = 30.0) -> list[str]:
-    """Block until ``count`` liveliness tokens are up (a subscriber with history, no polling)."""
+    """Block until ``count`` liveliness tokens are up (a subscriber with history, no polling),
+    for ``timeout`` seconds stretched by the machine's load (:func:`patient`)."""
+    timeout = patient(timeout)
     seen: set[str] = set()
     done = threading.Event()
 
@@ -178,7 +223,7 @@ def accepted_slow_request(
 
     worker = threading.Thread(target=request)
     worker.start()
-    assert accepted.wait(30)
+    assert accepted.wait(patient(30))
     return worker, got
 
 
