@@ -147,6 +147,14 @@ class RealRobot(Robot):
         return self.source.text if self.source is not None else None
 
     @property
+    def leg_joints(self) -> tuple[tuple[str, int], ...]:
+        return tuple(
+            (name, int(q))
+            for leg, columns in zip(self.description.legs, self.leg_q, strict=True)
+            for name, q in zip(leg.joints, columns, strict=True)
+        )
+
+    @property
     def urdf_name(self) -> str:
         return self.source.name if self.source is not None else self.name
 

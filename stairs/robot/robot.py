@@ -113,6 +113,12 @@ class Robot(ABC):
         """The ``<robot name>`` of :attr:`urdf_text` (the robot's name where it has none)."""
         return self.name
 
+    @property
+    def leg_joints(self) -> tuple[tuple[str, int], ...]:
+        """Each leg joint of :attr:`full_model` as (name, index in q), leg 1's first; empty where
+        the legs' joints are the paper's planar angles theta1..theta4 (the paper's robot)."""
+        return ()
+
     @functools.cached_property
     def planar(self) -> BipedModel:
         """The planar biped's Pinocchio model (built once per robot)."""

@@ -1,24 +1,25 @@
-"""Rerun recording of a plan: stairs, the robot from its URDF, paths, ZMP, phases, series.
+"""Rerun recording of a plan: solid stairs, the robot, paths, ZMP, phases, series.
 
-Entity tree (one subtree per strategy ``<s>``):
+The strategies walk down side by side, each in its own lane of one 3D scene, ``LANE_WIDTH``
+apart in y (the ``/<s>`` entity carries the lane's translation). Entity tree:
 
-- ``/stairs``: the stair outline, static.
-- ``/metrics``: the comparison table as a markdown text document, static.
-- ``/<s>/<urdf name>/...``: a robot that comes with a URDF reading no file (the paper's,
-  ``paper_toe_foot``; a request's URDF robot, under its ``<robot name>``) loaded through rerun's
-  URDF support, static geometry; ``/<s>/urdf_joints/<joint>``: its joint transforms on the ``t``
-  timeline; ``/<s>/urdf_root``: its root frame (moving on ``t`` for a free-flying base).
-- ``/<s>/<robot>/<object>`` instead, for a robot of example-robot-data: each visual mesh of its
-  package, moved on ``t`` (:mod:`stairs.service.robot_meshes`).
-- ``/<s>/robot/{torso,leg1,leg2}``: the same links as line strips (a light stick figure), on ``t``.
+- ``/stairs``: the stairs as solid blocks, one per tread, as wide as every lane; static.
+- ``/metrics``: the comparison table (a row per metric, a column per strategy); static.
+- ``/robot/<object>``: a robot of example-robot-data: each visual mesh once, static, with one
+  instance pose per strategy on ``t`` (:mod:`stairs.service.robot_meshes`).
+- ``/<s>/<urdf name>/...``: instead, a robot that comes with a URDF reading no file (the
+  paper's; a request's URDF robot), through rerun's URDF support, per strategy;
+  ``/<s>/urdf_joints/<joint>``: its joint transforms on ``t``; ``/<s>/urdf_root``: its root
+  frame in the lane (moving on ``t`` for a free-flying base).
+- ``/<s>/robot/{torso,leg1,leg2}``: the links as line strips (a light stick figure), on ``t``.
 - ``/<s>/paths/{hip,ankle1,ankle2,toe1,toe2}``: point paths at the animation rate, static.
-- ``/<s>/zmp/point`` (one-mass, red), ``/<s>/zmp/multibody_point`` (the full model's, orange, on
-  the ground plane it is taken on), ``/<s>/support/edges``: both ZMPs and the support polygon on
-  the ground, on ``t``.
-- ``/<s>/joints/{angle,velocity,acceleration,jerk}``: theta1..theta4 in [rad], [rad/s],
-  [rad/s^2], [rad/s^3]; ``/<s>/hip/height`` [m]; ``/<s>/zmp/x`` one-mass ZMP and support edges,
-  ``/<s>/zmp/multibody_x`` the multibody ZMP, in [m].
-- ``/<s>/events``: phase changes as text log entries.
+- ``/<s>/zmp/point`` (one-mass, red), ``/<s>/zmp/multibody_point`` (the full model's, orange,
+  on the ground plane it is taken on), ``/<s>/support/edges``: on ``t``; the points are sized in
+  screen points, so they show at any zoom.
+- ``/<s>/joints/{angle,velocity,acceleration,jerk}``: the legs' joints in [rad], [rad/s],
+  [rad/s^2], [rad/s^3], named as the robot names them (the paper's theta1..theta4 for its
+  robot); ``/<s>/hip/height`` [m]; ``/<s>/zmp/x``, ``/<s>/zmp/multibody_x`` [m].
+- ``/<s>/events``: the strategy's phase changes, as text log entries.
 """
 
 from __future__ import annotations
@@ -29,15 +30,17 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import rerun as rr
-import rerun.blueprint as rrb
 import rerun.urdf as rru
 
 from stairs.planning.metrics import joint_derivatives
 from stairs.planning.plan_result import Plan, StrategyPlan
+from stairs.planning.stairs import LANDING_MARGIN
 from stairs.robot.model import JOINT_NAMES
+from stairs.service.recording_layout import blueprint, camera, lane_offset
 from stairs.service.robot_meshes import log_robot_meshes
+from stairs.service.table import metrics_markdown
 
-__all__ = ["ANIMATION_RATE_HZ", "JOINT_NAMES", "build_recording"]
+__all__ = ["ANIMATION_RATE_HZ", "JOINT_NAMES", "build_recording", "joint_series"]
 
 ANIMATION_RATE_HZ = 50.0
 """[Hz] rate of the animated robot, ZMP, support polygon and the derivative series; the joint
@@ -45,7 +48,9 @@ angles keep the plan's full rate."""
 
 _COLORS = {"brachistochrone": (230, 120, 30), "circular": (40, 150, 220), "virtual_slope": (120, 190, 60)}
 _CHAINS = (("H", "U"), ("H", "K1", "A1", "S1", "T1"), ("H", "K2", "A2", "S2", "T2"))
-_THETAS = ["theta1", "theta2", "theta3", "theta4"]
+_STAIR_COLOR = (175, 160, 140)
+_FLOOR_DEPTH = 0.05  # [m] the floor slab under the last tread
+_ZMP_RADIUS = rr.Radius.ui_points(6.0)
 
 
 def _xyz(xz: np.ndarray) -> np.ndarray:
@@ -54,70 +59,48 @@ def _xyz(xz: np.ndarray) -> np.ndarray:
     return np.stack([xz[..., 0], np.zeros_like(xz[..., 0]), xz[..., 1]], axis=-1)
 
 
-def _entity(plan: Plan) -> str:
-    """The entity-path part of the robot's geometry: its URDF's robot name (rerun's URDF
-    support), else the robot's name (its meshes)."""
-    # rerun escapes the name in the entity path (a slash or a space in it).
-    return rr.escape_entity_path_part(plan.robot.urdf_name) if plan.robot.urdf_text is not None else plan.robot.name
+def joint_series(plan: Plan, sp: StrategyPlan) -> tuple[list[str], np.ndarray]:
+    """The legs' joints as the recording plots them: names and (n, k) angles [rad]. A real
+    robot's are its own leg joints from the configuration; the paper robot's its theta1..theta4."""
+    own = plan.robot.leg_joints
+    if not own:
+        return ["theta1", "theta2", "theta3", "theta4"], sp.joints[:, :4]
+    if sp.configuration is None:
+        raise ValueError(f"{sp.strategy}: a plan for {plan.robot.name} carries no configuration")
+    return [name for name, _ in own], sp.configuration[:, [q for _, q in own]]
 
 
-def _blueprint(strategies: list[str], robot_name: str) -> rrb.Blueprint:
-    scenes = [
-        rrb.Spatial3DView(
-            name=f"{s}",
-            origin="/",
-            contents=[
-                "/stairs/**",
-                f"/{s}/{robot_name}/**",
-                f"/{s}/urdf_joints/**",
-                f"/{s}/tf_static",
-                f"/{s}/urdf_root",
-                f"/{s}/robot/**",
-                f"/{s}/paths/**",
-                f"/{s}/zmp/point",
-                f"/{s}/zmp/multibody_point",
-                f"/{s}/support/**",
-            ],
-        )
-        for s in strategies
-    ]
-    tabs = [
-        rrb.Vertical(
-            rrb.TimeSeriesView(name=f"{s}: joint angles", origin=f"/{s}/joints/angle"),
-            rrb.TimeSeriesView(name=f"{s}: velocities", origin=f"/{s}/joints/velocity"),
-            rrb.TimeSeriesView(name=f"{s}: accelerations", origin=f"/{s}/joints/acceleration"),
-            rrb.TimeSeriesView(name=f"{s}: jerks", origin=f"/{s}/joints/jerk"),
-            rrb.TimeSeriesView(
-                name=f"{s}: hip height, ZMP, support", contents=[f"/{s}/hip/**", f"/{s}/zmp/x", f"/{s}/zmp/multibody_x"]
-            ),
-            name=s,
-        )
-        for s in strategies
-    ]
-    side = rrb.Vertical(
-        rrb.TextDocumentView(name="metrics", origin="/metrics"),
-        rrb.TextLogView(name="phases", contents=[f"/{s}/events" for s in strategies]),
+def _log_stairs(rec: rr.RecordingStream, plan: Plan) -> None:
+    """One solid block per tread, from the floor slab's underside to the tread, across every lane."""
+    stairs = plan.stairs
+    edges = [-LANDING_MARGIN, *(stairs.nosing(k) for k in range(stairs.steps)), float(stairs.profile()[-1, 0])]
+    bottom = -stairs.steps * stairs.rise - _FLOOR_DEPTH
+    lanes = len(plan.plans)
+    y0, y1 = lane_offset(0)[1] - 0.5, lane_offset(lanes - 1)[1] + 0.5
+    centres, halves = [], []
+    for k in range(stairs.steps + 1):
+        top = -k * stairs.rise
+        centres.append([0.5 * (edges[k] + edges[k + 1]), 0.5 * (y0 + y1), 0.5 * (top + bottom)])
+        halves.append([0.5 * (edges[k + 1] - edges[k]), 0.5 * (y1 - y0), 0.5 * (top - bottom)])
+    rec.log(
+        "/stairs",
+        rr.Boxes3D(centers=centres, half_sizes=halves, colors=[_STAIR_COLOR], fill_mode="solid"),
+        static=True,
     )
-    return rrb.Blueprint(
-        rrb.Horizontal(rrb.Vertical(*scenes), rrb.Tabs(*tabs), side, column_shares=[4, 3, 1]),
-        collapse_panels=True,
-    )
-
-
-def _metrics_markdown(plan: Plan) -> str:
-    from stairs.service.table import comparison_table
-
-    return comparison_table({name: sp.metrics.as_dict() for name, sp in plan.plans.items()}, markdown=True)
 
 
 def _log_urdf(
-    rec: rr.RecordingStream, name: str, tree: rru.UrdfTree, model: pin.Model, q: np.ndarray, anim: list
+    rec: rr.RecordingStream, name: str, tree: rru.UrdfTree, model: pin.Model, q: np.ndarray, times: np.ndarray
 ) -> None:
     """A robot from its URDF (rerun's URDF support), each joint of the Pinocchio ``model``
-    driven by its column of the configurations ``q`` (frames, nq); a free-flying root moves the
-    URDF's root frame."""
-    tree.log_urdf_to_recording(rec)
-    # Hang the URDF's root frame on the scene's root, where the stairs and paths live.
+    driven by its column of the configurations ``q`` (frames, nq) at ``times`` (frames,) [s]; a
+    free-flying root moves the
+    URDF's root frame. ``UrdfTree`` logs every joint's default transform statically: a joint
+    that never moves is logged once on the timeline, since a second static transform of the
+    same frame is refused by the viewer."""
+    tree.log_to_recording(rec)
+    anim = [rr.TimeColumn("t", duration=times)]
+    # Hang the URDF's root frame on the strategy's lane.
     root = f"/{name}/urdf_root"
     child = f"{name}/{tree.root_link().name}"
     floating = model.njoints > 1 and model.joints[1].nq == 7
@@ -128,9 +111,10 @@ def _log_urdf(
             columns=rr.Transform3D.columns(translation=q[:, 0:3], quaternion=q[:, 3:7]),
             recording=rec,
         )
-        rec.log(root, rr.Transform3D.from_fields(parent_frame="tf#/", child_frame=child), static=True)
+        rec.log(root, rr.Transform3D.from_fields(parent_frame=f"tf#/{name}", child_frame=child), static=True)
     else:
-        rec.log(root, rr.Transform3D(translation=[0.0, 0.0, 0.0], parent_frame="tf#/", child_frame=child), static=True)
+        rec.log(root, rr.Transform3D(translation=[0.0, 0.0, 0.0], parent_frame=f"tf#/{name}", child_frame=child),
+                static=True)  # fmt: skip
     for j in range(2 if floating else 1, model.njoints):
         joint_name, idx, nq = model.names[j], model.joints[j].idx_q, model.joints[j].nq
         if nq == 1:
@@ -142,34 +126,27 @@ def _log_urdf(
         joint = tree.get_joint_by_name(joint_name)
         if joint is None:
             raise KeyError(f"URDF has no joint {joint_name!r}")
-        if np.ptp(values) == 0.0:  # a joint that never moves (the torso) is logged once
-            rec.log(
-                f"/{name}/urdf_joints/{joint_name}", joint.compute_transform(float(values[0]), clamp=False), static=True
-            )
-            continue
+        rows = slice(0, 1) if np.ptp(values) == 0.0 else slice(None)
         rr.send_columns(
             f"/{name}/urdf_joints/{joint_name}",
-            indexes=anim,
-            columns=joint.compute_transform_columns(values.tolist(), clamp=False),
+            indexes=[rr.TimeColumn("t", duration=times[rows])],
+            columns=joint.compute_transform_columns(values[rows].tolist(), clamp=False),
             recording=rec,
         )
 
 
-def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_path: Path | None) -> None:
+def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, lane: int, urdf_path: Path | None) -> None:
     name = sp.strategy
     color = _COLORS.get(name, (200, 200, 200))
     t = sp.t
-    dt = float(t[1] - t[0])
-    step = max(1, round(1.0 / (dt * ANIMATION_RATE_HZ)))
-    frames = np.arange(0, t.size, step)
+    frames = _frames(sp)
     anim = [rr.TimeColumn("t", duration=t[frames])]
     full = [rr.TimeColumn("t", duration=t)]
+    rec.log(f"/{name}", rr.Transform3D(translation=lane_offset(lane)), static=True)
 
-    robot = plan.robot
-    if sp.configuration is None:
-        raise ValueError(f"{name}: a plan for {robot.name} carries no configuration")
-    q = sp.configuration[frames]
     if urdf_path is not None:
+        if sp.configuration is None:
+            raise ValueError(f"{name}: a plan for {plan.robot.name} carries no configuration")
         # The prefix is one entity-path part: rerun escapes any slash in it.
         tree = rru.UrdfTree.from_file_path(
             urdf_path,
@@ -177,15 +154,7 @@ def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_pa
             frame_prefix=f"{name}/",
             static_transform_entity_path=f"/{name}/tf_static",
         )
-        _log_urdf(rec, name, tree, robot.full_model, q, anim)
-    else:
-        skipped = log_robot_meshes(rec, f"/{name}/{robot.name}", robot, q, t[frames])
-        if skipped:
-            rec.log(
-                f"/{name}/events",
-                rr.TextLog(f"meshes Rerun cannot open, not shown: {', '.join(skipped)}", level="WARN"),
-                static=True,
-            )
+        _log_urdf(rec, name, tree, plan.robot.full_model, sp.configuration[frames], t[frames])
 
     # One (frames, points, 3) array per chain: rerun takes it whole, no per-frame Python objects.
     for label, chain in zip(("torso", "leg1", "leg2"), _CHAINS, strict=True):
@@ -201,28 +170,22 @@ def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_pa
         path = _xyz(sp.points[point][frames])
         rec.log(f"/{name}/paths/{label}", rr.LineStrips3D([path], colors=[color], radii=[0.002]), static=True)
 
-    # ZMP and the support polygon's x-extent, on the ground under the hip.
-    ground = plan.stairs.surface(sp.points["H"][frames, 0])
+    # Both ZMPs and the support polygon's x-extent, each on the ground it is taken on.
     zmp = np.stack([sp.zmp_x[frames], plan.stairs.surface(sp.zmp_x[frames])], axis=1)
     rr.send_columns(f"/{name}/zmp/point", indexes=anim, columns=rr.Points3D.columns(positions=_xyz(zmp)), recording=rec)
-    rec.log(f"/{name}/zmp/point", rr.Points3D.from_fields(colors=[(220, 30, 30)], radii=[0.012]), static=True)
-    # The full model's ZMP beside the one-mass one, on the ground plane it is taken on.
+    rec.log(f"/{name}/zmp/point", rr.Points3D.from_fields(colors=[(220, 30, 30)], radii=_ZMP_RADIUS), static=True)
     multibody = sp.zmp_x_multibody[frames]
-    plane = sp.zmp_plane_z[frames]
+    on_plane = np.stack([multibody, sp.zmp_plane_z[frames]], axis=1)
     rr.send_columns(
-        f"/{name}/zmp/multibody_point",
-        indexes=anim,
-        columns=rr.Points3D.columns(positions=_xyz(np.stack([multibody, plane], axis=1))),
+        f"/{name}/zmp/multibody_point", indexes=anim, columns=rr.Points3D.columns(positions=_xyz(on_plane)),
         recording=rec,
-    )
+    )  # fmt: skip
     rec.log(
-        f"/{name}/zmp/multibody_point", rr.Points3D.from_fields(colors=[(230, 140, 20)], radii=[0.012]), static=True
+        f"/{name}/zmp/multibody_point", rr.Points3D.from_fields(colors=[(230, 140, 20)], radii=_ZMP_RADIUS), static=True
     )
     lo, hi = sp.support[0][frames], sp.support[1][frames]
     # Each edge on the tread under it (the support may span two treads in double support).
-    low_edge = np.stack([lo, plan.stairs.surface(lo)], axis=1)
-    high_edge = np.stack([hi, plan.stairs.surface(hi)], axis=1)
-    edges = _xyz(np.stack([low_edge, high_edge], axis=1))
+    edges = _xyz(np.stack([np.stack([lo, plan.stairs.surface(lo)], 1), np.stack([hi, plan.stairs.surface(hi)], 1)], 1))
     rr.send_columns(
         f"/{name}/support/edges",
         indexes=anim,
@@ -230,33 +193,44 @@ def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, urdf_pa
         recording=rec,
     )
     rec.log(f"/{name}/support/edges", rr.LineStrips3D.from_fields(colors=[(30, 180, 30)], radii=[0.006]), static=True)
+    _log_series(rec, plan, sp, frames, anim, full)
 
-    # Series: angles at the plan's rate, their derivatives at the animation rate.
-    rec.log(f"/{name}/joints/angle", rr.SeriesLines(names=_THETAS), static=True)
-    rr.send_columns(
-        f"/{name}/joints/angle", indexes=full, columns=rr.Scalars.columns(scalars=sp.joints[:, :4]), recording=rec
-    )
-    derivatives = joint_derivatives(sp.joints[:, :4], dt)
-    for label, values in zip(("velocity", "acceleration", "jerk"), derivatives, strict=True):
-        rec.log(f"/{name}/joints/{label}", rr.SeriesLines(names=_THETAS), static=True)
+
+def _frames(sp: StrategyPlan) -> np.ndarray:
+    """The samples shown at :data:`ANIMATION_RATE_HZ`."""
+    dt = float(sp.t[1] - sp.t[0])
+    return np.arange(0, sp.t.size, max(1, round(1.0 / (dt * ANIMATION_RATE_HZ))))
+
+
+def _log_series(
+    rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, frames: np.ndarray, anim: list, full: list
+) -> None:
+    """Angles at the plan's rate, their derivatives, hip height and ZMP at the animation rate, events."""
+    name = sp.strategy
+    names, angles = joint_series(plan, sp)
+    rec.log(f"/{name}/joints/angle", rr.SeriesLines(names=names), static=True)
+    rr.send_columns(f"/{name}/joints/angle", indexes=full, columns=rr.Scalars.columns(scalars=angles), recording=rec)
+    for label, values in zip(("velocity", "acceleration", "jerk"), joint_derivatives(angles, float(sp.t[1] - sp.t[0])),
+                             strict=True):  # fmt: skip
+        rec.log(f"/{name}/joints/{label}", rr.SeriesLines(names=names), static=True)
         rr.send_columns(
             f"/{name}/joints/{label}", indexes=anim, columns=rr.Scalars.columns(scalars=values[frames]), recording=rec
         )
+    hip = sp.points["H"][frames]
     rec.log(f"/{name}/hip/height", rr.SeriesLines(names=["hip height above the stairs"]), static=True)
-    height = sp.points["H"][frames, 1] - ground
+    height = hip[:, 1] - plan.stairs.surface(hip[:, 0])
     rr.send_columns(f"/{name}/hip/height", indexes=anim, columns=rr.Scalars.columns(scalars=height), recording=rec)
+    lo, hi = sp.support[0][frames], sp.support[1][frames]
     rec.log(f"/{name}/zmp/x", rr.SeriesLines(names=["ZMP x (one-mass)", "support min x", "support max x"]), static=True)
     rr.send_columns(
-        f"/{name}/zmp/x",
-        indexes=anim,
-        columns=rr.Scalars.columns(scalars=np.stack([sp.zmp_x[frames], lo, hi], axis=1)),
+        f"/{name}/zmp/x", indexes=anim, columns=rr.Scalars.columns(scalars=np.stack([sp.zmp_x[frames], lo, hi], 1)),
         recording=rec,
-    )
+    )  # fmt: skip
     rec.log(f"/{name}/zmp/multibody_x", rr.SeriesLines(names=["ZMP x (multibody)"]), static=True)
     rr.send_columns(
-        f"/{name}/zmp/multibody_x", indexes=anim, columns=rr.Scalars.columns(scalars=multibody), recording=rec
-    )
-
+        f"/{name}/zmp/multibody_x", indexes=anim, columns=rr.Scalars.columns(scalars=sp.zmp_x_multibody[frames]),
+        recording=rec,
+    )  # fmt: skip
     events = sp.events
     rr.send_columns(
         f"/{name}/events",
@@ -271,16 +245,40 @@ def build_recording(plan: Plan, recording_id: str | None = None) -> bytes:
     rec = rr.RecordingStream("stairs", recording_id=recording_id, send_properties=False)
     stream = rr.binary_stream(recording=rec)
     strategies = list(plan.plans)
-    rec.send_blueprint(_blueprint(strategies, _entity(plan)))
-    rec.log("/stairs", rr.LineStrips3D([_xyz(plan.stairs.profile())], colors=[(150, 150, 150)]), static=True)
-    rec.log("/metrics", rr.TextDocument(_metrics_markdown(plan), media_type=rr.MediaType.MARKDOWN), static=True)
+    urdf_name = rr.escape_entity_path_part(plan.robot.urdf_name) if plan.robot.urdf_text is not None else None
+    profile = plan.stairs.profile()
+    view = camera((float(profile[0, 0]), float(profile[-1, 0])), (float(profile[-1, 1]), 0.0), len(strategies))
+    rec.send_blueprint(blueprint(strategies, urdf_name, view))
+    rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    _log_stairs(rec, plan)
+    metrics = {name: sp.metrics.as_dict() for name, sp in plan.plans.items()}
+    rec.log("/metrics", rr.TextDocument(metrics_markdown(metrics), media_type=rr.MediaType.MARKDOWN), static=True)
     with tempfile.TemporaryDirectory() as folder:
         urdf_path = None
         if plan.robot.urdf_text is not None:  # the robot comes with a URDF that reads no file
             urdf_path = Path(folder) / f"{plan.robot.name}.urdf"
             urdf_path.write_text(plan.robot.urdf_text)
-        for sp in plan.plans.values():
-            _log_strategy(rec, plan, sp, urdf_path)
+        for lane, sp in enumerate(plan.plans.values()):
+            _log_strategy(rec, plan, sp, lane, urdf_path)
+    if plan.robot.urdf_text is None:
+        _log_meshes(rec, plan)
     rec.flush()
     data = stream.read()
     return bytes(data) if data is not None else b""
+
+
+def _log_meshes(rec: rr.RecordingStream, plan: Plan) -> None:
+    """A robot of example-robot-data: its meshes once, an instance per strategy's lane."""
+    plans = list(plan.plans.values())
+    frames = _frames(plans[0])
+    configurations = []
+    for sp in plans:
+        if sp.configuration is None:
+            raise ValueError(f"{sp.strategy}: a plan for {plan.robot.name} carries no configuration")
+        configurations.append(sp.configuration[frames])
+    offsets = [np.asarray(lane_offset(k)) for k in range(len(plans))]
+    skipped = log_robot_meshes(rec, "/robot", plan.robot, configurations, offsets, plans[0].t[frames])
+    if skipped:
+        warning = rr.TextLog(f"meshes Rerun cannot open, not shown: {', '.join(skipped)}", level="WARN")
+        for sp in plans:
+            rec.log(f"/{sp.strategy}/events", warning, static=True)

@@ -6,7 +6,7 @@ from collections.abc import Mapping
 
 from stairs.planning.result_document import PAPER_TABLE_IV
 
-__all__ = ["comparison_table"]
+__all__ = ["comparison_table", "metrics_markdown"]
 
 _COLUMNS = (
     ("initial_hip_height", "initial hip height [m]", "{:.3f}"),
@@ -25,30 +25,41 @@ _COLUMNS = (
     ("max_friction_ratio", "friction needed", "{:.2f}"),
 )
 
+_NOTE = "(paper's Table IV in parentheses: approximate values for unstated stairs)"
 
-def comparison_table(metrics: Mapping[str, Mapping[str, float]], markdown: bool = False) -> str:
-    """One row per strategy (name -> metrics); the paper's value follows ours in parentheses.
 
-    ``markdown`` gives a markdown table (the recording's metrics document) instead of text columns.
-    """
-    header = ["strategy"] + [label for _, label, _ in _COLUMNS]
-    rows = []
+def _cells(metrics: Mapping[str, Mapping[str, float]]) -> list[list[str]]:
+    """Per strategy, its formatted value of each column, the paper's in parentheses after it."""
+    out = []
     for name, values in metrics.items():
         paper = PAPER_TABLE_IV.get(name, {})
-        row = [name]
+        row = []
         for key, _, fmt in _COLUMNS:
             cell = fmt.format(values[key])
             if key in paper:
                 cell += f" ({fmt.format(paper[key])})"
             row.append(cell)
-        rows.append(row)
-    note = "(paper's Table IV in parentheses: approximate values for unstated stairs)"
-    if markdown:
-        table = [header, ["---"] * len(header), *rows]
-        cells = [[c.replace("|", "\\|") for c in r] for r in table]  # |acc| must not split a column
-        return "\n".join("| " + " | ".join(r) + " |" for r in cells) + "\n\n" + note
+        out.append(row)
+    return out
+
+
+def comparison_table(metrics: Mapping[str, Mapping[str, float]]) -> str:
+    """One row per strategy (name -> metrics) in text columns; the paper's value follows ours
+    in parentheses."""
+    header = ["strategy"] + [label for _, label, _ in _COLUMNS]
+    rows = [[name, *cells] for name, cells in zip(metrics, _cells(metrics), strict=True)]
     widths = [max(len(r[i]) for r in [header, *rows]) for i in range(len(header))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in [header, *rows]]
     lines.insert(1, "  ".join("-" * w for w in widths))
-    lines.append(note)
+    lines.append(_NOTE)
     return "\n".join(lines)
+
+
+def metrics_markdown(metrics: Mapping[str, Mapping[str, float]]) -> str:
+    """The same table as markdown with a row per metric and a column per strategy (the
+    recording's metrics document: a narrow panel shows every metric)."""
+    by_strategy = _cells(metrics)
+    rows = [["metric", *metrics], ["---"] * (len(metrics) + 1)]
+    rows += [[label, *(cells[k] for cells in by_strategy)] for k, (_, label, _) in enumerate(_COLUMNS)]
+    cells = [[c.replace("|", "\\|") for c in r] for r in rows]  # |acc| must not split a column
+    return "\n".join("| " + " | ".join(r) + " |" for r in cells) + "\n\n" + _NOTE

@@ -6,6 +6,8 @@ import os
 import shutil
 import subprocess
 import sys
+import tempfile
+import uuid
 from pathlib import Path
 
 import numpy as np
@@ -15,9 +17,10 @@ from rerun.chunk import RrdReader
 from stairs.planning.plan_result import Plan
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.planning.request import parse_request
-from stairs.planning.result_document import result_document
+from stairs.planning.result_document import PAPER_TABLE_IV, result_document
 from stairs.service.cli import main, viewer_command
 from stairs.service.recording import ANIMATION_RATE_HZ, JOINT_NAMES, build_recording
+from stairs.service.recording_layout import LANE_WIDTH, lane_offset
 
 REQUEST = {"id": "req-42", "stairs": {"steps": 1}, "rate_hz": 200}
 
@@ -109,10 +112,20 @@ def test_static_parts_and_series_equal_the_result_json(chunks: dict[str, list], 
         assert texts == [f"leg {e.leg}: {e.name}" for e in sp.events]  # the strategy's own (a refit moves its cycloids)
 
 
-def test_metrics_document_names_every_strategy(chunks: dict[str, list], small_plan: Plan) -> None:
+def test_metrics_document_is_a_row_per_metric_and_a_column_per_strategy(
+    chunks: dict[str, list], small_plan: Plan
+) -> None:
+    """A narrow panel shows every metric: the table runs down, not across (it showed 2 of its
+    15 columns as a row per strategy)."""
     ((text,),) = _column(chunks["/metrics"], "TextDocument:text")
-    for name, sp in small_plan.plans.items():
-        assert f"| {name} | {sp.metrics.initial_hip_height:.3f} (" in text
+    rows = [line for line in text.splitlines() if line.startswith("| ")]
+    assert rows[0] == "| metric | " + " | ".join(small_plan.plans) + " |"
+    metrics = {name: sp.metrics for name, sp in small_plan.plans.items()}
+    assert len(rows) == 2 + 14  # the header, its rule, every metric of the comparison table
+    paper = {name: values["initial_hip_height"] for name, values in PAPER_TABLE_IV.items()}
+    height = next(r for r in rows if r.startswith("| initial hip height [m] |"))
+    cells = [f"{m.initial_hip_height:.3f} ({paper[n]:.3f})" for n, m in metrics.items()]
+    assert height == "| initial hip height [m] | " + " | ".join(cells) + " |"
 
 
 def test_rerun_verifies_the_file(rrd: Path) -> None:
@@ -142,7 +155,7 @@ def test_urdf_joints_follow_the_planned_angles(chunks: dict[str, list], small_pl
     for name, sp in small_plan.plans.items():
         (root,) = chunks[f"/{name}/urdf_root"]
         batch = root.to_record_batch()
-        assert batch.column("Transform3D:parent_frame").to_pylist() == [["tf#/"]]
+        assert batch.column("Transform3D:parent_frame").to_pylist() == [[f"tf#/{name}"]]  # its lane
         assert batch.column("Transform3D:child_frame").to_pylist() == [[f"{name}/world"]]
         planar = small_plan.robot.planar
         q = planar.configuration(sp.points["H"][::step], sp.joints[::step])[:, list(planar.columns)]
@@ -160,45 +173,71 @@ def test_urdf_joints_follow_the_planned_angles(chunks: dict[str, list], small_pl
         np.testing.assert_allclose(slide[:, 2], q[:, 1], atol=1e-6)
 
 
-def test_a_real_robot_shows_with_its_package_meshes_where_its_links_are(tmp_path: Path) -> None:
+@pytest.fixture(scope="module")
+def talos() -> tuple[Plan, dict[str, list], int]:
+    """TALOS, two strategies, read back: (plan, chunks by entity path, the recording's size)."""
+    request = {"robot": {"name": "talos_legs"}, "stairs": {"steps": 1}, "rate_hz": 100, "balance": "lipm",
+               "strategies": ["circular", "virtual_slope"]}  # fmt: skip
+    real = plan(parse_request(request).to_config())
+    data = build_recording(real)
+    return real, _by_path(data), len(data)
+
+
+def _by_path(data: bytes) -> dict[str, list]:
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "plan.rrd"
+        path.write_bytes(data)
+        by_path: dict[str, list] = {}
+        for chunk in RrdReader(path).store().stream().to_chunks():
+            by_path.setdefault(str(chunk.entity_path), []).append(chunk)
+    return by_path
+
+
+def test_a_real_robots_meshes_are_stored_once_and_drawn_where_each_strategy_puts_its_links(talos: tuple) -> None:
     import pinocchio as pin
 
     from stairs.robot.real_robot import RealRobot
 
-    real = plan(
-        parse_request({"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100}).to_config()
-    )
-    path = tmp_path / "talos.rrd"
-    path.write_bytes(build_recording(real))
-    by_path: dict[str, list] = {}
-    for chunk in RrdReader(path).store().stream().to_chunks():
-        by_path.setdefault(str(chunk.entity_path), []).append(chunk)
+    real, by_path, _ = talos
     robot = RealRobot.load("talos_legs")
     visual = robot.visual.geometryObjects
-    meshes = [p for p in by_path if p.startswith("/circular/talos_legs/") and p.endswith("/mesh")]
-    assert sorted(meshes) == sorted(f"/circular/talos_legs/{o.name}/mesh" for o in visual)
+    meshes = [p for p, chunks in by_path.items() if any("Asset3D:blob" in c.to_record_batch().schema.names
+                                                        for c in chunks)]  # fmt: skip
+    assert sorted(meshes) == sorted(f"/robot/{o.name}" for o in visual)
     for obj in visual:
-        blob = _column(by_path[f"/circular/talos_legs/{obj.name}/mesh"], "Asset3D:blob")
-        assert bytes(blob[0][0]) == Path(obj.meshPath).read_bytes()  # the package's own file
-    # The foot mesh moves where Pinocchio puts the foot link, frame by frame.
-    sp = real.plans["circular"]
-    assert sp.configuration is not None
+        blobs = _column(by_path[f"/robot/{obj.name}"], "Asset3D:blob")
+        assert len(blobs) == 1  # once, not once per strategy
+        assert bytes(blobs[0][0]) == Path(obj.meshPath).read_bytes()  # the package's own file
+    # Each frame holds one pose per strategy: where Pinocchio puts the link, in the strategy's lane.
     step = max(1, round(100 / ANIMATION_RATE_HZ))
     k = next(i for i, o in enumerate(visual) if o.parentJoint == robot.model.getJointId("leg_left_6_joint"))
-    entity = by_path[f"/circular/talos_legs/{visual[k].name}"]
-    logged = np.array([row[0] for row in _column(entity, "Transform3D:translation")])
+    entity = by_path[f"/robot/{visual[k].name}"]
+    poses = np.array(_column(entity, "InstancePoses3D:translations"))
+    assert poses.shape[1:] == (2, 3)
     data, vdata = robot.model.createData(), robot.visual.createData()
-    expected = []
-    for q in sp.configuration[::step]:
-        pin.updateGeometryPlacements(robot.model, data, robot.visual, vdata, q)
-        expected.append(vdata.oMg[k].translation.copy())
-    np.testing.assert_allclose(logged, np.array(expected), atol=1e-6)
-    assert np.ptp(logged[:, 0]) > 0.5  # it walks down the stairs
-    verify = subprocess.run(
-        [str(Path(sys.executable).with_name("rerun")), "rrd", "verify", str(path)],
-        capture_output=True, text=True, timeout=120, check=False, env={**os.environ, "CI": "1"},
-    )  # fmt: skip
-    assert verify.returncode == 0, verify.stderr
+    for lane, sp in enumerate(real.plans.values()):
+        assert sp.configuration is not None
+        expected = []
+        for q in sp.configuration[::step]:
+            pin.updateGeometryPlacements(robot.model, data, robot.visual, vdata, q)
+            expected.append(vdata.oMg[k].translation + np.array(lane_offset(lane)))
+        np.testing.assert_allclose(poses[:, lane], np.array(expected), atol=1e-6)
+        assert np.ptp(poses[:, lane, 0]) > 0.25  # it walks down the stairs
+    scales = np.array(_column(entity, "InstancePoses3D:scales"))
+    np.testing.assert_allclose(scales, np.broadcast_to(visual[k].meshScale, scales.shape))
+
+
+def test_a_real_robots_joint_plots_are_its_own_joints(talos: tuple) -> None:
+    """Named as its model names them, the configuration's own columns (not the planar theta1-4)."""
+    real, by_path, _ = talos
+    names = [name for leg in real.robot.description.legs for name in leg.joints]
+    columns = [q for _, q in real.robot.leg_joints]
+    for name, sp in real.plans.items():
+        assert sp.configuration is not None
+        (lines,) = [c for c in by_path[f"/{name}/joints/angle"] if c.is_static]
+        assert lines.to_record_batch().column("SeriesLines:names").to_pylist() == [names]
+        angles = np.array(_column(by_path[f"/{name}/joints/angle"], "Scalars:scalars"))
+        np.testing.assert_array_equal(angles, sp.configuration[:, columns])
 
 
 def test_meshes_rerun_cannot_open_are_listed_not_dropped() -> None:
@@ -211,7 +250,7 @@ def test_meshes_rerun_cannot_open_are_listed_not_dropped() -> None:
     rec = rr.RecordingStream("test-skipped", send_properties=False)
     stream = rr.binary_stream(recording=rec)
     q = np.tile(robot.neutral(), (2, 1))
-    skipped = log_robot_meshes(rec, "/romeo", robot, q, np.array([0.0, 0.1]))
+    skipped = log_robot_meshes(rec, "/robot", robot, [q], [np.zeros(3)], np.array([0.0, 0.1]))
     assert skipped == [o.name for o in robot.visual.geometryObjects]
     rec.flush()
     assert stream.read() is not None
@@ -244,3 +283,100 @@ def test_a_urdf_robot_shows_through_its_own_urdf_on_a_moving_base(box_biped_plan
             )
             np.testing.assert_allclose(quats[:, [0, 2]], 0.0, atol=1e-6)
             np.testing.assert_allclose(2.0 * np.arctan2(quats[:, 1], quats[:, 3]), angle, atol=1e-5)
+
+
+def _static_frames(by_path: dict[str, list]) -> dict[str, set[str]]:
+    """Each transform frame set by a static transform, and the entities that set it."""
+    out: dict[str, set[str]] = {}
+    for path, chunks in by_path.items():
+        for chunk in chunks:
+            batch = chunk.to_record_batch()
+            if chunk.is_static and "Transform3D:child_frame" in batch.schema.names:
+                for row in batch.column("Transform3D:child_frame").to_pylist():
+                    for frame in row or []:
+                        out.setdefault(frame, set()).add(path)
+    return out
+
+
+def test_no_frame_is_placed_statically_by_two_entities(chunks: dict[str, list], box_biped_plan: Plan) -> None:
+    """The viewer refuses the second ("frame ... was already statically associated with
+    /<s>/tf_static") and marks the 3D view with a red "!": a joint that never moves (the
+    paper robot's torso) was logged static on top of the transform UrdfTree writes for it."""
+    for by_path in (chunks, _by_path(build_recording(box_biped_plan))):
+        frames = _static_frames(by_path)
+        assert frames  # UrdfTree's own static transforms are there
+        twice = {frame: paths for frame, paths in frames.items() if len(paths) > 1}
+        assert twice == {}
+    # The torso still stands where the plan has it: logged once, on the timeline.
+    torso = chunks["/brachistochrone/urdf_joints/torso"]
+    assert not any(c.is_static for c in torso)
+    assert _times(torso).size == 1
+
+
+def test_the_stairs_are_solid_treads_as_wide_as_every_lane(chunks: dict[str, list], small_plan: Plan) -> None:
+    stairs = small_plan.stairs
+    ((centres,),) = [_column(chunks["/stairs"], "Boxes3D:centers")]
+    halves = np.array(_column(chunks["/stairs"], "Boxes3D:half_sizes")[0])
+    centres = np.array(centres)
+    assert _column(chunks["/stairs"], "Boxes3D:fill_mode") == [[3]]  # FillMode.Solid
+    assert centres.shape == (stairs.steps + 1, 3)
+    tops, bottoms = centres[:, 2] + halves[:, 2], centres[:, 2] - halves[:, 2]
+    np.testing.assert_allclose(tops, -stairs.rise * np.arange(stairs.steps + 1), atol=1e-6)
+    np.testing.assert_allclose(bottoms, bottoms[0], atol=1e-6)
+    # Each tread ends at its nosing, and the next starts there: one solid staircase.
+    fronts = centres[:, 0] + halves[:, 0]
+    np.testing.assert_allclose(fronts[:-1], [stairs.nosing(k) for k in range(stairs.steps)], atol=1e-6)
+    np.testing.assert_allclose(centres[1:, 0] - halves[1:, 0], fronts[:-1], atol=1e-6)
+    lanes = len(small_plan.plans)
+    assert np.all(centres[:, 1] - halves[:, 1] < 0.0)
+    assert np.all(centres[:, 1] + halves[:, 1] > (lanes - 1) * LANE_WIDTH)
+
+
+def test_zmp_points_are_sized_in_screen_points(chunks: dict[str, list], small_plan: Plan) -> None:
+    """A radius in metres was too small to see unless the view was maximised."""
+    for name in small_plan.plans:
+        for entity in ("zmp/point", "zmp/multibody_point"):
+            (radius,) = [r for c in chunks[f"/{name}/{entity}"] if c.is_static
+                         for r in c.to_record_batch().column("Points3D:radii").to_pylist()]  # fmt: skip
+            assert radius[0] <= -5.0  # negative: UI points, at least 5 of them
+
+
+def _blueprint(rrd: Path) -> tuple[dict[str, dict], dict[str, dict], str]:
+    """The recording's blueprint read back: views and containers by id, and the root's id."""
+    reader = RrdReader(rrd)
+    (entry,) = reader.blueprints()
+    views: dict[str, dict] = {}
+    containers: dict[str, dict] = {}
+    root = ""
+    for chunk in reader.store(store=entry).stream().to_chunks():
+        path, batch = str(chunk.entity_path), chunk.to_record_batch()
+        values = {n.split(":", 1)[1]: batch.column(n).to_pylist()[0] for n in batch.schema.names if ":" in n}
+        parts = path.strip("/").split("/")
+        if parts[0] == "view" and len(parts) == 2:
+            views.setdefault(parts[1], {}).update(values)
+        elif parts[0] == "view":
+            views.setdefault(parts[1], {})["query"] = values.get("query")
+        elif parts[0] == "container":
+            containers[parts[1]] = values
+        elif parts[0] == "viewport":
+            root = str(uuid.UUID(bytes=bytes(values["root_container"][0])))
+    return views, containers, root
+
+
+def test_one_scene_a_tab_per_strategy_with_its_own_phases_and_a_wide_metrics_panel(rrd: Path, small_plan: Plan) -> None:
+    views, containers, root = _blueprint(rrd)
+    top = containers[root]
+    kinds = {v: views[v.split("/")[1]]["class_identifier"][0] if v.startswith("view/") else "container"
+             for v in top["contents"]}  # fmt: skip
+    assert list(kinds.values()) == ["3D", "container", "TextDocument"]
+    shares = top["col_shares"]
+    assert shares[2] / sum(shares) >= 0.2  # the metrics panel: a fifth of the width or more
+    # The phase log of each strategy sits in that strategy's tab, showing only its events.
+    tabs = containers[top["contents"][1].split("/")[1]]
+    for name, tab_id in zip(small_plan.plans, tabs["contents"], strict=True):
+        tab = containers[tab_id.split("/")[1]]
+        assert tab["display_name"] == [name]
+        logs = [
+            views[v.split("/")[1]] for v in tab["contents"] if views[v.split("/")[1]]["class_identifier"] == ["TextLog"]
+        ]
+        assert [log["space_origin"] for log in logs] == [[f"/{name}/events"]]
