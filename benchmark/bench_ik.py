@@ -31,7 +31,7 @@ from stairs.ik.batched_ik import BatchedIK
 from stairs.ik.ik_solver import IKSolution, IKSolver
 from stairs.ik.neural_ik import default_device
 from stairs.ik.paper_ik import PaperIK
-from stairs.ik.workspace_network import WorkspaceNetwork
+from stairs.ik.workspace_weights import workspace_weights
 from stairs.planning.planner import PlannerConfig, plan
 from stairs.robot.model import BipedModel
 from stairs.robot.parameters import LegGeometry
@@ -96,7 +96,7 @@ def main() -> None:
 
     start = time.perf_counter()
     for k in (1, 2):
-        WorkspaceNetwork.for_leg(legs[k], 0, default_device())  # load or train, outside the timing
+        workspace_weights(legs[k], 0)  # load or train, outside the timing
     prepare = time.perf_counter() - start
 
     solvers: dict[str, IKSolver] = {

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import torch
+import numpy as np
 
 from stairs.robot.parameters import LegGeometry
 
@@ -17,8 +17,8 @@ and is negligible elsewhere (J^T J is ~0.01-0.1 m^2)."""
 
 
 def refine(
-    hip: torch.Tensor, knee: torch.Tensor, targets: torch.Tensor, leg: LegGeometry, steps: int
-) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+    hip: np.ndarray, knee: np.ndarray, targets: np.ndarray, leg: LegGeometry, steps: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """At most ``steps`` Gauss-Newton steps on eq. 26-27 for every sample at once.
 
     The step is ``(J^T J + mu I)^-1 J^T e`` in closed form for the 2x2 system, with
@@ -28,7 +28,7 @@ def refine(
     quadratically from a guess on the right branch; near a straight knee convergence slows to
     linear (a knee under ~0.03 rad may need more than ``steps``), and the damping keeps the
     step finite at the singularity. A non-finite sample stays non-finite and counts as failed.
-    Written with few tensor operations, because on large batches each one is a pass over memory.
+    Written with few array operations, because on large batches each one is a pass over memory.
 
     Args:
         hip, knee: (n,) initial angles in [rad] (not modified).
@@ -38,18 +38,18 @@ def refine(
     Returns:
         hip, knee in [rad], residual (n,) in [m], and the steps each sample needed.
     """
-    hip, knee = hip.clone(), knee.clone()
+    hip, knee = np.array(hip, dtype=float), np.array(knee, dtype=float)
     tx, tz = targets[:, 0], targets[:, 1]
-    taken = torch.zeros_like(hip, dtype=torch.int64)
+    taken = np.zeros(hip.shape, dtype=np.int64)
     for k in range(steps + 1):
         shank = hip + knee
-        a, c = leg.thigh * torch.sin(hip), leg.thigh * torch.cos(hip)
-        b, d = leg.shank * torch.sin(shank), leg.shank * torch.cos(shank)
+        a, c = leg.thigh * np.sin(hip), leg.thigh * np.cos(hip)
+        b, d = leg.shank * np.sin(shank), leg.shank * np.cos(shank)
         x = c + d
         z = -(a + b)
         ex, ez = tx - x, tz - z
-        residual = torch.hypot(ex, ez)
-        residual = torch.where(torch.isfinite(residual), residual, torch.inf)
+        residual = np.hypot(ex, ez)
+        residual = np.where(np.isfinite(residual), residual, np.inf)
         open_ = residual > TOLERANCE
         if k == steps or not bool(open_.any()):
             break
@@ -60,6 +60,7 @@ def refine(
         h12 = -(z * b) + x * d
         h22 = b * b + d * d + DAMPING
         det = h11 * h22 - h12 * h12
-        hip = hip + (h22 * g1 - h12 * g2) / det
-        knee = knee + (h11 * g2 - h12 * g1) / det
+        with np.errstate(divide="ignore", invalid="ignore"):  # a non-finite sample stays non-finite
+            hip = hip + (h22 * g1 - h12 * g2) / det
+            knee = knee + (h11 * g2 - h12 * g1) / det
     return hip, knee, residual, taken

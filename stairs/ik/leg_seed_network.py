@@ -1,28 +1,23 @@
-"""A learned first guess for a real robot's leg: sole pose in the root frame to the leg's joints."""
+"""Training of a real robot's learned first guess for a leg (torch): sole pose in the root frame
+to the leg's joints. Answering with it is numpy's (:mod:`stairs.ik.leg_seed_weights`)."""
 
 from __future__ import annotations
 
-import hashlib
 import math
 
 import numpy as np
 import torch
 from torch import nn
 
-from stairs.ik.network_cache import NetworkCache
+from stairs.ik.leg_seed_weights import WIDTH, pose_features
+from stairs.ik.tanh_mlp import TanhMLP
 from stairs.robot.leg_chain import LegChain
 
-__all__ = ["SAGITTAL_SPAN", "LegSeedNetwork"]
+__all__ = ["LegSeedNetwork"]
 
-SAGITTAL_SPAN = 1.6
-"""Half-width of the trained range of the hip, knee and ankle pitch joints about the crouch, in
-[rad] (within the joint limits): the stair descents planned use up to 1.5 rad from it."""
-
-_WIDTH = 64
 _TRAIN_STEPS = 2000
 _BATCH = 4096
 _SAMPLES = 200_000
-_VERSION = 1  # bump when the architecture or the training changes: old cache files stop matching
 
 
 class LegSeedNetwork(nn.Module):
@@ -43,7 +38,7 @@ class LegSeedNetwork(nn.Module):
     def __init__(self, joints: int) -> None:
         super().__init__()
         self.body = nn.Sequential(
-            nn.Linear(9, _WIDTH), nn.Tanh(), nn.Linear(_WIDTH, _WIDTH), nn.Tanh(), nn.Linear(_WIDTH, joints)
+            nn.Linear(9, WIDTH), nn.Tanh(), nn.Linear(WIDTH, WIDTH), nn.Tanh(), nn.Linear(WIDTH, joints)
         )
         self.register_buffer("mean", torch.zeros(9))
         self.register_buffer("scale", torch.ones(9))
@@ -51,11 +46,9 @@ class LegSeedNetwork(nn.Module):
     def forward(self, features: torch.Tensor) -> torch.Tensor:
         return self.body((features - self.mean) / self.scale)
 
-    def guess(self, poses: np.ndarray) -> np.ndarray:
-        """(m, k) joint guesses [rad] for sole poses (m, 4, 4) in the root frame."""
-        with torch.no_grad():
-            out = self(torch.as_tensor(_features(poses), dtype=torch.float32))
-        return out.double().numpy()
+    def weights(self) -> TanhMLP:
+        """The trained network as numpy arrays (what the cache keeps and the whole-body IK runs)."""
+        return TanhMLP.from_layers([self.body[0], self.body[2], self.body[4]], self.mean, self.scale)
 
     def fit(self, chain: LegChain, low: np.ndarray, high: np.ndarray, seed: int) -> float:
         """Train on FK of joints uniform in [low, high] (k,) [rad]; returns the final RMS joint
@@ -66,7 +59,7 @@ class LegSeedNetwork(nn.Module):
         rotation, position, _, _ = chain.forward(np.tile(np.eye(4), (_SAMPLES, 1, 1)), q)
         poses = np.zeros((_SAMPLES, 4, 4))
         poses[:, :3, :3], poses[:, :3, 3] = rotation, position
-        x = torch.as_tensor(_features(poses), dtype=torch.float32)
+        x = torch.as_tensor(pose_features(poses), dtype=torch.float32)
         y = torch.as_tensor(q, dtype=torch.float32)
         with torch.no_grad():
             self.mean.copy_(x.mean(0))
@@ -85,26 +78,3 @@ class LegSeedNetwork(nn.Module):
             optimiser.step()
             schedule.step()
         return float(loss.detach().sqrt())
-
-    @staticmethod
-    def key(chain: LegChain, low: np.ndarray, high: np.ndarray, seed: int) -> str:
-        """Cache key: a hash of everything the trained weights depend on."""
-        digest = hashlib.sha256()
-        for array in (chain.placements, chain.axes, low, high):
-            digest.update(np.ascontiguousarray(array, dtype=np.float64).tobytes())
-        # torch's version too: another release may train other weights from the same seed.
-        digest.update(f"seed={seed};version={_VERSION};width={_WIDTH};torch={torch.__version__}".encode())
-        return "leg-seed-" + digest.hexdigest()[:32]
-
-    @classmethod
-    def for_chain(cls, chain: LegChain, low: np.ndarray, high: np.ndarray, seed: int = 0) -> LegSeedNetwork:
-        """The trained network of this leg and range: from memory, from the disk cache, or
-        trained now (about 6 s per leg on this project's 2-core machine) and cached."""
-        key = cls.key(chain, low, high, seed)
-        net = NetworkCache.current().get_or_train(key, lambda: cls(low.size), lambda n: n.fit(chain, low, high, seed))
-        return net.eval()
-
-
-def _features(poses: np.ndarray) -> np.ndarray:
-    """(m, 9): position [m] and the first two columns of the rotation."""
-    return np.concatenate([poses[:, :3, 3], poses[:, :3, 0], poses[:, :3, 1]], axis=1)

@@ -1,29 +1,23 @@
-"""One network per leg geometry that maps any reachable ankle target to joint angles."""
+"""Training of the amortised IK's network (torch): one network per leg geometry that maps any
+reachable ankle target to joint angles. Answering with it is numpy's
+(:mod:`stairs.ik.workspace_weights`)."""
 
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 
 import torch
 from torch import nn
 
-from stairs.ik.network_cache import NetworkCache
+from stairs.ik.tanh_mlp import TanhMLP
+from stairs.ik.workspace_weights import HIP_RANGE, KNEE_RANGE, OFFSET
 from stairs.robot.parameters import LegGeometry
 
-__all__ = ["HIP_RANGE", "KNEE_RANGE", "WorkspaceNetwork"]
-
-HIP_RANGE = (-0.5, 2.8)
-"""Thigh angles of the trained workspace, in [rad] from the forward horizontal, downward positive."""
-
-KNEE_RANGE = (0.0, 2.6)
-"""Knee angles of the trained workspace, in [rad] (human branch)."""
+__all__ = ["WorkspaceNetwork"]
 
 _WIDTH = 32
 _TRAIN_STEPS = 2000
 _BATCH = 1024
-_VERSION = 1  # bump when the architecture or the training changes: old cache files stop matching
 
 
 class WorkspaceNetwork(nn.Module):
@@ -51,7 +45,11 @@ class WorkspaceNetwork(nn.Module):
         t = targets.to(torch.float32) / self.leg.reach
         out = self.body(torch.cat([t, torch.linalg.vector_norm(t, dim=1, keepdim=True)], dim=1))
         # Offsets put an untrained network at a hanging leg with a bent knee.
-        return out + torch.tensor([0.5 * math.pi, 1.0], dtype=out.dtype, device=out.device)
+        return out + torch.tensor(OFFSET, dtype=out.dtype, device=out.device)
+
+    def weights(self) -> TanhMLP:
+        """The trained network as numpy arrays (what the cache keeps and the solver runs)."""
+        return TanhMLP.from_layers([self.body[0], self.body[2], self.body[4]], offset=OFFSET)
 
     def ankle(self, angles: torch.Tensor) -> torch.Tensor:
         """Eq. 26-27 in torch: (n, 2) angles in [rad] -> hip-relative ankles in [m]."""
@@ -92,24 +90,3 @@ class WorkspaceNetwork(nn.Module):
             optimiser.step()
             schedule.step()
         return float(error.detach().sqrt().mean())
-
-    @staticmethod
-    def key(leg: LegGeometry, seed: int) -> str:
-        """Cache key: a hash of everything the trained weights depend on."""
-        # torch's version too: another release may train other weights from the same seed.
-        spec = {"thigh": leg.thigh, "shank": leg.shank, "seed": seed, "version": _VERSION, "torch": torch.__version__}
-        return hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:32]
-
-    @classmethod
-    def for_leg(cls, leg: LegGeometry, seed: int, device: torch.device) -> WorkspaceNetwork:
-        """The trained network of this leg: from memory, from the disk cache, or trained now
-        (a few seconds) and written to the cache for the next process."""
-        key = cls.key(leg, seed)
-        # Kept on the CPU; other devices get their own copy.
-        cached = NetworkCache.current().get_or_train(key, lambda: cls(leg), lambda net: net.fit(seed))
-        cached.eval()
-        if device.type == "cpu":
-            return cached
-        copy = cls(leg)
-        copy.load_state_dict(cached.state_dict())
-        return copy.eval().to(device)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass, replace
@@ -11,6 +12,7 @@ import casadi as ca
 import numpy as np
 
 from stairs.exceptions import InfeasiblePlan
+from stairs.planning.fit_cache import FitCache
 from stairs.planning.gait import Step
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.planar_clearance import foot_clearance
@@ -138,13 +140,35 @@ def fit_swing(
     stairs: Stairs,
     treads: tuple[int, int],
 ) -> SwingShape:
-    """See :func:`_fit_swing`; solved once per swing geometry in a process (steps and requests
-    of the same stairs repeat it)."""
+    """See :func:`_solve_swing`; solved once per swing geometry: kept in the process (steps and
+    requests of the same stairs repeat it) and on disk for the next one (:class:`FitCache`)."""
     return _fit_swing(tuple(map(float, start)), tuple(map(float, end)), leg, foot, timing, stairs, treads)
 
 
 @functools.lru_cache(maxsize=256)
 def _fit_swing(
+    start_xz: tuple[float, ...],
+    end_xz: tuple[float, ...],
+    leg: LegGeometry,
+    foot: FootParameters,
+    timing: Timing,
+    stairs: Stairs,
+    treads: tuple[int, int],
+) -> SwingShape:
+    cache = FitCache()
+    key = cache.key(start_xz, end_xz, leg, foot, timing, stairs, treads)
+    found = cache.get(key)
+    if found is not None:
+        try:
+            return SwingShape(**{**found, "adapted": tuple(found["adapted"])})
+        except (TypeError, KeyError):
+            pass  # a file of another shape: fitted again and replaced
+    shape = _solve_swing(start_xz, end_xz, leg, foot, timing, stairs, treads)
+    cache.put(key, dataclasses.asdict(shape))
+    return shape
+
+
+def _solve_swing(
     start_xz: tuple[float, ...],
     end_xz: tuple[float, ...],
     leg: LegGeometry,

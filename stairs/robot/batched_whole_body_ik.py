@@ -106,16 +106,16 @@ class BatchedWholeBodyIK:
         bounds: tuple[np.ndarray, np.ndarray],
     ) -> np.ndarray:  # fmt: skip
         """The leg network's guesses (m, k) [rad] for targets (m, 4, 4) at roots (m, 4, 4)."""
-        from stairs.ik.leg_seed_network import LegSeedNetwork  # imports torch
+        from stairs.ik.leg_seed_weights import leg_seed_weights, seed_guess
 
         low, high = self.seed_range(chain, leg, crouch)
-        net = LegSeedNetwork.for_chain(chain, low, high)
-        return np.clip(net.guess(np.linalg.inv(root) @ target), bounds[0], bounds[1])
+        net = leg_seed_weights(chain, low, high)
+        return np.clip(seed_guess(net, np.linalg.inv(root) @ target), bounds[0], bounds[1])
 
     def seed_range(self, chain: LegChain, leg: int, crouch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The joint range (k,), (k,) [rad] a leg's seed network is trained on: the pitch joints
         (hip, knee, ankle) within SAGITTAL_SPAN of the crouch and their limits, the others at it."""
-        from stairs.ik.leg_seed_network import SAGITTAL_SPAN
+        from stairs.ik.leg_seed_weights import SAGITTAL_SPAN
 
         model = self.robot.model
         names = self.robot.description.legs[leg]

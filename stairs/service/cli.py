@@ -81,7 +81,9 @@ def _parser() -> argparse.ArgumentParser:
     h.add_argument("--timeout", type=float, default=5.0, help="seconds to wait for the answer")
 
     sub.add_parser("robots", help="list the robots and their derived sagittal geometry")
-    w = sub.add_parser("warm", help="train and cache the default IK network ahead of the first plan (images, demo)")
+    w = sub.add_parser(
+        "warm", help="train the default IK network and fit the default swings ahead of the first plan (images, demo)"
+    )
     w.add_argument("--ik-seed", type=int, default=0, dest="ik_seed", help="seed of the network (default 0)")
     w.add_argument(
         "--robot",

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +17,7 @@ from stairs.ik.analytic_ik import AnalyticIK
 from stairs.ik.cache_limits import CacheLimits
 from stairs.ik.network_cache import cache_dir
 from stairs.ik.workspace_network import WorkspaceNetwork
+from stairs.ik.workspace_weights import features, network_key, workspace_weights
 from stairs.planning.plan_result import Plan
 from stairs.robot.parameters import LegGeometry
 
@@ -35,7 +38,7 @@ def test_the_trained_network_is_cached_on_disk_and_reused(default_plan: Plan, mo
     leg = default_plan.robot.parameters.leg(1)
     targets = default_plan.plans["circular"].targets["A1"][::97] - default_plan.plans["circular"].points["H"][::97]
     first = AmortisedIK().solve(targets, leg, 1)
-    path = cache_dir() / "ik" / f"{WorkspaceNetwork.key(leg, 0)}.pt"
+    path = cache_dir() / "ik" / f"{network_key(leg, 0)}.npz"
     assert path.is_file()
     # A new process: nothing in memory, and training is not allowed, so it must load the file.
     monkeypatch.setattr(network_cache, "_SHARED", {})
@@ -55,24 +58,44 @@ def test_an_unreadable_cache_file_is_retrained_and_replaced(
     monkeypatch.setenv("STAIRS_CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(network_cache, "_SHARED", {})
     leg = LegGeometry(0.4, 0.4, 0.12, 0.05)
-    path = tmp_path / "ik" / f"{WorkspaceNetwork.key(leg, 0)}.pt"
+    path = tmp_path / "ik" / f"{network_key(leg, 0)}.npz"
     path.parent.mkdir(parents=True)
-    path.write_bytes(b"not a torch file")
+    path.write_bytes(b"not an npz archive")
     fitted: list[int] = []
     monkeypatch.setattr(WorkspaceNetwork, "fit", lambda self, seed: fitted.append(seed) or 0.0)
-    WorkspaceNetwork.for_leg(leg, 0, torch.device("cpu"))
+    workspace_weights(leg, 0)
     assert fitted == [0]
     assert "ignoring the unreadable IK network cache" in caplog.text
-    assert path.stat().st_size > 100  # replaced by a real state dict
+    assert path.stat().st_size > 100  # replaced by a real archive
 
 
-def test_other_devices_get_their_own_copy() -> None:
+def test_the_cached_arrays_answer_as_the_trained_torch_network_does() -> None:
+    """Numpy evaluates what torch trained: the same float32 guess, to float32 rounding."""
     leg = LegGeometry(0.4, 0.4, 0.12, 0.05)
-    cpu = WorkspaceNetwork.for_leg(leg, 0, torch.device("cpu"))
-    meta = WorkspaceNetwork.for_leg(leg, 0, torch.device("meta"))
-    assert meta is not cpu
-    assert next(cpu.parameters()).device.type == "cpu"
-    assert next(meta.parameters()).device.type == "meta"
+    net = WorkspaceNetwork(leg)
+    net.fit(0)
+    targets = net.sample_targets(2000, torch.Generator().manual_seed(5))
+    with torch.no_grad():
+        expected = net(targets).numpy()
+    weights = net.weights()
+    np.testing.assert_allclose(weights(features(targets.double().numpy(), leg)), expected, rtol=0.0, atol=2e-6)
+    again = type(weights).from_bytes(weights.to_bytes())
+    np.testing.assert_array_equal(
+        again(features(targets.double().numpy(), leg)), weights(features(targets.double().numpy(), leg))
+    )
+
+
+def test_a_plan_from_a_cached_network_imports_no_torch(default_plan: Plan) -> None:
+    """A fresh process plans the default descent with the cached network and never loads torch
+    (1.7-3.4 s of its start on this machine)."""
+    assert default_plan.plans  # its network is in the session's cache now
+    probe = (
+        "import sys; from stairs.planning.planner import PlannerConfig, plan; "
+        "p = plan(PlannerConfig(rate_hz=100.0)); assert p.plans; print('torch' in sys.modules)"
+    )
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=300, check=False)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "False"
 
 
 def test_straight_and_nearly_straight_knees_are_refined_exactly() -> None:
@@ -91,11 +114,14 @@ def test_no_target_and_one_target() -> None:
     assert float(AmortisedIK().solve(np.array([[0.1, -0.7]]), leg, 1).residual[0]) < 1e-9
 
 
-def test_cache_key_follows_the_geometry_and_the_seed() -> None:
+def test_cache_key_follows_the_geometry_the_seed_and_torch(monkeypatch: pytest.MonkeyPatch) -> None:
     a = LegGeometry(0.4, 0.4, 0.12, 0.05)
-    assert WorkspaceNetwork.key(a, 0) == WorkspaceNetwork.key(LegGeometry(0.4, 0.4, 0.2, 0.1), 0)  # feet irrelevant
-    assert WorkspaceNetwork.key(a, 0) != WorkspaceNetwork.key(LegGeometry(0.4, 0.41, 0.12, 0.05), 0)
-    assert WorkspaceNetwork.key(a, 0) != WorkspaceNetwork.key(a, 1)
+    assert network_key(a, 0) == network_key(LegGeometry(0.4, 0.4, 0.2, 0.1), 0)  # feet irrelevant
+    assert network_key(a, 0) != network_key(LegGeometry(0.4, 0.41, 0.12, 0.05), 0)
+    assert network_key(a, 0) != network_key(a, 1)
+    before = network_key(a, 0)
+    monkeypatch.setattr("stairs.ik.workspace_weights.metadata.version", lambda name: "99.0")
+    assert network_key(a, 0) != before  # another torch may train other weights
 
 
 def test_cache_dir_honours_the_environment(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
@@ -115,8 +141,7 @@ def test_out_of_reach_raises_the_solver_error(default_plan: Plan) -> None:
 
 def test_answers_are_on_the_human_branch_across_the_workspace(default_plan: Plan) -> None:
     leg = default_plan.robot.parameters.leg(1)
-    net = WorkspaceNetwork.for_leg(leg, 0, torch.device("cpu"))
-    targets = net.sample_targets(5000, torch.Generator().manual_seed(11)).double().numpy()
+    targets = WorkspaceNetwork(leg).sample_targets(5000, torch.Generator().manual_seed(11)).double().numpy()
     distance = np.linalg.norm(targets, axis=1)
     keep = distance < leg.reach_at_knee(0.05)  # away from the straight-knee singularity
     sol = AmortisedIK().solve(targets[keep], leg, 1)
@@ -134,21 +159,21 @@ def test_the_cache_keeps_its_bounds_and_evicts_the_least_recently_used(
     monkeypatch.setattr(network_cache, "_SHARED", {})
     monkeypatch.setattr(WorkspaceNetwork, "fit", lambda self, seed: 0.0)  # the bounds, not the training
     leg = LegGeometry(0.4, 0.4, 0.12, 0.05)
-    keys = [WorkspaceNetwork.key(leg, seed) for seed in range(4)]
+    keys = [network_key(leg, seed) for seed in range(4)]
     for seed in range(3):
-        WorkspaceNetwork.for_leg(leg, seed, torch.device("cpu"))
+        workspace_weights(leg, seed)
     cache = network_cache.NetworkCache.current()
     assert cache.in_memory() == [keys[2]]
-    assert sorted(p.stem for p in (tmp_path / "ik").glob("*.pt")) == sorted(keys[1:3])
+    assert sorted(p.stem for p in (tmp_path / "ik").glob("*.npz")) == sorted(keys[1:3])
     # Seed 1 used again: seed 2 is now the least recently used and goes when seed 3 comes.
-    WorkspaceNetwork.for_leg(leg, 1, torch.device("cpu"))
-    WorkspaceNetwork.for_leg(leg, 3, torch.device("cpu"))
-    assert sorted(p.stem for p in (tmp_path / "ik").glob("*.pt")) == sorted([keys[1], keys[3]])
+    workspace_weights(leg, 1)
+    workspace_weights(leg, 3)
+    assert sorted(p.stem for p in (tmp_path / "ik").glob("*.npz")) == sorted([keys[1], keys[3]])
     # The byte bound: one file's size allows one file.
     size = cache.path(keys[3]).stat().st_size
     monkeypatch.setenv("STAIRS_CACHE_MAX_BYTES", str(size))
-    WorkspaceNetwork.for_leg(leg, 0, torch.device("cpu"))
-    assert [p.stem for p in (tmp_path / "ik").glob("*.pt")] == [keys[0]]
+    workspace_weights(leg, 0)
+    assert [p.stem for p in (tmp_path / "ik").glob("*.npz")] == [keys[0]]
 
 
 def test_cache_limits_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import torch
 
 from stairs.ik.analytic_ik import AnalyticIK
 from stairs.ik.gauss_newton import TOLERANCE, refine
@@ -18,22 +17,22 @@ def test_converges_quadratically_to_the_closed_form_from_a_rough_guess() -> None
     knee = rng.uniform(0.3, 2.0, 2000)  # nearer a straight knee Newton needs more steps
     targets = AnalyticIK.forward(hip, knee, LEG)
     ref = AnalyticIK().solve(targets, LEG, 1)
-    guess_hip = torch.as_tensor(ref.hip + rng.uniform(-0.2, 0.2, 2000))
-    guess_knee = torch.as_tensor(ref.knee * rng.uniform(0.7, 1.3, 2000))
-    h, k, residual, steps = refine(guess_hip, guess_knee, torch.as_tensor(targets), LEG, steps=8)
+    guess_hip = ref.hip + rng.uniform(-0.2, 0.2, 2000)
+    guess_knee = ref.knee * rng.uniform(0.7, 1.3, 2000)
+    h, k, residual, steps = refine(guess_hip, guess_knee, targets, LEG, steps=8)
     assert float(residual.max()) < TOLERANCE
-    np.testing.assert_allclose(h.numpy(), ref.hip, atol=1e-10)
-    np.testing.assert_allclose(k.numpy(), ref.knee, atol=1e-10)
+    np.testing.assert_allclose(h, ref.hip, atol=1e-10)
+    np.testing.assert_allclose(k, ref.knee, atol=1e-10)
     assert int(steps.max()) <= 6
     assert int(steps.min()) >= 1
     # The residual it reports is the true one.
-    reached = AnalyticIK.forward(h.numpy(), k.numpy(), LEG)
-    np.testing.assert_allclose(np.linalg.norm(reached - targets, axis=1), residual.numpy(), atol=1e-15)
+    reached = AnalyticIK.forward(h, k, LEG)
+    np.testing.assert_allclose(np.linalg.norm(reached - targets, axis=1), residual, atol=1e-15)
 
 
 def test_stops_at_the_step_budget_and_leaves_inputs_alone() -> None:
-    targets = torch.tensor([[0.1, -0.7]], dtype=torch.float64)
-    hip, knee = torch.tensor([1.0], dtype=torch.float64), torch.tensor([1.2], dtype=torch.float64)
+    targets = np.array([[0.1, -0.7]])
+    hip, knee = np.array([1.0]), np.array([1.2])
     _, _, residual, steps = refine(hip, knee, targets, LEG, steps=1)
     assert steps.tolist() == [1]
     assert float(residual[0]) > TOLERANCE

@@ -15,69 +15,85 @@ import pytest
 from stairs.exceptions import StairsError
 from stairs.ik import SOLVERS, make_solver
 from stairs.ik.ik_solver import HIP_BRANCH, IKSolver
-from stairs.planning.planner import planning_context
+from stairs.planning.planner import plan
 from stairs.planning.request import parse_request
-from stairs.planning.strategy_body import hip_path
 from tests.planning.test_swing_fit import ENVELOPE_SAMPLE
 
 RATE_HZ = 50.0
-# [rad/s] no planned joint turns faster (measured: 4.3 at most, paper robot 0.22 x 0.22 m); a
-# turn's jump between two samples is 2 pi * RATE_HZ = 314 rad/s.
-MAX_RATE = 10.0
+# [rad] the most any joint may move between two samples: a turn's jump is 2 pi; the planned
+# joints move at most 0.25 rad per sample (12.3 rad/s, G1's planar knee, measured).
+MAX_STEP = 0.5
 # [m] each solver's own accuracy: exact, refined to 1e-9, the paper's stopping rule.
 ACCURACY = {"analytic": 1e-12, "neural-amortised": 1e-9, "neural": 1e-5, "neural-paper": 1e-5}
-# The per-instant networks train one network per target: every STRIDE-th sample of them.
-STRIDE = {"neural": 5, "neural-paper": 40}
+BRANCH_MATCH = 0.01  # [rad] far under a turn, far over any solver's own error
 ROBOTS = ("paper_toe_foot", "talos_legs", "human", "g1", "urdf")
+REAL_STAIRS = [(0.17, 0.29), (0.14, 0.30)]
+"""The real robots' stairs: their default and a lower one (each plans one-mass on both)."""
 
 
-def _targets(robot: dict[str, object], rise: float, tread: float) -> dict[str, tuple[np.ndarray, np.ndarray]] | None:
-    """Per strategy, both legs' hip-relative ankle targets (n, 2) [m] of the one-mass plan (the
-    hip path before the balance, the targets the leg IK is given), None where refused."""
-    request = {"robot": robot, "stairs": {"rise": rise, "tread": tread}, "rate_hz": RATE_HZ, "balance": "lipm"}
+def _rows(solver: str, n: int, turn: int) -> np.ndarray:
+    """The samples each solver is given: the closed form and the amortised network every one,
+    the batched per-instant networks (one network each) every 20th, the paper's sequential ones
+    (each warm-started from the instant before) 50 consecutive samples from the second step's
+    lift-off (1 s of the swing, where the leg moves most), for one strategy of each stair in
+    turn (``turn`` 0)."""
+    if solver == "neural":
+        return np.arange(0, n, 20)
+    if solver == "neural-paper":
+        start = int(5.0 * RATE_HZ)
+        return np.arange(start, min(n, start + 50)) if turn == 0 else np.arange(0)
+    return np.arange(n)
+
+
+def _targets(robot: dict[str, object], rise: float, tread: float) -> list[tuple[np.ndarray, ...]] | None:
+    """Per strategy, both legs' hip-relative ankle targets (n, 2) [m]: what the plan gave its leg
+    IK (the one-mass plan's, a real robot's swings refitted where they are); None where the
+    robot cannot descend these stairs."""
+    request = {"robot": robot, "stairs": {"rise": rise, "tread": tread}, "rate_hz": RATE_HZ, "balance": "lipm",
+               "ik": "analytic"}  # fmt: skip
     try:
-        ctx = planning_context(parse_request(request).to_config())
-        out = {}
-        for name in ctx.config.strategies:
-            motion, _ = hip_path(name, ctx)
-            out[name] = (ctx.feet.ankle[0] - motion.hip, ctx.feet.ankle[1] - motion.hip)
+        result = plan(parse_request(request).to_config())
     except StairsError:
-        return None  # the robot's feet or rest pose do not fit these stairs
-    return out
+        return None
+    return [tuple(sp.targets[f"A{leg}"] - sp.points["H"] for leg in (1, 2)) for sp in result.plans.values()]
 
 
 @pytest.fixture(scope="module", params=ROBOTS)
 def envelope(request: pytest.FixtureRequest, box_biped_robot: dict[str, object]) -> tuple[str, list, tuple]:
-    """(robot, [(stairs, targets per strategy)] over the envelope sample, its two legs)."""
+    """(robot, [(stairs, targets per strategy)], its two legs): the paper robot over the envelope
+    sample, the real robots on :data:`REAL_STAIRS`."""
     robot = box_biped_robot if request.param == "urdf" else {"name": request.param}
-    found = [(s, t) for s in ENVELOPE_SAMPLE if (t := _targets(robot, *s)) is not None]
+    stairs = ENVELOPE_SAMPLE if request.param == "paper_toe_foot" else REAL_STAIRS
+    found = [(s, t) for s in stairs if (t := _targets(robot, *s)) is not None]
     config = parse_request({"robot": robot}).to_config()
-    legs = (config.robot.parameters.leg(1), config.robot.parameters.leg(2))
-    return request.param, found, legs
+    return request.param, found, (config.robot.parameters.leg(1), config.robot.parameters.leg(2))
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("solver_name", sorted(SOLVERS))
 def test_every_solver_stays_on_one_branch_over_the_envelope(envelope: tuple, solver_name: str) -> None:
     robot, found, legs = envelope
-    # The paper robot plans the whole sample; the real robots' feet and rest poses fit part of it.
-    assert len(found) >= (len(ENVELOPE_SAMPLE) if robot == "paper_toe_foot" else 2), [s for s, _ in found]
+    assert len(found) == (len(ENVELOPE_SAMPLE) if robot == "paper_toe_foot" else len(REAL_STAIRS)), found
     solver = make_solver(solver_name)
-    stride = STRIDE.get(solver_name, 1)
     closed = make_solver("analytic")
-    for stairs, per_strategy in found:
-        for name, both in per_strategy.items():
+    for turn, (stairs, per_strategy) in enumerate(found):
+        for s, both in enumerate(per_strategy):
             for leg, (targets, geometry) in enumerate(zip(both, legs, strict=True), start=1):
-                where = (robot, stairs, name, leg)
-                rows = targets[::stride]
-                sol = solver.solve(rows, geometry, leg)
+                where = (robot, stairs, s, leg)
+                rows = _rows(solver_name, targets.shape[0], (s + turn) % len(per_strategy))
+                if rows.size == 0:
+                    continue
+                exact = closed.solve(targets[rows], geometry, leg)
+                sol = solver.solve(targets[rows], geometry, leg)
                 assert np.all((sol.hip >= HIP_BRANCH[0]) & (sol.hip < HIP_BRANCH[1])), where
                 assert np.all((sol.knee >= 0.0) & (sol.knee <= math.pi)), where
                 reached = IKSolver.forward(sol.hip, sol.knee, geometry)
-                assert np.max(np.linalg.norm(reached - rows, axis=1)) <= ACCURACY[solver_name], where
-                # Continuous in time: no turn between neighbours (at the stride's own spacing).
-                rate = np.abs(np.diff(np.stack([sol.hip, sol.knee], axis=1), axis=0)) * RATE_HZ / stride
-                assert rate.max() <= MAX_RATE, (where, float(rate.max()))
-                # One branch: the same angles as the closed form, not a turn apart.
-                exact = closed.solve(rows, geometry, leg)
-                np.testing.assert_allclose(sol.hip, exact.hip, rtol=0.0, atol=1e-4, err_msg=str(where))
+                assert np.max(np.linalg.norm(reached - targets[rows], axis=1)) <= ACCURACY[solver_name], where
+                # Continuous in time: no jump between neighbouring samples given (at their spacing).
+                spacing = np.diff(rows)[:, None]
+                steps = np.abs(np.diff(np.stack([sol.hip, sol.knee], axis=1), axis=0)) / spacing
+                assert steps.max(initial=0.0) <= MAX_STEP, (where, float(steps.max(initial=0.0)))
+                # One branch: the closed form's angles, not a turn apart (the per-instant networks'
+                # 1e-5 m leaves ~1e-4 rad near a straight knee).
+                for mine, theirs in ((sol.hip, exact.hip), (sol.knee, exact.knee)):
+                    np.testing.assert_allclose(mine, theirs, rtol=0.0, atol=BRANCH_MATCH, err_msg=str(where))

@@ -7,6 +7,7 @@ import pytest
 
 import stairs.ik.network_cache as network_cache
 from stairs.ik.leg_seed_network import LegSeedNetwork
+from stairs.ik.leg_seed_weights import leg_seed_weights, seed_guess, seed_key
 from stairs.robot.batched_whole_body_ik import BatchedWholeBodyIK
 from stairs.robot.leg_chain import LegChain
 from stairs.robot.real_robot import RealRobot
@@ -25,12 +26,12 @@ def _leg(robot: RealRobot, leg: int) -> tuple[LegChain, np.ndarray, np.ndarray, 
 def test_the_guess_is_near_the_joints_of_held_out_poses_and_far_nearer_than_the_crouch() -> None:
     robot = RealRobot.load("talos_legs")
     chain, low, high, rest = _leg(robot, 0)
-    net = LegSeedNetwork.for_chain(chain, low, high)
+    net = leg_seed_weights(chain, low, high)
     q = np.random.default_rng(11).uniform(low, high, (2000, low.size))  # not the training draw
     rotation, position, _, _ = chain.forward(np.tile(np.eye(4), (q.shape[0], 1, 1)), q)
     poses = np.zeros((q.shape[0], 4, 4))
     poses[:, :3, :3], poses[:, :3, 3], poses[:, 3, 3] = rotation, position, 1.0
-    error = np.abs(net.guess(poses) - q).max(axis=1)
+    error = np.abs(seed_guess(net, poses) - q).max(axis=1)
     crouch = np.abs(rest - q).max(axis=1)
     assert float(np.median(error)) < 0.05
     assert float(np.median(error)) < 0.1 * float(np.median(crouch))
@@ -39,18 +40,18 @@ def test_the_guess_is_near_the_joints_of_held_out_poses_and_far_nearer_than_the_
 def test_the_trained_network_is_read_back_from_the_disk_cache(monkeypatch: pytest.MonkeyPatch) -> None:
     robot = RealRobot.load("talos_legs")
     chain, low, high, _ = _leg(robot, 1)
-    first = LegSeedNetwork.for_chain(chain, low, high)
+    first = leg_seed_weights(chain, low, high)
     cache = network_cache.NetworkCache.current()
-    assert cache.path(LegSeedNetwork.key(chain, low, high, 0)).is_file()
+    assert cache.path(seed_key(chain, low, high, 0)).is_file()
     cache._memory.clear()  # a new process: only the file is left
     fitted: list[int] = []
     monkeypatch.setattr(LegSeedNetwork, "fit", lambda self, *a, **k: fitted.append(1) or 0.0)
-    again = LegSeedNetwork.for_chain(chain, low, high)
+    again = leg_seed_weights(chain, low, high)
     assert fitted == []  # loaded, not trained
     poses = np.tile(np.eye(4), (3, 1, 1))
     poses[:, 2, 3] = -0.8
-    np.testing.assert_array_equal(first.guess(poses), again.guess(poses))
-    assert LegSeedNetwork.key(chain, low, high, 1) != LegSeedNetwork.key(chain, low, high, 0)
+    np.testing.assert_array_equal(seed_guess(first, poses), seed_guess(again, poses))
+    assert seed_key(chain, low, high, 1) != seed_key(chain, low, high, 0)
 
 
 def test_learned_and_crouch_seeds_give_the_same_joints_the_learned_in_fewer_steps() -> None:
