@@ -9,9 +9,21 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
-__all__ = ["BaseWrench"]
+__all__ = ["BaseWrench", "openmp_threads"]
 
 _MAX_THREADS = 4  # OpenMP threads per call: past the cores it only adds contention
+
+
+def openmp_threads() -> int:
+    """Threads for an OpenMP call: the cores this process may use, at most ``_MAX_THREADS``, and
+    no more than ``$OMP_NUM_THREADS`` where it is set. Pinocchio's call sets the process's
+    OpenMP thread count, which torch shares: ignoring the variable made every process that
+    had set it to 1 (a test worker beside another) run torch on two threads, 4-6x slower."""
+    limit = len(os.sched_getaffinity(0))
+    setting = os.environ.get("OMP_NUM_THREADS", "")
+    if setting.isdigit() and int(setting) > 0:
+        limit = min(limit, int(setting))
+    return max(1, min(_MAX_THREADS, limit))
 
 
 @dataclass(frozen=True)
@@ -46,7 +58,7 @@ class BaseWrench:
         for j in range(1, model.njoints):
             ids[j] = floating.addJoint(ids[model.parents[j]], model.joints[j], model.jointPlacements[j], model.names[j])
             floating.appendBodyToJoint(ids[j], model.inertias[j], pin.SE3.Identity())
-        threads = max(1, min(_MAX_THREADS, len(os.sched_getaffinity(0))))
+        threads = openmp_threads()
         return cls(model, floating, threads, pin.ModelPool(floating, threads))
 
     def wrench(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:

@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pinocchio as pin
+import pytest
 
-from stairs.robot.base_wrench import BaseWrench
+from stairs.robot.base_wrench import BaseWrench, openmp_threads
 from stairs.robot.model import BipedModel
 from stairs.robot.real_robot import RealRobot
 
@@ -42,3 +47,28 @@ def test_a_floating_robot_gets_its_own_base_wrench_moved_to_the_world() -> None:
         world = data.oMi[1].act(base)  # to world axes, about the world origin
         np.testing.assert_allclose(wrench[i, :3], world.linear, atol=1e-8)
         np.testing.assert_allclose(wrench[i, 3:], world.angular, atol=1e-8)
+
+
+def test_the_parallel_rnea_keeps_to_omp_num_threads(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("OMP_NUM_THREADS", "1")
+    assert openmp_threads() == 1
+    monkeypatch.setenv("OMP_NUM_THREADS", "not a number")
+    assert openmp_threads() == min(4, len(os.sched_getaffinity(0)))
+    monkeypatch.delenv("OMP_NUM_THREADS")
+    assert openmp_threads() == min(4, len(os.sched_getaffinity(0)))
+
+
+def test_a_plan_leaves_torch_on_the_threads_the_environment_gives() -> None:
+    """Pinocchio's call sets the process's OpenMP threads, which torch shares: a plan in a
+    process given one thread must leave torch at one (it had two, and two such processes on two
+    cores ran torch 4x slower)."""
+    probe = (
+        "import torch; from stairs.planning.planner import PlannerConfig, plan; "
+        "plan(PlannerConfig(steps=1, rate_hz=100.0, ik='analytic')); print(torch.get_num_threads())"
+    )
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    done = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, env=env, timeout=300, check=False
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "1"
