@@ -7,9 +7,12 @@ import os
 import subprocess
 import sys
 import sysconfig
+from importlib import metadata
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
+# uv (locked with the dev tools) builds and installs: pip's isolated build and install took 10-25 s.
+UV = str(Path(sys.executable).with_name("uv"))
 
 
 def _run(*command: str | Path, cwd: Path) -> subprocess.CompletedProcess[str]:
@@ -22,12 +25,14 @@ def _run(*command: str | Path, cwd: Path) -> subprocess.CompletedProcess[str]:
 
 
 def test_the_wheel_plans_beside_robot_framework(tmp_path: Path) -> None:
-    _run(sys.executable, "-m", "pip", "wheel", "--no-deps", "--quiet", "-w", tmp_path / "dist", ROOT, cwd=tmp_path)
+    _run(UV, "build", "--wheel", "--quiet", "--out-dir", tmp_path / "dist", ROOT, cwd=tmp_path)
     (wheel,) = (tmp_path / "dist").glob("stairs_descent-*.whl")
     venv = tmp_path / "venv"
-    _run(sys.executable, "-m", "venv", venv, cwd=tmp_path)
+    _run(UV, "venv", "--quiet", "--python", sys.executable, venv, cwd=tmp_path)
     python = venv / "bin" / "python"
-    _run(python, "-m", "pip", "install", "--quiet", "--no-deps", "robotframework", wheel, cwd=tmp_path)
+    # The locked Robot Framework (the dev tools' one), as its own distribution in this venv.
+    framework = f"robotframework=={metadata.version('robotframework')}"
+    _run(UV, "pip", "install", "--quiet", "--python", python, "--no-deps", framework, wheel, cwd=tmp_path)
     # The dependencies (Pinocchio, torch, ...) come from this environment, read-only, with its
     # .pth files (Pinocchio's wheel is found through one); the wheel's own `stairs` comes first.
     site = Path(subprocess.run([python, "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"],
@@ -45,7 +50,7 @@ def test_the_wheel_plans_beside_robot_framework(tmp_path: Path) -> None:
     assert _run(*plan, "--json", tmp_path / "a.json", "--quiet", cwd=tmp_path).stdout == ""
     assert (tmp_path / "a.json").stat().st_size > 0
     # Removing Robot Framework leaves every file of ours.
-    _run(python, "-m", "pip", "uninstall", "--quiet", "--yes", "robotframework", cwd=tmp_path)
+    _run(UV, "pip", "uninstall", "--quiet", "--python", python, "robotframework", cwd=tmp_path)
     _run(*plan, "--json", tmp_path / "b.json", "--quiet", cwd=tmp_path)
     before, after = (json.loads((tmp_path / n).read_text()) for n in ("a.json", "b.json"))
     assert after["plans"] == before["plans"]  # the same plan (the stage timings differ)
