@@ -55,6 +55,19 @@ def pytest_unconfigure(config: pytest.Config) -> None:
         os.environ[_CACHE] = old
 
 
+# Fixtures that plan a real robot (its whole-body IK, and its leg seed networks the first time)
+# or train the paper's per-instant networks: a test using one is slow, whatever its own time.
+_SLOW_FIXTURES = {"neural_plan", "real_plan", "talos", "g1_plan", "box_plan", "box_biped_plan"}
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Mark ``slow`` the tests whose fixtures are (``make test-fast`` leaves them out)."""
+    for item in items:
+        params = getattr(getattr(item, "callspec", None), "params", {})
+        if _SLOW_FIXTURES & set(getattr(item, "fixturenames", ())) or params.get("any_plan") == "neural":
+            item.add_marker(pytest.mark.slow)
+
+
 @pytest.fixture(scope="session")
 def default_config() -> PlannerConfig:
     return PlannerConfig()

@@ -47,6 +47,7 @@ def router(certs: Path) -> Iterator[int]:
         yield port
 
 
+@pytest.mark.slow
 def test_client_with_certificate_gets_plans_from_the_service(router: int, certs: Path, tmp_path: Path) -> None:
     service_config = tmp_path / "service.json5"
     service_config.write_text(_config("service-tls.json5", certs, router))
@@ -69,6 +70,7 @@ def test_client_with_certificate_gets_plans_from_the_service(router: int, certs:
         assert health.stdout == "healthy: replica secure\n"
 
 
+@pytest.mark.slow
 def test_stairs_request_dials_the_endpoint_of_its_config_file(router: int, certs: Path, tmp_path: Path) -> None:
     # docs/deploy.md: ZENOH_CONFIG=client-tls.json5 stairs request. The request must go to the
     # file's TLS endpoint, never in clear text to the built-in tcp/127.0.0.1:7447.

@@ -10,6 +10,10 @@ import sysconfig
 from importlib import metadata
 from pathlib import Path
 
+import pytest
+
+pytestmark = pytest.mark.slow  # every test here plans whole descents or starts processes
+
 ROOT = Path(__file__).resolve().parents[2]
 # uv (locked with the dev tools) builds and installs: pip's isolated build and install took 10-25 s.
 UV = str(Path(sys.executable).with_name("uv"))

@@ -69,6 +69,7 @@ def test_an_unreadable_cache_file_is_retrained_and_replaced(
     assert path.stat().st_size > 100  # replaced by a real archive
 
 
+@pytest.mark.slow
 def test_the_cached_arrays_answer_as_the_trained_torch_network_does() -> None:
     """Numpy evaluates what torch trained: the same float32 guess, to float32 rounding."""
     leg = LegGeometry(0.4, 0.4, 0.12, 0.05)

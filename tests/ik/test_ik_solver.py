@@ -19,6 +19,8 @@ from stairs.planning.planner import plan
 from stairs.planning.request import parse_request
 from tests.planning.test_swing_fit import ENVELOPE_SAMPLE
 
+pytestmark = pytest.mark.slow  # every test here plans whole descents or starts processes
+
 RATE_HZ = 50.0
 # [rad] the most any joint may move between two samples: a turn's jump is 2 pi; the planned
 # joints move at most 0.25 rad per sample (12.3 rad/s, G1's planar knee, measured).
@@ -69,7 +71,6 @@ def envelope(request: pytest.FixtureRequest, box_biped_robot: dict[str, object])
     return request.param, found, (config.robot.parameters.leg(1), config.robot.parameters.leg(2))
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("solver_name", sorted(SOLVERS))
 def test_every_solver_stays_on_one_branch_over_the_envelope(envelope: tuple, solver_name: str) -> None:
     robot, found, legs = envelope

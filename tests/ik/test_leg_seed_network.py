@@ -23,6 +23,7 @@ def _leg(robot: RealRobot, leg: int) -> tuple[LegChain, np.ndarray, np.ndarray, 
     return chain, low, high, crouch[chain.q_index]
 
 
+@pytest.mark.slow
 def test_the_guess_is_near_the_joints_of_held_out_poses_and_far_nearer_than_the_crouch() -> None:
     robot = RealRobot.load("talos_legs")
     chain, low, high, rest = _leg(robot, 0)
@@ -37,6 +38,7 @@ def test_the_guess_is_near_the_joints_of_held_out_poses_and_far_nearer_than_the_
     assert float(np.median(error)) < 0.1 * float(np.median(crouch))
 
 
+@pytest.mark.slow
 def test_the_trained_network_is_read_back_from_the_disk_cache(monkeypatch: pytest.MonkeyPatch) -> None:
     robot = RealRobot.load("talos_legs")
     chain, low, high, _ = _leg(robot, 1)
@@ -54,6 +56,7 @@ def test_the_trained_network_is_read_back_from_the_disk_cache(monkeypatch: pytes
     assert seed_key(chain, low, high, 1) != seed_key(chain, low, high, 0)
 
 
+@pytest.mark.slow
 def test_learned_and_crouch_seeds_give_the_same_joints_the_learned_in_fewer_steps() -> None:
     robot = RealRobot.load("talos_legs")
     n = 400

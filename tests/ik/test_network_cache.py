@@ -33,6 +33,7 @@ def _ask(directory: str, log: str) -> float:
     return float(net.weights[0][0, 0])
 
 
+@pytest.mark.slow
 def test_two_processes_asking_together_train_once_and_get_the_same_network(tmp_path: Path) -> None:
     log = tmp_path / "trained.txt"
     with multiprocessing.get_context("spawn").Pool(2) as pool:

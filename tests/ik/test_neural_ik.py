@@ -30,6 +30,7 @@ def _angles(plan: Plan, leg: int, rows: slice = slice(None)) -> np.ndarray:
     return plan.plans["brachistochrone"].joints[rows, col : col + 2]
 
 
+@pytest.mark.slow
 def test_batched_mode_matches_the_closed_form_on_every_sample(default_plan: Plan, neural_plan: Plan) -> None:
     # The neural plan used BatchedIK for both legs of every strategy; the hip path is the same.
     for name, sp in neural_plan.plans.items():
@@ -129,6 +130,7 @@ def test_a_non_finite_target_is_named_not_solved() -> None:
     assert str(err.value) == "stairs: leg 1 has a non-finite ankle target at sample 1"
 
 
+@pytest.mark.slow
 def test_an_unconverged_instant_is_trained_again_from_its_predecessor(
     default_plan: Plan, monkeypatch: pytest.MonkeyPatch
 ) -> None:

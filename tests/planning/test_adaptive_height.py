@@ -42,6 +42,7 @@ def test_landing_leg_reaches_its_toe_down_ankle_at_the_knee_limit() -> None:
     assert leg.reach_at_knee(KNEE_LIMIT) < leg.reach
 
 
+@pytest.mark.slow
 def test_longer_legs_plan_higher_hips_end_to_end() -> None:
     low = plan(PlannerConfig(strategies=("brachistochrone",), steps=1, rate_hz=100.0))
     tall = plan(

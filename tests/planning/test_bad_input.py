@@ -113,6 +113,7 @@ def test_rise_the_leg_cannot_reach() -> None:
     assert "below the squat limit 0.4000 m" in err.reason
 
 
+@pytest.mark.slow
 def test_steep_stairs_plan_the_brachistochrone_that_ends_before_its_bottom() -> None:
     # dx/dz = 1.47 < pi/2: the paper's arc (horizontal at its end) does not exist; the cycloid
     # from its cusp does.
@@ -123,12 +124,14 @@ def test_steep_stairs_plan_the_brachistochrone_that_ends_before_its_bottom() -> 
     assert 0.0 < curve["theta_end"] < math.pi
 
 
+@pytest.mark.slow
 def test_a_rise_the_arc_cannot_descend_is_refused_with_the_numbers() -> None:
     err = _fail({"stairs": {"rise": 0.30}, "strategies": ["circular"]})
     assert err.field == "stairs"
     assert err.reason.startswith("circular: the hip descends 0.3000 m over 0.2900 m")
 
 
+@pytest.mark.slow
 def test_stairs_where_no_swing_clears_the_nosing() -> None:
     # A 0.20 m tread under a 0.24 m rise (outside the building-code envelope): no theta_c0 and
     # cycloid radius keep the paper's foot (0.17 m, toe down at theta_b) 1 cm from the nosing it
@@ -241,6 +244,7 @@ _KEYS = ["id", "robot", "stairs", "strategies", "timing", "foot", "rate_hz", "ik
 _REQUEST = st.recursive(_JSON, lambda inner: st.dictionaries(st.sampled_from(_KEYS), inner, max_size=5), max_leaves=25)
 
 
+@pytest.mark.slow
 @given(_REQUEST)
 @settings(max_examples=300, deadline=None)
 def test_any_json_is_a_request_or_a_request_error(data: Any) -> None:

@@ -268,6 +268,7 @@ def test_the_returned_configuration_gives_the_returned_multibody_zmp_to_anyone(b
     assert doc["balance"]["evaluations"] >= 2
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("robot", "strategy", "stairs"),
     [
@@ -335,6 +336,7 @@ def test_a_balance_that_needs_a_lower_rest_lowers_it_and_keeps_every_knee_bent()
     assert float(np.min(np.abs(balanced.joints[:, [1, 3]]))) >= KNEE_LIMIT - 1e-6
 
 
+@pytest.mark.slow
 def test_a_one_mass_plan_the_legs_cannot_follow_is_refused_in_the_whole_body_iks_words(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:

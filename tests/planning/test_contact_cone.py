@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from stairs.planning.contact_cone import cone_slack, contact_points
 from stairs.planning.contact_forces import FRICTION, ContactForces
@@ -30,6 +31,7 @@ def test_the_exact_cone_test_tells_a_standing_robot_from_one_outside_its_feet() 
     assert in_cone(gap, upper + lower, FRICTION)
 
 
+@pytest.mark.slow
 def test_the_planners_cone_agrees_with_the_exact_test_where_feet_stand_on_two_treads() -> None:
     """TALOS's one-mass plan (its full model's ZMP leaves its feet): the planner's vectorised
     cone test (the faces of the cone) and the test helper's (Caratheodory's least squares) give
@@ -89,6 +91,7 @@ def test_the_planners_faces_give_the_same_verdicts_on_the_same_cases() -> None:
     assert single[0] == -np.inf  # one contact: a wedge, no faces
 
 
+@pytest.mark.slow
 def test_the_contacts_are_the_exact_tests_at_every_sample() -> None:
     """The planner's contact points (vectorised) against the test helper's, at every sample of
     the paper robot's plan (its feet turn about S) and of TALOS's (flat, with a heel)."""

@@ -72,6 +72,7 @@ def test_the_refusal_names_the_worst_sample_of_the_first_bound_broken() -> None:
     assert (broken.constraint, broken.index) == ("normal load", 1)
 
 
+@pytest.mark.slow
 def test_a_one_mass_plan_that_drops_its_hip_too_fast_is_answered_with_the_warning() -> None:
     result = plan(parse_request({**DROPPING, "balance": "lipm"}).to_config())
     metrics = result.plans["brachistochrone"].metrics

@@ -30,6 +30,7 @@ def _feet(foot: FootParameters) -> tuple[np.ndarray, FeetTrajectory]:
     return t, FeetTrajectory.plan(t, steps, stairs, (LEG, LEG), foot, TIMING)
 
 
+@pytest.mark.slow
 def test_a_rigid_foot_is_flat_at_rest_and_on_its_toe_tip_while_it_turns() -> None:
     t, feet = _feet(RIGID)
     # Leg 2 lifts off in step 2, from t3 to t3 + t2, and lands in the first t2 of step 3.
@@ -46,6 +47,7 @@ def test_a_rigid_foot_is_flat_at_rest_and_on_its_toe_tip_while_it_turns() -> Non
     np.testing.assert_array_equal(feet.sole, feet.toe)  # one rigid body
 
 
+@pytest.mark.slow
 def test_a_rigid_foot_names_its_turns_about_the_toe_tip() -> None:
     _, rigid = _feet(RIGID)
     _, paper = _feet(FootParameters())
@@ -61,6 +63,7 @@ def test_a_rigid_foot_names_its_turns_about_the_toe_tip() -> None:
     assert sum("about S" in e.name for e in paper.events) == 2 * len(paper.swings)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["toe-foot", "rigid", "held"])
 @pytest.mark.parametrize(("rise", "tread"), [(0.17, 0.29), (0.15, 0.30), (0.12, 0.34)])
 def test_the_feet_have_no_acceleration_jump_at_any_knot(rise: float, tread: float, kind: str) -> None:
@@ -88,6 +91,7 @@ def test_the_feet_have_no_acceleration_jump_at_any_knot(rise: float, tread: floa
         assert np.all(jump <= 1e-3 * largest), (event, jump, largest)
 
 
+@pytest.mark.slow
 def test_a_held_rigid_foot_stays_flat_then_rolls_and_lands_at_its_own_pitch() -> None:
     t, feet = _feet(HELD)
     tau = t - TIMING.t3  # leg 2 lifts off in step 2 and lands at the start of step 3
@@ -126,6 +130,7 @@ def _support(feet: FeetTrajectory) -> tuple[np.ndarray, np.ndarray]:
     return support_interval(points, feet.contact, heel=0.06)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("foot", [RIGID, HELD])
 def test_with_a_heel_hold_the_support_holds_both_sides_of_the_rear_toe_while_the_front_foot_lands(
     foot: FootParameters,

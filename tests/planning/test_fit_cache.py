@@ -33,6 +33,7 @@ def _config() -> PlannerConfig:
     return PlannerConfig(rise=0.20, tread=0.22, steps=2, rate_hz=100.0, strategies=("circular",))
 
 
+@pytest.mark.slow
 def test_a_fit_read_back_plans_the_same_descent_bit_for_bit(empty_cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     first = plan(_config())
     files = sorted(empty_cache.glob("*.json"))
@@ -70,6 +71,7 @@ def test_the_key_names_every_input_and_the_code(monkeypatch: pytest.MonkeyPatch)
     assert FitCache.key(*inputs) != key
 
 
+@pytest.mark.slow
 def test_an_unreadable_fit_is_solved_again_and_replaced(empty_cache: Path, caplog: pytest.LogCaptureFixture) -> None:
     first = plan(_config())
     for path in empty_cache.glob("*.json"):
@@ -83,6 +85,7 @@ def test_an_unreadable_fit_is_solved_again_and_replaced(empty_cache: Path, caplo
     )
 
 
+@pytest.mark.slow
 def test_the_fits_keep_their_bound(empty_cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(fit_cache, "MAX_FILES", 2)
     for rise in (0.12, 0.14, 0.16):

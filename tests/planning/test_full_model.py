@@ -107,6 +107,7 @@ def _real(plan: Plan) -> RealRobot:
     return plan.robot
 
 
+@pytest.mark.slow
 def test_each_plannable_robot_plans_the_default_stairs(real_plan: Plan) -> None:
     from stairs.planning.feet import TOE_PIVOT
 
@@ -125,6 +126,7 @@ def test_each_plannable_robot_plans_the_default_stairs(real_plan: Plan) -> None:
     )
 
 
+@pytest.mark.slow
 def test_forward_kinematics_of_the_real_joints_reaches_the_planned_feet(real_plan: Plan) -> None:
 
     robot = _real(real_plan)
@@ -194,6 +196,7 @@ def test_static_real_pose_zmp_is_the_com_projection() -> None:
     np.testing.assert_allclose(zmp, expected[0], atol=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["g1", "romeo"])
 def test_robots_whose_ankles_cannot_rest_on_these_stairs_are_refused_with_the_reason(name: str) -> None:
     from stairs.exceptions import RestPoseInfeasible
@@ -254,6 +257,7 @@ def test_the_real_broad_phase_bound_holds_and_keeps_every_near_sample(real_plan:
             np.testing.assert_array_equal(checked, near)
 
 
+@pytest.mark.slow
 def test_a_landing_pitch_too_large_for_talos_is_refused_at_its_plantar_flexion_limit() -> None:
     from stairs.exceptions import Unbalanced
     from stairs.planning.planner import plan

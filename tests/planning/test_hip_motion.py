@@ -39,6 +39,7 @@ CONFIGS = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("robot", list(CONFIGS))
 @pytest.mark.parametrize("name", list(STRATEGIES))
 def test_the_hip_has_no_acceleration_jump_at_any_knot(robot: str, name: str) -> None:

@@ -75,6 +75,7 @@ def test_the_paper_robot_has_no_ankle_limits() -> None:
         limits.ankle(p.plans["circular"].points["H"][:, 0])
 
 
+@pytest.mark.slow
 def test_a_hip_path_that_asks_an_ankle_past_its_joint_is_one_the_whole_body_ik_cannot_follow() -> None:
     # The balance skips the whole-body IK on such a path (the lower rests it tries): sound
     # only if the IK indeed fails there (the IK names the first leg it fails, ankle_passed

@@ -31,6 +31,7 @@ def test_a_flat_real_foot_supports_from_its_heel_the_paper_foot_from_its_ankle()
     np.testing.assert_allclose(hi, 0.44)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "request_data",
     [

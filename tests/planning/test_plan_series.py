@@ -30,6 +30,7 @@ def _render(data: dict[str, object], result: Plan, fmt: str) -> dict[str, dict[s
     return render(writers, request, result)[0]
 
 
+@pytest.mark.slow
 def test_arrow_and_json_hold_the_same_series_bit_for_bit(box_plan: tuple[dict[str, object], Plan]) -> None:
     data, result = box_plan
     arrow = read_series(_render(data, result, "arrow")["arrow"][""])

@@ -34,6 +34,7 @@ def test_every_strategy_is_planned_in_order(default_plan: Plan) -> None:
         np.testing.assert_allclose(np.diff(sp.t), 1e-3)
 
 
+@pytest.mark.slow
 def test_points_are_forward_kinematics_of_the_joints(any_plan: Plan) -> None:
     p = any_plan.robot.parameters
     for sp in _each(any_plan):
@@ -51,6 +52,7 @@ def test_points_are_forward_kinematics_of_the_joints(any_plan: Plan) -> None:
         np.testing.assert_allclose(sp.points["U"] - hip, np.tile([0.0, p.l5], (hip.shape[0], 1)), atol=1e-12)
 
 
+@pytest.mark.slow
 def test_link_lengths_stay_constant(any_plan: Plan) -> None:
     p = any_plan.robot.parameters
     pairs = {("H", "K1"): p.l1, ("K1", "A1"): p.l2, ("A1", "S1"): p.l6, ("S1", "T1"): p.l7,
@@ -197,6 +199,7 @@ _SHORT_TREADS = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "r
                  "stairs": {"rise": 0.17, "tread": 0.25}}  # fmt: skip
 
 
+@pytest.mark.slow
 def test_a_refused_lift_off_pitch_gives_way_to_the_first_alternative_that_plans() -> None:
     """TALOS on 0.17 x 0.25 m: at its 0.6 rad lift-off a heel enters the stairs (coal); left to
     the robot, the lift-off pitch becomes its first alternative (0.9 rad), and the plan says so
@@ -228,6 +231,7 @@ def test_a_refused_lift_off_pitch_gives_way_to_the_first_alternative_that_plans(
     assert doc["request"]["foot"]["theta_b_alternatives"] == [0.9, 0.75]
 
 
+@pytest.mark.slow
 def test_where_every_lift_off_pitch_is_refused_the_refusal_is_the_asked_ones_naming_the_others() -> None:
     from stairs.exceptions import InfeasiblePlan
     from stairs.planning.request import parse_request
@@ -258,6 +262,7 @@ def test_where_every_lift_off_pitch_is_refused_the_refusal_is_the_asked_ones_nam
     )
 
 
+@pytest.mark.slow
 def test_g1s_pitched_landing_gives_way_to_its_flat_one_on_its_default_stairs() -> None:
     """G1's own landing pitch (0.3 rad) leaves it no rest pose on the default stairs (IPOPT's
     proof, tests/planning/test_rest_pose.py); its own alternative, landing flat, plans them

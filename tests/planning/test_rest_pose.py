@@ -146,6 +146,7 @@ def test_stairs_no_rest_pose_fits_are_refused_with_the_optimisers_proof(name: st
     assert not np.any(_meets_the_rest(config, f, h))
 
 
+@pytest.mark.slow
 def test_the_planner_starts_from_the_held_rest_pose() -> None:
     from stairs.planning.planner import plan
 

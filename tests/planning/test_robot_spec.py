@@ -21,6 +21,7 @@ def _refused(data: dict[str, object]) -> RequestError:
     return err.value
 
 
+@pytest.mark.slow
 def test_the_robot_is_resolved_once_per_request(
     box_biped_robot: dict[str, object], monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -94,6 +95,7 @@ def test_a_urdf_too_long_for_a_request_is_a_schema_error(box_biped_robot: dict[s
     assert err.reason.startswith("String should have at most 262144 characters")
 
 
+@pytest.mark.slow
 def test_a_urdf_robot_plans_and_says_what_was_left_out(box_biped_robot: dict[str, object]) -> None:
     text = str(box_biped_robot["urdf"]).replace(
         '<cylinder radius="0.03" length="0.36"/>', '<mesh filename="package://box/shank.stl"/>'

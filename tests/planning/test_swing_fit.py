@@ -93,6 +93,7 @@ def _clear_inside(path: SwingPath, stairs: Stairs, ignore: np.ndarray) -> float:
 TURNING = FootParameters(theta_a=0.0, theta_b=0.9, rigid=True, theta_l=0.1, heel_hold=0.2)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("foot", [CONFIG.foot, TURNING], ids=["toe-foot", "turning rigid foot"])
 def test_the_clearance_bounds_the_whole_swing_not_only_its_samples(foot: FootParameters) -> None:
     """A shape on a refused steep stair whose 301 samples all keep 1 cm while its ankle cuts the
@@ -149,6 +150,7 @@ ENVELOPE_SAMPLE = [
 ]  # fmt: skip
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("rise", "tread"), ENVELOPE_SAMPLE)
 def test_envelope_stairs_plan_every_strategy_with_the_foot_a_centimetre_clear(rise: float, tread: float) -> None:
     result = plan(PlannerConfig(rise=rise, tread=tread, rate_hz=100.0))
@@ -171,6 +173,7 @@ def test_envelope_stairs_plan_every_strategy_with_the_foot_a_centimetre_clear(ri
                     assert np.all(point[:, 1] >= stairs.surface(point[:, 0]) - 1e-9)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("rise", "tread"), [(0.10, 0.36), (0.17, 0.29), (0.19, 0.26), (0.22, 0.26)])
 def test_a_shorter_robot_plans_the_envelope(rise: float, tread: float) -> None:
     short = PaperRobot(BipedParameters(**{f"l{i}": 0.8 * getattr(BipedParameters(), f"l{i}") for i in range(1, 10)}))
@@ -178,6 +181,7 @@ def test_a_shorter_robot_plans_the_envelope(rise: float, tread: float) -> None:
     assert all(sp.metrics.min_foot_clearance >= CLEARANCE_MARGIN - 1e-6 for sp in result.plans.values())
 
 
+@pytest.mark.slow
 def test_a_taller_robot_plans_where_its_feet_fit_and_is_told_why_elsewhere() -> None:
     tall = PaperRobot(BipedParameters(**{f"l{i}": 1.25 * getattr(BipedParameters(), f"l{i}") for i in range(1, 10)}))
     result = plan(PlannerConfig(robot=tall, rise=0.17, tread=0.29, rate_hz=100.0))

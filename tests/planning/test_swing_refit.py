@@ -149,6 +149,7 @@ def test_a_refitted_swings_pitch_joins_its_lift_off_and_landing_c2() -> None:
     assert jerks[1][1] < 1.1 * jerks[0][1], jerks
 
 
+@pytest.mark.slow
 def test_where_no_shape_holds_the_leg_the_swing_stays_and_the_refusal_says_so() -> None:
     # G1 at a shallow lift-off pitch (its own until 2026-12-16) under the paper's hip, lowered
     # from the step's start: the step-over swing finds no room (and the rear ankle fails first,

@@ -237,6 +237,7 @@ def test_a_robot_without_its_mass_measured_has_no_bound() -> None:
         weight_transfer(0.17, 0.29, replace(g, mass=None), 0.0, BALANCE_MARGIN)
 
 
+@pytest.mark.slow
 def test_g1s_balance_refusal_says_the_weight_cannot_be_handed_over() -> None:
     from stairs.planning.planner import plan
 

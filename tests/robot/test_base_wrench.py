@@ -58,6 +58,7 @@ def test_the_parallel_rnea_keeps_to_omp_num_threads(monkeypatch: pytest.MonkeyPa
     assert openmp_threads() == min(4, len(os.sched_getaffinity(0)))
 
 
+@pytest.mark.slow
 def test_a_plan_leaves_torch_on_the_threads_the_environment_gives() -> None:
     """Pinocchio's call sets the process's OpenMP threads, which torch shares: a plan in a
     process given one thread must leave torch at one (it had two, and two such processes on two

@@ -43,6 +43,7 @@ def test_the_chain_reproduces_pinocchio_frames_and_joint_axes(name: str) -> None
             np.testing.assert_allclose(jac[:3].T, np.cross(axes[i], position[i] - origins[i]), atol=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["talos_legs", "g1"])
 def test_reaches_sole_poses_like_the_sequential_solver(name: str) -> None:
     robot = RealRobot.load(name)
@@ -58,6 +59,7 @@ def test_reaches_sole_poses_like_the_sequential_solver(name: str) -> None:
     assert int(sol.iterations.max()) <= 20
 
 
+@pytest.mark.slow
 def test_an_unreachable_sole_is_named_like_the_sequential_solver_names_it() -> None:
     robot = RealRobot.load("talos_legs")
     _, base, soles = _trajectory(robot, 3)
@@ -69,6 +71,7 @@ def test_an_unreachable_sole_is_named_like_the_sequential_solver_names_it() -> N
     assert "at or beyond their limits: leg_right_4_joint (0.000 rad, limits [0.000, 2.618])" in str(err.value)
 
 
+@pytest.mark.slow
 def test_the_human_plan_is_solved_from_neighbours_where_the_crouch_fails(monkeypatch: pytest.MonkeyPatch) -> None:
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request

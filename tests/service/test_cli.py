@@ -19,6 +19,7 @@ from stairs.service.cli import main
 FAST = ["--steps", "1", "--rate", "100"]
 
 
+@pytest.mark.slow
 def test_plan_with_format_arrow_writes_the_series_beside_the_json(tmp_path: Path) -> None:
     from stairs.planning.plan_series import read_series
 
@@ -37,6 +38,7 @@ def test_plan_with_format_arrow_writes_the_series_beside_the_json(tmp_path: Path
     assert [p.name for p in (tmp_path / "only").iterdir()] == ["s.arrow"]
 
 
+@pytest.mark.slow
 def test_plan_writes_json_recording_and_plots(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["plan", *FAST, "--out", str(tmp_path)]) == 0
     printed = capsys.readouterr().out
@@ -129,6 +131,7 @@ def test_errors_exit_2_or_3_with_message_and_write_nothing(
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_console_script_is_installed(tmp_path: Path) -> None:
     exe = shutil.which("stairs")
     if exe is None:
@@ -161,6 +164,7 @@ def test_unreachable_service_and_busy_port_are_errors_not_tracebacks(capsys: pyt
     )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("solver", "accuracy"), [("neural", 1e-5), ("neural-amortised", 1e-9)])
 def test_plan_with_a_neural_solver_reports_its_iterations_and_residuals(
     tmp_path: Path, solver: str, accuracy: float
@@ -199,6 +203,7 @@ def test_robots_lists_every_robot_with_its_derived_geometry(capsys: pytest.Captu
     assert talos[2:4] == ["0.380", "0.325"]  # thigh and shank of TALOS, from its URDF
 
 
+@pytest.mark.slow
 def test_a_real_robot_the_gait_does_not_fit_is_an_error_not_a_traceback(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -212,6 +217,7 @@ def test_a_real_robot_the_gait_does_not_fit_is_an_error_not_a_traceback(
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_a_real_robot_plans_from_the_cli_with_its_meshes_and_plots(tmp_path: Path) -> None:
     assert main(["plan", *FAST, "--strategy", "circular", "--plots", str(tmp_path / "paper")]) == 0
     out, rrd, figures = tmp_path / "plan.json", tmp_path / "plan.rrd", tmp_path / "figures"
@@ -227,6 +233,7 @@ def test_a_real_robot_plans_from_the_cli_with_its_meshes_and_plots(tmp_path: Pat
     assert rrd.stat().st_size > 1_000_000  # the human's meshes are in it
 
 
+@pytest.mark.slow
 def test_a_robot_from_a_urdf_file_plans_from_the_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     from tests.conftest import EXAMPLES
 

@@ -58,6 +58,7 @@ def _run(jobs: list[dict[str, Any]], workers: int) -> tuple[dict[int, Any], dict
         dispatcher.close()
 
 
+@pytest.mark.slow
 def test_a_crash_fails_only_its_own_job_after_one_retry() -> None:
     # Job 0 kills its worker every time; jobs 1-5 run beside it and queue behind it.
     jobs = [{"n": 0, "die": True}] + [{"n": n, "sleep": 0.2} for n in range(1, 6)]
@@ -69,6 +70,7 @@ def test_a_crash_fails_only_its_own_job_after_one_retry() -> None:
     assert stats == {"queued": 0, "running": 0, "worker_restarts": 2}
 
 
+@pytest.mark.slow
 def test_a_job_whose_worker_died_once_is_planned_again(tmp_path: Path) -> None:
     marker = str(tmp_path / "died")
     outcomes, stats = _run([{"n": 7, "die_once": marker}, {"n": 8, "sleep": 0.5}], workers=1)

@@ -18,6 +18,8 @@ from tests.service.zenoh_helpers import (
     wait_for_replicas,
 )
 
+pytestmark = pytest.mark.slow  # every test here plans whole descents or starts processes
+
 DEPLOY = Path(__file__).resolve().parents[2] / "deploy" / "zenoh"
 LOOPBACK = "0100007F"  # 127.0.0.1 as /proc/net/tcp writes it
 

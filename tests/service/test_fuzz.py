@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import pytest
+
 from benchmark.fuzz_service import campaign
+
+pytestmark = pytest.mark.slow  # every test here plans whole descents or starts processes
 
 
 def test_fuzzed_input_kill_and_term_lose_nothing_and_crash_nothing() -> None:

@@ -256,6 +256,7 @@ def test_meshes_rerun_cannot_open_are_listed_not_dropped() -> None:
     assert stream.read() is not None
 
 
+@pytest.mark.slow
 def test_a_urdf_robot_shows_through_its_own_urdf_on_a_moving_base(box_biped_plan: Plan, tmp_path: Path) -> None:
     path = tmp_path / "box.rrd"
     path.write_bytes(build_recording(box_biped_plan))

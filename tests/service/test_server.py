@@ -9,6 +9,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -55,6 +56,7 @@ def _verify_rrd(data: bytes, tmp_path: Path) -> None:
     assert run.returncode == 0, run.stderr
 
 
+@pytest.mark.slow
 def test_service_equals_in_process_and_streams_in_order(tmp_path: Path) -> None:
     port = free_port()
     with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "solo", "--workers", "1"), client_session(port) as s:
@@ -77,6 +79,7 @@ def test_service_equals_in_process_and_streams_in_order(tmp_path: Path) -> None:
         _verify_rrd(recording.payload.to_bytes(), tmp_path)
 
 
+@pytest.mark.slow
 def test_an_arrow_request_streams_its_series_as_their_own_reply(tmp_path: Path) -> None:
     from stairs.planning.plan_series import read_series
     from stairs.service.cli import main
@@ -112,6 +115,7 @@ def test_an_arrow_request_streams_its_series_as_their_own_reply(tmp_path: Path) 
             np.testing.assert_array_equal(got[name]["support_x.max"], sp.support[1])
 
 
+@pytest.mark.slow
 def test_neural_ik_in_the_service_equals_in_process() -> None:
     # Workers are spawned processes: torch loads there, and the seed makes them agree exactly.
     port = free_port()
@@ -129,6 +133,7 @@ def test_neural_ik_in_the_service_equals_in_process() -> None:
     assert got["metrics"] == ref.plans["circular"].metrics.as_dict()
 
 
+@pytest.mark.slow
 def test_large_recording_and_default_consolidation(tmp_path: Path) -> None:
     port = free_port()
     with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "big", "--workers", "1"), client_session(port) as s:
@@ -146,6 +151,15 @@ def test_large_recording_and_default_consolidation(tmp_path: Path) -> None:
         assert set(doc["plans"]) == {"brachistochrone", "circular", "virtual_slope"}
 
 
+@pytest.fixture(scope="module")
+def errors_session() -> Iterator[zenoh.Session]:
+    """One replica for every bad input below: each must leave it serving the next."""
+    port = free_port()
+    with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "errs", "--workers", "1"), client_session(port) as s:
+        yield s
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("payload", "code", "field", "message"),
     [
@@ -164,28 +178,31 @@ def test_large_recording_and_default_consolidation(tmp_path: Path) -> None:
     ],
 )  # fmt: skip
 def test_bad_input_gets_its_error_and_service_keeps_serving(
-    payload: object, code: str, field: str | None, message: str | None
+    errors_session: zenoh.Session, payload: object, code: str, field: str | None, message: str | None
 ) -> None:
-    port = free_port()
-    with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "errs", "--workers", "1"), client_session(port) as s:
-        replies = ask(s, "stairs/plan", payload)
-        # Errors found when planning (infeasible) follow the "accepted" progress reply; the
-        # error is always the last reply, so a default-consolidation client sees it.
-        *before, last = replies
-        assert [json.loads(r.ok.payload.to_bytes())["stage"] for r in before] == (
-            ["accepted"] if code == "infeasible" else []
-        )
-        assert last.err is not None
-        body = json.loads(last.err.payload.to_bytes())
-        assert (body["code"], body["field"]) == (code, field)
-        if message is not None:
-            assert body["message"] == message
-        info = json.loads(next(iter(s.get("stairs/info", timeout=10))).ok.payload.to_bytes())
-        assert info["replica"] == "errs"
-        assert info["in_flight"] == 0
-        assert info["strategies"] == ["brachistochrone", "circular", "virtual_slope"]
+    s = errors_session
+    replies = ask(s, "stairs/plan", payload)
+    # Errors found when planning (infeasible) follow the "accepted" progress reply; the
+    # error is always the last reply, so a default-consolidation client sees it.
+    *before, last = replies
+    assert [json.loads(r.ok.payload.to_bytes())["stage"] for r in before] == (
+        ["accepted"] if code == "infeasible" else []
+    )
+    assert last.err is not None
+    body = json.loads(last.err.payload.to_bytes())
+    assert (body["code"], body["field"]) == (code, field)
+    if message is not None:
+        assert body["message"] == message
+    info = json.loads(next(iter(s.get("stairs/info", timeout=10))).ok.payload.to_bytes())
+    assert info["replica"] == "errs"
+    assert info["in_flight"] == 0
+    assert info["strategies"] == ["brachistochrone", "circular", "virtual_slope"]
+    # And it still plans.
+    with PlanClient(s) as client:
+        assert client.plan({**SMALL, "strategies": ["circular"], "rate_hz": 50}).result["final"] is True
 
 
+@pytest.mark.slow
 def test_overload_is_immediate_and_the_client_backs_off_until_a_slot_frees() -> None:
     port = free_port()
     with (
@@ -215,6 +232,7 @@ def _alpha_busy(s: zenoh.Session) -> bool:
     return False
 
 
+@pytest.mark.slow
 def test_two_replicas_share_the_load_and_survive_a_kill() -> None:
     port = free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
@@ -263,6 +281,7 @@ def test_two_replicas_share_the_load_and_survive_a_kill() -> None:
         client.close()
 
 
+@pytest.mark.slow
 def test_no_replica_is_a_failure_not_silence() -> None:
     port = free_port()
     with (
@@ -274,6 +293,7 @@ def test_no_replica_is_a_failure_not_silence() -> None:
         client.plan(SMALL)
 
 
+@pytest.mark.slow
 def test_workers_end_with_a_killed_replica() -> None:
     port = free_port()
     with replica("--listen", f"tcp/127.0.0.1:{port}", "--replica", "orphans", "--workers", "2") as r:
@@ -287,6 +307,7 @@ def test_workers_end_with_a_killed_replica() -> None:
         assert not [w for w in workers if Path(f"/proc/{w}").exists()]
 
 
+@pytest.mark.slow
 def test_a_real_robot_plans_in_the_service_as_in_process(tmp_path: Path, box_biped_robot: dict[str, object]) -> None:
     from stairs.planning.request import parse_request
 

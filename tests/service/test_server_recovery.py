@@ -29,6 +29,8 @@ from tests.service.zenoh_helpers import (
     worker_pids,
 )
 
+pytestmark = pytest.mark.slow  # every test here plans whole descents or starts processes
+
 SMALL = {"stairs": {"steps": 1}, "rate_hz": 100}
 
 

@@ -19,6 +19,7 @@ def small_plan():  # type: ignore[no-untyped-def]
     return plan(REQUEST.to_config())
 
 
+@pytest.mark.slow
 def test_every_writer_renders_and_json_comes_last_with_the_others_times(small_plan) -> None:  # type: ignore[no-untyped-def]
     outputs, timing = render([JsonWriter(final=True), PlotsWriter(), RerunWriter()], REQUEST, small_plan)
     assert set(outputs) == {"json", "plots", "recording"}
