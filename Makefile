@@ -16,11 +16,14 @@ export UV_PROJECT_ENVIRONMENT := $(abspath $(VENV))
 
 # uv comes from its own hash-pinned file (deploy/uv.txt, written by `make lock` from the lock),
 # then installs the lock: --locked refuses a lock that no longer matches pyproject.toml, and
-# sync removes whatever the lock does not hold.
+# sync removes whatever the lock does not hold. Bytecode is compiled at install, ours too: the
+# planner's imports take 0.6 s from bytecode, 1.7-2.2 s compiling their sources (which every
+# process does where PYTHONDONTWRITEBYTECODE is set, as on this machine; measured).
 $(BIN)/stairs: pyproject.toml uv.lock deploy/uv.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --require-hashes --no-deps -r deploy/uv.txt
-	$(BIN)/uv sync --quiet --locked --extra test
+	$(BIN)/uv sync --quiet --locked --extra test --compile-bytecode
+	$(BIN)/python -m compileall -q stairs
 	touch $@
 
 install: $(BIN)/stairs

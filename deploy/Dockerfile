@@ -20,13 +20,13 @@ COPY deploy/zenoh/service.json5 /etc/stairs/zenoh.json5
 
 # The image holds exactly uv.lock, as `make install` does, less the development tools: uv comes
 # hash-pinned from deploy/uv.txt into a venv of its own (removed after), --locked refuses a lock
-# that does not match pyproject.toml. A virtual environment works on both the official Python
-# image and a plain Debian base.
+# that does not match pyproject.toml; bytecode compiled once here, not by every start. A virtual
+# environment works on both the official Python image and a plain Debian base.
 RUN python3 -m venv /opt/uv \
     && /opt/uv/bin/pip install --no-cache-dir --require-hashes --no-deps -r deploy/uv.txt \
     && python3 -m venv /opt/stairs/venv \
     && env ${PIP_CERT:+SSL_CERT_FILE=$PIP_CERT} UV_PROJECT_ENVIRONMENT=/opt/stairs/venv \
-       /opt/uv/bin/uv sync --locked --no-dev --no-editable --no-cache --quiet \
+       /opt/uv/bin/uv sync --locked --no-dev --no-editable --no-cache --compile-bytecode --quiet \
     && rm -rf /opt/uv \
     && groupadd --system --gid 10001 stairs && useradd --system --uid 10001 --gid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin stairs \
     && mkdir -p /var/cache/stairs && chown 10001:10001 /var/cache/stairs
