@@ -69,21 +69,21 @@ def test_an_unreadable_cache_file_is_retrained_and_replaced(
     assert path.stat().st_size > 100  # replaced by a real archive
 
 
-@pytest.mark.slow
-def test_the_cached_arrays_answer_as_the_trained_torch_network_does() -> None:
-    """Numpy evaluates what torch trained: the same float32 guess, to float32 rounding."""
+def test_the_cached_arrays_answer_as_the_torch_network_does() -> None:
+    """Numpy evaluates what torch holds: the same float32 guess, to float32 rounding (any
+    weights tell a wrong layer, order or offset; these are torch's own random ones), and an
+    archive read back answers bit for bit."""
     leg = LegGeometry(0.4, 0.4, 0.12, 0.05)
+    torch.manual_seed(3)
     net = WorkspaceNetwork(leg)
-    net.fit(0)
     targets = net.sample_targets(2000, torch.Generator().manual_seed(5))
     with torch.no_grad():
         expected = net(targets).numpy()
     weights = net.weights()
-    np.testing.assert_allclose(weights(features(targets.double().numpy(), leg)), expected, rtol=0.0, atol=2e-6)
+    inputs = features(targets.double().numpy(), leg)
+    np.testing.assert_allclose(weights(inputs), expected, rtol=0.0, atol=2e-6)
     again = type(weights).from_bytes(weights.to_bytes())
-    np.testing.assert_array_equal(
-        again(features(targets.double().numpy(), leg)), weights(features(targets.double().numpy(), leg))
-    )
+    np.testing.assert_array_equal(again(inputs), weights(inputs))
 
 
 def test_a_plan_from_a_cached_network_imports_no_torch(default_plan: Plan) -> None:

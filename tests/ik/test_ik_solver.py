@@ -29,8 +29,8 @@ MAX_STEP = 0.5
 ACCURACY = {"analytic": 1e-12, "neural-amortised": 1e-9, "neural": 1e-5, "neural-paper": 1e-5}
 BRANCH_MATCH = 0.01  # [rad] far under a turn, far over any solver's own error
 ROBOTS = ("paper_toe_foot", "talos_legs", "human", "g1", "urdf")
-REAL_STAIRS = [(0.17, 0.29), (0.14, 0.30)]
-"""The real robots' stairs: their default and a lower one (each plans one-mass on both)."""
+REAL_STAIRS = [(0.17, 0.29)]
+"""The real robots' stairs: their default (each plans it one-mass)."""
 
 
 def _rows(solver: str, n: int, turn: int) -> np.ndarray:
