@@ -12,6 +12,7 @@ import fcntl
 import logging
 import os
 import tempfile
+import time
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +20,8 @@ from pathlib import Path
 __all__ = ["DiskStore", "cache_dir"]
 
 _log = logging.getLogger(__name__)
+
+_STALE_S = 3600.0  # [s] a temporary or lock file this old is left over, not in use
 
 
 def cache_dir() -> Path:
@@ -91,7 +94,10 @@ class DiskStore:
         self.evict(keep=key)
 
     def evict(self, keep: str | None = None) -> list[Path]:
-        """Remove the least recently used files past the bounds (never ``keep``); the removed ones."""
+        """Remove the least recently used files past the bounds (never ``keep``), and the
+        temporary and lock files left an hour ago or more (by a writer killed mid-write, by keys
+        evicted since); the value files removed. A file this process may not remove (a cache
+        shared read-only) is left."""
         files = []
         for p in self.directory.glob(f"*{self.suffix}"):
             try:
@@ -107,11 +113,24 @@ class DiskStore:
                 break
             if p.name == f"{keep}{self.suffix}":
                 continue
-            p.unlink(missing_ok=True)
-            self._lock_path(p.name[: -len(self.suffix)]).unlink(missing_ok=True)
-            removed.append(p)
+            with contextlib.suppress(OSError):
+                p.unlink(missing_ok=True)
+                removed.append(p)
             count, size = count - 1, size - nbytes
+        self._sweep(time.time() - _STALE_S)
         return removed
+
+    def _sweep(self, before: float) -> None:
+        """Remove temporary files and lock files (whose value is gone) last touched before
+        ``before`` [s since the epoch]: no writer or trainer holds one that long."""
+        for pattern in ("*.tmp", "*.lock"):
+            for p in self.directory.glob(pattern):
+                with contextlib.suppress(OSError):
+                    if p.stat().st_mtime >= before:
+                        continue
+                    if p.suffix == ".lock" and self.path(p.stem).exists():
+                        continue
+                    p.unlink()
 
     def _lock_path(self, key: str) -> Path:
         return self.directory / f"{key}.lock"
@@ -130,6 +149,7 @@ class DiskStore:
             return
         with handle:
             fcntl.flock(handle, fcntl.LOCK_EX)
+            _touch(path)  # in use: not a left-over for :meth:`evict` to sweep
             try:
                 yield
             finally:

@@ -96,4 +96,6 @@ class IKSolver(abc.ABC):
     @staticmethod
     def wrap(angle: np.ndarray) -> np.ndarray:
         """Angles in [rad] brought into [-pi, pi) (:data:`HIP_BRANCH`)."""
-        return (angle + np.pi) % (2.0 * np.pi) - np.pi
+        wrapped = (angle + np.pi) % (2.0 * np.pi) - np.pi
+        # Rounding can give +pi for an angle just below -pi: the range is half-open.
+        return np.where(wrapped >= np.pi, wrapped - 2.0 * np.pi, wrapped)

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import logging
 import threading
-import zipfile
 from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -70,7 +69,7 @@ class NetworkCache:
             return None
         try:
             net = TanhMLP.from_bytes(data)
-        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as err:
+        except ValueError as err:
             _log.warning("ignoring the unreadable IK network cache %s (%s); retraining", store.path(key), err)
             return None
         self.remember(key, net)

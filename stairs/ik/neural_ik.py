@@ -42,7 +42,8 @@ class NeuralIK(IKSolver):
     @staticmethod
     def wrap_tensor(angle: torch.Tensor) -> torch.Tensor:
         """:meth:`IKSolver.wrap` for tensors: angles in [rad] brought into [-pi, pi)."""
-        return torch.remainder(angle + torch.pi, 2.0 * torch.pi) - torch.pi
+        wrapped = torch.remainder(angle + torch.pi, 2.0 * torch.pi) - torch.pi
+        return torch.where(wrapped >= torch.pi, wrapped - 2.0 * torch.pi, wrapped)
 
     def solve(self, targets: np.ndarray, leg: LegGeometry, leg_index: int) -> IKSolution:
         targets = self.as_targets(targets)

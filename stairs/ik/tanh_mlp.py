@@ -8,11 +8,13 @@ arrays are what the torch module holds, in float32 as it computes.
 from __future__ import annotations
 
 import io
+import zipfile
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.lib.npyio import NpzFile
 
 __all__ = ["TanhMLP"]
 
@@ -69,19 +71,36 @@ class TanhMLP:
 
     @classmethod
     def from_bytes(cls, data: bytes) -> TanhMLP:
-        """Read :meth:`to_bytes`' archive; raises ValueError (or OSError, KeyError) on anything else."""
-        with np.load(io.BytesIO(data), allow_pickle=False) as archive:
+        """Read :meth:`to_bytes`' archive; raises ValueError on anything else (a damaged or
+        foreign file: not an archive, a plain array, missing or misshapen layers)."""
+        try:
+            loaded = np.load(io.BytesIO(data), allow_pickle=False)
+        except (OSError, EOFError, ValueError, zipfile.BadZipFile) as err:
+            raise ValueError(f"not an archive of arrays ({err})") from None
+        if not isinstance(loaded, NpzFile):
+            raise ValueError("a single array, not an archive of layers")
+        with loaded as archive:
             count = sum(1 for name in archive.files if name.startswith("weight"))
-            if count == 0:
-                raise ValueError("no layers in the archive")
-            weights = tuple(archive[f"weight{k}"].astype(np.float32) for k in range(count))
-            biases = tuple(archive[f"bias{k}"].astype(np.float32) for k in range(count))
-            mlp = cls(weights, biases, *(archive[n].astype(np.float32) for n in ("mean", "scale", "offset")))
+            try:
+                weights = tuple(archive[f"weight{k}"].astype(np.float32) for k in range(count))
+                biases = tuple(archive[f"bias{k}"].astype(np.float32) for k in range(count))
+                mlp = cls(weights, biases, *(archive[n].astype(np.float32) for n in ("mean", "scale", "offset")))
+            except (KeyError, ValueError, OSError, zipfile.BadZipFile) as err:
+                raise ValueError(f"an archive without its layers ({err})") from None
         mlp.check()
         return mlp
 
+    def __post_init__(self) -> None:
+        # Shared by every thread that plans with it: nothing may write into it.
+        for array in (*self.weights, *self.biases, self.mean, self.scale, self.offset):
+            array.setflags(write=False)
+
     def check(self) -> None:
         """Raise ValueError where the layers do not chain (a damaged or foreign file)."""
+        if not self.weights:
+            raise ValueError("no layers")
+        if any(a.ndim != 1 for a in (self.mean, self.scale, self.offset)):
+            raise ValueError("normalisation or offset is not a vector")
         width = self.mean.shape[0]
         for w, b in zip(self.weights, self.biases, strict=True):
             if w.ndim != 2 or w.shape[1] != width or b.shape != (w.shape[0],):

@@ -1,5 +1,6 @@
 """Fitted swings kept on disk, beside the IK networks: a fresh process plans known stairs without
-solving their swings again (1.1 s of the default plan's 2.5 s in a fresh process, measured).
+solving their swings again (1.1-2.4 s of the default plan in a fresh process, by the hour,
+measured).
 
 A fit is keyed by everything that determines it: the swing's end points, the leg, the foot, the
 timing, the stairs and the treads it touches, plus the source of the modules that compute it
@@ -13,6 +14,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import hashlib
+import importlib.util
 import json
 import logging
 from importlib import metadata
@@ -31,26 +33,40 @@ MAX_FILES = 4096
 MAX_BYTES = 4 * 1024 * 1024
 """Most bytes of fits kept."""
 
-# The modules whose code decides a fit: any change to them is a new key.
-_SOURCES = ("swing_fit.py", "swing.py", "planar_clearance.py", "stairs.py", "gait_parameters.py", "time_law.py")
+# The modules whose code decides a fit (the solver, the path it shapes, the clearance it keeps,
+# the stairs, the foot, timing and leg parameters, this key): any change to one is a new key.
+_SOURCES = (
+    "stairs.planning.swing_fit",
+    "stairs.planning.swing",
+    "stairs.planning.planar_clearance",
+    "stairs.planning.stairs",
+    "stairs.planning.gait_parameters",
+    "stairs.planning.time_law",
+    "stairs.robot.parameters",
+    "stairs.planning.fit_cache",
+)
 
 
 @functools.cache
 def _code_version() -> str:
     digest = hashlib.sha256()
-    here = Path(__file__).parent
-    for name in _SOURCES:
-        digest.update((here / name).read_bytes())
+    for module in _SOURCES:
+        spec = importlib.util.find_spec(module)
+        if spec is None or spec.origin is None:
+            raise ImportError(f"the swing fit's module {module} has no source file")
+        digest.update(Path(spec.origin).read_bytes())
     for package in ("numpy", "casadi"):
         digest.update(f"{package}={metadata.version(package)}".encode())
     return digest.hexdigest()[:16]
 
 
+@dataclasses.dataclass(frozen=True)
 class FitCache:
     """The fits of the current ``$STAIRS_CACHE_DIR`` (:func:`stairs.disk_cache.cache_dir`)."""
 
-    def __init__(self) -> None:
-        self.store = DiskStore(cache_dir() / "swing-fits", ".json", MAX_FILES, MAX_BYTES)
+    store: DiskStore = dataclasses.field(
+        default_factory=lambda: DiskStore(cache_dir() / "swing-fits", ".json", MAX_FILES, MAX_BYTES)
+    )
 
     @staticmethod
     def key(*inputs: Any) -> str:

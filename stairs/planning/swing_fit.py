@@ -146,24 +146,17 @@ def fit_swing(
 
 
 @functools.lru_cache(maxsize=256)
-def _fit_swing(
-    start_xz: tuple[float, ...],
-    end_xz: tuple[float, ...],
-    leg: LegGeometry,
-    foot: FootParameters,
-    timing: Timing,
-    stairs: Stairs,
-    treads: tuple[int, int],
-) -> SwingShape:
+def _fit_swing(*inputs: Any) -> SwingShape:
+    """:func:`_solve_swing`'s answer for ``inputs``, from the disk cache where it is there."""
     cache = FitCache()
-    key = cache.key(start_xz, end_xz, leg, foot, timing, stairs, treads)
+    key = cache.key(*inputs)
     found = cache.get(key)
     if found is not None:
         try:
             return SwingShape(**{**found, "adapted": tuple(found["adapted"])})
         except (TypeError, KeyError):
             pass  # a file of another shape: fitted again and replaced
-    shape = _solve_swing(start_xz, end_xz, leg, foot, timing, stairs, treads)
+    shape = _solve_swing(*inputs)
     cache.put(key, dataclasses.asdict(shape))
     return shape
 

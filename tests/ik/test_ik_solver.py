@@ -19,8 +19,6 @@ from stairs.planning.planner import plan
 from stairs.planning.request import parse_request
 from tests.planning.test_swing_fit import ENVELOPE_SAMPLE
 
-pytestmark = pytest.mark.slow  # every test here plans whole descents or starts processes
-
 RATE_HZ = 50.0
 # [rad] the most any joint may move between two samples: a turn's jump is 2 pi; the planned
 # joints move at most 0.25 rad per sample (12.3 rad/s, G1's planar knee, measured).
@@ -71,6 +69,7 @@ def envelope(request: pytest.FixtureRequest, box_biped_robot: dict[str, object])
     return request.param, found, (config.robot.parameters.leg(1), config.robot.parameters.leg(2))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("solver_name", sorted(SOLVERS))
 def test_every_solver_stays_on_one_branch_over_the_envelope(envelope: tuple, solver_name: str) -> None:
     robot, found, legs = envelope
@@ -90,7 +89,9 @@ def test_every_solver_stays_on_one_branch_over_the_envelope(envelope: tuple, sol
                 assert np.all((sol.knee >= 0.0) & (sol.knee <= math.pi)), where
                 reached = IKSolver.forward(sol.hip, sol.knee, geometry)
                 assert np.max(np.linalg.norm(reached - targets[rows], axis=1)) <= ACCURACY[solver_name], where
-                # Continuous in time: no jump between neighbouring samples given (at their spacing).
+                # Continuous in time: no jump between neighbouring samples given (at their spacing;
+                # at a spacing of 20 a turn would pass this, and the range and branch checks
+                # catch it).
                 spacing = np.diff(rows)[:, None]
                 steps = np.abs(np.diff(np.stack([sol.hip, sol.knee], axis=1), axis=0)) / spacing
                 assert steps.max(initial=0.0) <= MAX_STEP, (where, float(steps.max(initial=0.0)))
@@ -98,3 +99,11 @@ def test_every_solver_stays_on_one_branch_over_the_envelope(envelope: tuple, sol
                 # 1e-5 m leaves ~1e-4 rad near a straight knee).
                 for mine, theirs in ((sol.hip, exact.hip), (sol.knee, exact.knee)):
                     np.testing.assert_allclose(mine, theirs, rtol=0.0, atol=BRANCH_MATCH, err_msg=str(where))
+
+
+def test_the_branch_is_half_open_to_the_last_bit() -> None:
+    """Rounding gave +pi for the angle just below -pi; every angle must land in [-pi, pi)."""
+    angles = np.array([np.nextafter(-math.pi, -4.0), -math.pi, math.pi, np.nextafter(math.pi, 4.0), 7.0, -7.0])
+    wrapped = IKSolver.wrap(angles)
+    assert np.all((wrapped >= HIP_BRANCH[0]) & (wrapped < HIP_BRANCH[1]))
+    np.testing.assert_allclose(np.remainder(wrapped - angles + math.pi, 2 * math.pi) - math.pi, 0.0, atol=1e-12)

@@ -7,7 +7,7 @@ import pytest
 
 import stairs.ik.network_cache as network_cache
 from stairs.ik.leg_seed_network import LegSeedNetwork
-from stairs.ik.leg_seed_weights import leg_seed_weights, seed_guess, seed_key
+from stairs.ik.leg_seed_weights import leg_seed_weights, pose_features, seed_guess, seed_key
 from stairs.robot.batched_whole_body_ik import BatchedWholeBodyIK
 from stairs.robot.leg_chain import LegChain
 from stairs.robot.real_robot import RealRobot
@@ -68,3 +68,22 @@ def test_learned_and_crouch_seeds_give_the_same_joints_the_learned_in_fewer_step
     assert_reaches(robot, learned.q, soles, 1e-12)
     np.testing.assert_allclose(learned.q, crouch.q, atol=1e-9)
     assert learned.iterations.sum() < crouch.iterations.sum()
+
+
+def test_the_cached_arrays_answer_as_the_torch_network_does() -> None:
+    """Untrained but random weights and a normalisation that is not the identity: a wrong layer,
+    order, mean or scale in the arrays would answer otherwise."""
+    import torch
+
+    torch.manual_seed(3)
+    net = LegSeedNetwork(6)
+    with torch.no_grad():
+        net.mean.copy_(torch.randn(9) * 0.3)
+        net.scale.copy_(torch.rand(9) + 0.5)
+    poses = np.tile(np.eye(4), (50, 1, 1))
+    rng = np.random.default_rng(5)
+    poses[:, :3, 3] = rng.uniform(-0.9, 0.3, (50, 3))
+    with torch.no_grad():
+        expected = net(torch.as_tensor(pose_features(poses), dtype=torch.float32)).numpy()
+    np.testing.assert_allclose(seed_guess(net.weights(), poses), expected, atol=2e-6)
+    assert float(np.ptp(expected)) > 0.1  # the layers do answer differently per pose
