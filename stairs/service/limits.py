@@ -60,9 +60,9 @@ retried lower rests for up to 26 s)."""
 MAX_REQUEST_ENV = "STAIRS_MAX_REQUEST_S"
 """Environment variable that hands a replica's ``max_request_s`` to its workers."""
 
-FIXED_SECONDS = {"neural-amortised": 5.0}
+FIXED_SECONDS = {"neural-amortised": 10.0}
 """Time [s] a request may pay once whatever its size: ``neural-amortised`` trains a network
-for a leg geometry and seed it has not cached (4-5 s measured)."""
+for a leg geometry and seed it has not cached (7-10 s measured on the 2-core machine)."""
 
 
 class LimitExceeded(StairsError):

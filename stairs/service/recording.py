@@ -279,6 +279,12 @@ def _log_meshes(rec: rr.RecordingStream, plan: Plan) -> None:
     offsets = [np.asarray(lane_offset(k)) for k in range(len(plans))]
     skipped = log_robot_meshes(rec, "/robot", plan.robot, configurations, offsets, plans[0].t[frames])
     if skipped:
-        warning = rr.TextLog(f"meshes Rerun cannot open, not shown: {', '.join(skipped)}", level="WARN")
+        # On the timeline at its start: a static entry would replace the whole phase log.
+        text = f"meshes Rerun cannot open, not shown: {', '.join(skipped)}"
         for sp in plans:
-            rec.log(f"/{sp.strategy}/events", warning, static=True)
+            rr.send_columns(
+                f"/{sp.strategy}/events",
+                indexes=[rr.TimeColumn("t", duration=[0.0])],
+                columns=rr.TextLog.columns(text=[text], level=["WARN"]),
+                recording=rec,
+            )

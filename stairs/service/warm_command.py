@@ -11,7 +11,7 @@ __all__ = ["warm_command"]
 def warm_command(args: argparse.Namespace) -> int:
     """Train (or find in the cache) the ``neural-amortised`` network of each leg of the paper's
     robot for ``args.ik_seed``, the default solver, so that the first plan of a fresh machine or
-    container does not pay its training (about 5 s here); prints where it is kept. Then it fits
+    container does not pay its training (7-10 s here); prints where it is kept. Then it fits
     the default request's swings (kept on disk too: 1.1 s of a fresh process's plan). Each robot
     of ``args.robots`` gets its whole-body IK's leg seed networks and swings the same way (about
     14 s)."""

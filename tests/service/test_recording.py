@@ -174,13 +174,13 @@ def test_urdf_joints_follow_the_planned_angles(chunks: dict[str, list], small_pl
 
 
 @pytest.fixture(scope="module")
-def talos() -> tuple[Plan, dict[str, list], int]:
-    """TALOS, two strategies, read back: (plan, chunks by entity path, the recording's size)."""
+def talos() -> tuple[Plan, dict[str, list], bytes]:
+    """TALOS, two strategies, read back: (plan, chunks by entity path, the recording)."""
     request = {"robot": {"name": "talos_legs"}, "stairs": {"steps": 1}, "rate_hz": 100, "balance": "lipm",
                "strategies": ["circular", "virtual_slope"]}  # fmt: skip
     real = plan(parse_request(request).to_config())
     data = build_recording(real)
-    return real, _by_path(data), len(data)
+    return real, _by_path(data), data
 
 
 def _by_path(data: bytes) -> dict[str, list]:
@@ -223,6 +223,14 @@ def test_a_real_robots_meshes_are_stored_once_and_drawn_where_each_strategy_puts
             expected.append(vdata.oMg[k].translation + np.array(lane_offset(lane)))
         np.testing.assert_allclose(poses[:, lane], np.array(expected), atol=1e-6)
         assert np.ptp(poses[:, lane, 0]) > 0.25  # it walks down the stairs
+    # The rotations too: Rerun's (x, y, z, w) against Pinocchio's, up to the quaternion's sign.
+    quaternions = np.array(_column(entity, "InstancePoses3D:quaternions"))
+    for lane, sp in enumerate(real.plans.values()):
+        assert sp.configuration is not None
+        for row, q in zip(quaternions[:, lane], sp.configuration[::step], strict=True):
+            pin.updateGeometryPlacements(robot.model, data, robot.visual, vdata, q)
+            expected_q = pin.Quaternion(vdata.oMg[k].rotation).coeffs()  # (x, y, z, w)
+            assert min(np.abs(row - expected_q).max(), np.abs(row + expected_q).max()) < 1e-6
     scales = np.array(_column(entity, "InstancePoses3D:scales"))
     np.testing.assert_allclose(scales, np.broadcast_to(visual[k].meshScale, scales.shape))
 
@@ -238,6 +246,31 @@ def test_a_real_robots_joint_plots_are_its_own_joints(talos: tuple) -> None:
         assert lines.to_record_batch().column("SeriesLines:names").to_pylist() == [names]
         angles = np.array(_column(by_path[f"/{name}/joints/angle"], "Scalars:scalars"))
         np.testing.assert_array_equal(angles, sp.configuration[:, columns])
+
+
+def test_rerun_verifies_a_real_robots_recording(talos: tuple, tmp_path: Path) -> None:
+    """Meshes, instance poses and URDF-less joints of a real robot: a file Rerun itself accepts."""
+    path = tmp_path / "talos.rrd"
+    path.write_bytes(talos[2])
+    test_rerun_verifies_the_file(path)
+
+
+def test_a_mesh_warning_sits_beside_each_strategys_phases(talos: tuple, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A robot whose meshes Rerun cannot open still shows every phase: the warning is one more
+    row of the log at t = 0, not a static entry that would replace the log."""
+    import stairs.service.robot_meshes as robot_meshes
+
+    real = talos[0]
+    monkeypatch.setattr(robot_meshes, "MESH_TYPES", {})
+    by_path = _by_path(build_recording(real))
+    for name, sp in real.plans.items():
+        chunks = by_path[f"/{name}/events"]
+        assert not any(c.is_static for c in chunks)
+        texts = [t for c in chunks for t in c.to_record_batch().column("TextLog:text").to_pylist()]
+        flat = [x for t in texts for x in (t if isinstance(t, list) else [t])]
+        warnings = [x for x in flat if x.startswith("meshes Rerun cannot open")]
+        assert len(warnings) == 1
+        assert len(flat) == 1 + len(sp.events)  # every phase kept beside it
 
 
 def test_meshes_rerun_cannot_open_are_listed_not_dropped() -> None:
