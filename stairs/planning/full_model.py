@@ -10,7 +10,7 @@ import pinocchio as pin
 from stairs.planning.feet import AIRBORNE
 from stairs.robot.base_wrench import BaseWrench
 
-__all__ = ["GRAVITY", "contact_wrench", "ground_plane", "multibody_zmp", "real_ankles"]
+__all__ = ["GRAVITY", "contact_wrench", "ground_plane", "motion", "multibody_zmp", "real_ankles"]
 
 GRAVITY = 9.81
 """In [m/s^2], as in the planner's pendulum."""
@@ -61,9 +61,15 @@ def contact_wrench(model: pin.Model, q: np.ndarray, t: np.ndarray) -> np.ndarray
     motion ``q`` (n, nq) at times ``t`` (n,) [s] needs, gravity included: RNEA's base wrench
     (:class:`~stairs.robot.base_wrench.BaseWrench`), velocities and accelerations as central
     differences of ``q`` (one-sided at the ends)."""
+    return _dynamics(model).wrench(q, *motion(model, q, t))
+
+
+def motion(model: pin.Model, q: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Velocities and accelerations (n, nv) of the sampled motion ``q`` (n, nq) at ``t`` (n,)
+    [s]: central differences (one-sided at the ends), as the contact wrench takes them."""
     v = _velocities(model, q, t)
     a = np.asarray(np.gradient(v, t, axis=0)) if q.shape[0] > 1 else np.zeros_like(v)
-    return _dynamics(model).wrench(q, v, a)
+    return v, a
 
 
 def ground_plane(points: dict[str, np.ndarray], contact: np.ndarray) -> np.ndarray:
