@@ -19,6 +19,7 @@ EXIT_CODES = {
     2: "usage or bad input: a malformed flag, request field or file (schema, not_json)",
     3: "a well-formed request that cannot be planned (infeasible, ik)",
     4: "the service failed the request: limits, overload, shutting_down, unavailable, internal, zenoh",
+    5: "stairs simulate: the robot fell, or stopped short of the bottom, in a strategy",
 }
 """Exit status of the ``stairs`` command and what it means."""
 
@@ -29,7 +30,7 @@ def exit_code(error: StairsError) -> int:
         return 4
     if error.code in ("infeasible", "ik"):
         return 3
-    usage = ("config", "file", "workers", "queue", "recent-s", "mode")  # the command line's own fields
+    usage = ("config", "file", "workers", "queue", "recent-s", "mode", "result")  # the command line's own fields
     if error.code in ("schema", "not_json", "error") or error.field in usage:
         return 2
     return 4
@@ -96,6 +97,13 @@ def _parser() -> argparse.ArgumentParser:
     v = sub.add_parser("view", help="open a recording in the rerun viewer of the installed rerun-sdk")
     v.add_argument("file", type=Path, help="a .rrd file written by stairs plan --rrd or stairs request --rrd")
 
+    m = sub.add_parser(
+        "simulate", help="plan (or take a result's request), play each strategy in MuJoCo and report whether it stands"
+    )
+    from stairs.service.simulate_command import add_simulate_flags
+
+    add_simulate_flags(m)
+
     r = sub.add_parser("request", help="send a request to the service and write its result and recording")
     add_request_flags(r)
     r.add_argument(
@@ -147,6 +155,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             from stairs.service.request_command import request_command
 
             return request_command(args)
+        if args.command == "simulate":
+            from stairs.service.simulate_command import simulate_command
+
+            return simulate_command(args)
         if args.command == "view":
             return _view(args)
         if args.command == "health":

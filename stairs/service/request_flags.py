@@ -87,8 +87,10 @@ def _read(flag: str, path: Path) -> str:
         raise StairsError(flag, f"cannot read {path}: {getattr(err, 'strerror', None) or err}") from None
 
 
-def request_data(args: argparse.Namespace) -> dict[str, Any]:
-    data: dict[str, Any] = {}
+def request_data(args: argparse.Namespace, base: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The request the flags describe: ``--config``'s (or ``base``, a request already read), the
+    other flags over it."""
+    data: dict[str, Any] = dict(base or {})
     if args.config is not None:
         text = _read("config", args.config)
         from stairs.planning.request import load_json

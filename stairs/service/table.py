@@ -6,7 +6,7 @@ from collections.abc import Mapping
 
 from stairs.planning.result_document import PAPER_TABLE_IV
 
-__all__ = ["comparison_table", "metrics_markdown"]
+__all__ = ["comparison_table", "metrics_markdown", "text_table"]
 
 _COLUMNS = (
     ("initial_hip_height", "initial hip height [m]", "{:.3f}"),
@@ -48,10 +48,14 @@ def comparison_table(metrics: Mapping[str, Mapping[str, float]]) -> str:
     in parentheses."""
     header = ["strategy"] + [label for _, label, _ in _COLUMNS]
     rows = [[name, *cells] for name, cells in zip(metrics, _cells(metrics), strict=True)]
+    return text_table(header, rows) + "\n" + _NOTE
+
+
+def text_table(header: list[str], rows: list[list[str]]) -> str:
+    """Left-aligned text columns under ``header``, a rule of dashes below it."""
     widths = [max(len(r[i]) for r in [header, *rows]) for i in range(len(header))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in [header, *rows]]
     lines.insert(1, "  ".join("-" * w for w in widths))
-    lines.append(_NOTE)
     return "\n".join(lines)
 
 

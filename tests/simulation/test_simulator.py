@@ -1,0 +1,88 @@
+"""Plans played in MuJoCo: the verdicts of the physics audit, reproduced; the same run twice, the same."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from stairs.planning.plan_result import Plan
+from stairs.planning.planner import plan
+from stairs.planning.request import parse_request
+from stairs.simulation.plan_dynamics import PlanDynamics
+from stairs.simulation.simulator import Simulator
+
+pytest.importorskip("mujoco")
+
+pytestmark = pytest.mark.slow  # each plays a whole descent, 1.5-3 s of CPU
+
+
+def _plan(request: dict[str, object]) -> Plan:
+    return plan(parse_request({"rate_hz": 200, "strategies": ["brachistochrone"], **request}).to_config())
+
+
+@pytest.fixture(scope="module")
+def paper_balanced() -> Plan:
+    return _plan({"balance": "multibody"})
+
+
+@pytest.fixture(scope="module")
+def talos() -> Plan:
+    return _plan({"robot": {"name": "talos_legs"}})
+
+
+def test_the_paper_robots_balanced_plan_reaches_the_bottom_in_its_planar_model(paper_balanced: Plan) -> None:
+    report = Simulator().run(paper_balanced, "brachistochrone")
+    assert report.planar
+    assert report.standing
+    assert report.fall_time is None
+    assert report.base_error_end < 0.05
+    assert report.tilt_error < 0.05
+    assert report.saturation == 0.0
+    # Its 3-D check passes too: every sample feasible, nothing missing.
+    sp = paper_balanced.plans["brachistochrone"]
+    assert sp.configuration is not None
+    dynamics = PlanDynamics.of(paper_balanced.robot, sp.configuration, sp.t, paper_balanced.feet.contact,
+                               paper_balanced.stairs, 0.5)  # fmt: skip
+    assert dynamics.help_ratio.max() < 1e-3
+
+
+def test_the_paper_robots_one_mass_plan_tips_over_its_toe_as_the_other_foot_lifts() -> None:
+    """The paper's own plan, whose multibody ZMP the 2-D checks flag: it falls, and early."""
+    one_mass = _plan({"balance": "lipm"})
+    report = Simulator().run(one_mass, "brachistochrone")
+    assert not report.standing
+    assert report.fall_time is not None
+    assert report.fall_time < 3.0
+    assert any("multibody ZMP" in w for w in one_mass.warnings)
+
+
+def test_talos_on_the_soles_the_planner_draws_holds_in_the_plane_and_falls_sideways_in_3d(talos: Plan) -> None:
+    """The audit's verdicts: the sagittal plan holds in a planar TALOS (to a centimetre), and in
+    3-D it falls about a second after its first lift-off, the CoM never having moved sideways.
+    The 3-D check flags the same plan (outside help needed)."""
+    planar = Simulator(planar=True, box_feet=True).run(talos, "brachistochrone")
+    assert planar.standing
+    assert planar.base_error < 0.02
+    free = Simulator(box_feet=True).run(talos, "brachistochrone")
+    assert not free.standing
+    assert free.fall_time is not None
+    lift_off = min(e.time for e in talos.feet.events if e.name.startswith("swing"))  # the toe leaves
+    assert lift_off < free.fall_time < lift_off + 2.0
+    sideways = free.root[-1] - free.root_ref[-1]
+    assert abs(sideways[1]) > 0.05  # it fell over a side, not forward
+    sp = talos.plans["brachistochrone"]
+    assert sp.configuration is not None
+    dynamics = PlanDynamics.of(talos.robot, sp.configuration, sp.t, talos.feet.contact, talos.stairs, 0.5)
+    assert dynamics.help_ratio.max() > 0.005
+
+
+def test_a_simulation_is_the_same_twice(paper_balanced: Plan) -> None:
+    first = Simulator().run(paper_balanced, "brachistochrone")
+    second = Simulator().run(paper_balanced, "brachistochrone")
+    assert first.as_dict() == second.as_dict()
+    np.testing.assert_array_equal(first.root, second.root)
+
+
+def test_pd_alone_is_weaker_than_pd_with_the_plans_inverse_dynamics(paper_balanced: Plan) -> None:
+    alone = Simulator(feed_forward=False).run(paper_balanced, "brachistochrone")
+    assert not alone.standing
