@@ -78,6 +78,8 @@ class Metrics:
         max_friction_ratio: largest horizontal over vertical contact force [1]: the least
             friction coefficient the motion needs (inf, null in the result document, where the
             vertical force is <= 0 somewhere).
+        max_torque_ratio: largest |joint torque| over its ``effortLimit`` [1], from the 3-D
+            check's contact forces (a real robot's; None for the planar paper robot).
     """
 
     initial_hip_height: float
@@ -95,6 +97,7 @@ class Metrics:
     max_com_hip_distance: float
     min_normal_load: float
     max_friction_ratio: float
+    max_torque_ratio: float | None = None
 
-    def as_dict(self) -> dict[str, float]:
-        return {k: float(v) for k, v in asdict(self).items()}
+    def as_dict(self) -> dict[str, float | None]:
+        return {k: None if v is None else float(v) for k, v in asdict(self).items()}

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -52,6 +53,8 @@ class StrategyPlan:
             hip (:func:`~stairs.planning.swing_refit.refit_swings`).
         events: the feet's phase changes as this strategy planned them (a refitted swing's
             cycloid begins at its own shape's instant).
+        physics: the 3-D checks (a real robot's; None for the planar paper robot):
+            :class:`~stairs.simulation.physics_report.PhysicsReport`.
     """
 
     strategy: str
@@ -75,6 +78,7 @@ class StrategyPlan:
     events: tuple[PhaseEvent, ...]
     balance: BalanceReport | None = None
     swings: tuple[SwingShape, ...] = ()
+    physics: Any = None
 
 
 @dataclass(frozen=True)

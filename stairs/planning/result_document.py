@@ -47,6 +47,10 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
             out["zmp"] = {"multibody_x": _series(sp.zmp_x_multibody), "plane_z": _series(sp.zmp_plane_z)}
             out["support_x"] = {"min": _series(sp.support[0]), "max": _series(sp.support[1])}
     out["metrics"] = sp.metrics.as_dict()
+    if sp.physics is not None:
+        physics = sp.physics.as_dict()
+        out["limits"] = physics.pop("limits")
+        out["physics"] = physics
     out["foot_distance"] = {
         f"leg{k + 1}": {"min_distance": d.minimum, "time": float(sp.t[d.index])} for k, d in enumerate(sp.foot_distance)
     }

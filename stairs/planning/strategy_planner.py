@@ -77,6 +77,14 @@ def _planned(name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose) 
     )
     if lost is not None:  # lipm: the paper's plan, answered with what it gets wrong
         ctx.warnings.append(f"{name}: the contact force leaves its bounds: {lost.what}")
+    physics = None
+    if ctx.robot.three_dimensional:
+        # Warnings for now, in both modes: the 3-D balance makes multibody enforce them.
+        from stairs.simulation.physics_report import PhysicsReport  # the simulation package builds on planning
+
+        physics = PhysicsReport.of(ctx.robot, q_full, ctx.t, ctx.feet.contact, ctx.stairs)
+        ctx.warnings.extend(physics.warnings(name))
+        metrics = replace(metrics, max_torque_ratio=physics.max_torque_ratio)
     ctx.clock.lap("metrics")
     return StrategyPlan(
         strategy=name,
@@ -100,6 +108,7 @@ def _planned(name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose) 
         balance=balance,
         swings=ctx.feet.shapes,
         events=ctx.feet.events,
+        physics=physics,
     )
 
 

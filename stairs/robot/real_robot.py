@@ -135,6 +135,10 @@ class RealRobot(Robot):
         return self.geometry.ankle_height
 
     @property
+    def three_dimensional(self) -> bool:
+        return True
+
+    @property
     def foot_reach(self) -> float:
         return self.geometry.foot_reach
 

@@ -103,6 +103,13 @@ class Robot(ABC):
         return 0.0
 
     @property
+    def three_dimensional(self) -> bool:
+        """Whether the full model moves in 3-D (a real robot's free root), so that the planner
+        runs the 3-D checks of ``stairs.simulation.checks``; the paper robot is planar and keeps
+        its 2-D ones."""
+        return False
+
+    @property
     def urdf_text(self) -> str | None:
         """A URDF of :attr:`full_model` that reads no file (primitive shapes only), shown through
         rerun's URDF support; None where the robot is shown with its package's meshes."""

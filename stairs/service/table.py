@@ -28,7 +28,7 @@ _COLUMNS = (
 _NOTE = "(paper's Table IV in parentheses: approximate values for unstated stairs)"
 
 
-def _cells(metrics: Mapping[str, Mapping[str, float]]) -> list[list[str]]:
+def _cells(metrics: Mapping[str, Mapping[str, float | None]]) -> list[list[str]]:
     """Per strategy, its formatted value of each column, the paper's in parentheses after it."""
     out = []
     for name, values in metrics.items():
@@ -43,7 +43,7 @@ def _cells(metrics: Mapping[str, Mapping[str, float]]) -> list[list[str]]:
     return out
 
 
-def comparison_table(metrics: Mapping[str, Mapping[str, float]]) -> str:
+def comparison_table(metrics: Mapping[str, Mapping[str, float | None]]) -> str:
     """One row per strategy (name -> metrics) in text columns; the paper's value follows ours
     in parentheses."""
     header = ["strategy"] + [label for _, label, _ in _COLUMNS]
@@ -59,7 +59,7 @@ def text_table(header: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines)
 
 
-def metrics_markdown(metrics: Mapping[str, Mapping[str, float]]) -> str:
+def metrics_markdown(metrics: Mapping[str, Mapping[str, float | None]]) -> str:
     """The same table as markdown with a row per metric and a column per strategy (the
     recording's metrics document: a narrow panel shows every metric)."""
     by_strategy = _cells(metrics)

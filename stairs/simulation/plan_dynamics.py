@@ -52,7 +52,7 @@ class PlanDynamics:
             force [N], moment [N m] about the world origin.
         touch_gap: (k, 2) height [m] of each foot's lowest point above the tread under it while
             it is planned in contact (nan in the air): 0 where the foot's geometry meets the tread.
-        velocities: (n, j) joint speeds [rad/s] at every sample.
+        times: (n,) every sample's time [s]; velocities: (n, j) joint speeds [rad/s] at each.
         effort: (j,) the model's ``effortLimit``; speed: (j,) its ``velocityLimit``.
         weight: the robot's weight [N].
     """
@@ -67,6 +67,7 @@ class PlanDynamics:
     root_residual: np.ndarray
     missing: np.ndarray
     touch_gap: np.ndarray
+    times: np.ndarray
     velocities: np.ndarray
     effort: np.ndarray
     speed: np.ndarray
@@ -133,7 +134,7 @@ class PlanDynamics:
         return cls(
             joints=names, index=index, t=t[index], torques=torques, foot_forces=forces,
             parts=tuple(model.names[j] for j in part_ids), part_wrenches=part_wrenches,
-            root_residual=residual, missing=missing, touch_gap=gap, velocities=v[:, root:],
+            root_residual=residual, missing=missing, touch_gap=gap, times=t, velocities=v[:, root:],
             effort=np.asarray(model.effortLimit[root:]), speed=np.asarray(model.velocityLimit[root:]),
             weight=float(pin.computeTotalMass(model)) * GRAVITY,
         )  # fmt: skip

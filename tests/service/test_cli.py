@@ -62,8 +62,9 @@ def test_plan_writes_json_recording_and_plots(tmp_path: Path, capsys: pytest.Cap
         "initial_hip_height", "max_hip_height", "max_abs_joint_acc", "max_abs_joint_jerk", "max_abs_hip_z_acc",
         "max_abs_hip_z_jerk", "max_abs_stance_joint_acc", "max_abs_stance_joint_jerk", "min_foot_clearance",
         "max_ik_error", "zmp_margin", "zmp_margin_multibody", "max_com_hip_distance", "min_normal_load",
-        "max_friction_ratio",
+        "max_friction_ratio", "max_torque_ratio",
     }  # fmt: skip
+    assert bra["metrics"]["max_torque_ratio"] is None  # the planar paper robot keeps its 2-D checks
     np.testing.assert_allclose(np.array(bra["points"]["A1"]), np.array(bra["targets"]["A1"]), atol=1e-12)
     profile = np.array(doc["stairs"]["profile"])
     assert profile[0, 1] == 0.0

@@ -1,0 +1,79 @@
+"""The 3-D checks: each passes a feasible held pose and fails, naming where and when, what breaks it."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from stairs.planning.plan_result import Plan
+from stairs.simulation.checks import CHECKS, Verdict
+from stairs.simulation.checks.contact_wrench import HELP_TOLERANCE, contact_wrench
+from stairs.simulation.checks.joint_speeds import joint_speeds
+from stairs.simulation.checks.joint_torques import joint_torques
+from stairs.simulation.checks.toe_contact import toe_contact
+from stairs.simulation.plan_dynamics import PlanDynamics
+from tests.simulation.test_plan_dynamics import _static
+
+
+@pytest.fixture(scope="module")
+def held(default_plan: Plan) -> PlanDynamics:
+    """The paper robot's first pose held still: feasible, light on its (placeholder) limits."""
+    return _static(default_plan, 0)
+
+
+def test_a_feasible_held_pose_passes_every_check(held: PlanDynamics) -> None:
+    verdicts = [check(held) for check in CHECKS]
+    assert [v.check for v in verdicts] == ["contact wrench", "joint torques", "joint speeds", "toe contact"]
+    assert all(v.passed for v in verdicts)
+
+
+def test_torques_past_their_limit_fail_at_the_joint_that_needs_most(held: PlanDynamics) -> None:
+    weak = dataclasses.replace(held, effort=held.effort * 1e-3)
+    verdict = joint_torques(weak)
+    assert not verdict.passed
+    ratio = np.abs(held.torques) / weak.effort
+    row, joint = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+    assert verdict.where == held.joints[joint]
+    assert verdict.worst == pytest.approx(ratio[row, joint])
+    assert verdict.sample == held.index[row]
+
+
+def test_speeds_past_their_limit_fail_at_the_fastest_joint(held: PlanDynamics) -> None:
+    velocities = np.zeros_like(held.velocities)
+    velocities[1, 2] = -3.0 * held.speed[2]
+    verdict = joint_speeds(dataclasses.replace(held, velocities=velocities))
+    assert not verdict.passed
+    assert (verdict.where, verdict.sample, verdict.worst) == (held.joints[2], 1, pytest.approx(3.0))
+    assert verdict.time == pytest.approx(held.times[1])
+
+
+def test_a_floating_foot_fails_the_toe_contact_with_its_gap(held: PlanDynamics) -> None:
+    gap = np.full_like(held.touch_gap, np.nan)
+    gap[:, 0] = 0.0
+    gap[1, 1] = 0.004
+    verdict = toe_contact(dataclasses.replace(held, touch_gap=gap))
+    assert not verdict.passed
+    assert (verdict.where, verdict.worst) == ("leg 2", pytest.approx(0.004))
+    assert "floats 4.0 mm" in verdict.what
+    gap[1, 1] = 0.0009  # within the tolerance
+    assert toe_contact(dataclasses.replace(held, touch_gap=gap)).passed
+
+
+def test_missing_help_fails_the_contact_wrench_and_says_how_much(held: PlanDynamics) -> None:
+    missing = np.zeros_like(held.missing)
+    missing[1, 2] = 2 * HELP_TOLERANCE * held.weight
+    missing[1, 3] = 12.5
+    verdict = contact_wrench(dataclasses.replace(held, missing=missing))
+    assert not verdict.passed
+    assert verdict.worst == pytest.approx(2 * HELP_TOLERANCE)
+    assert "0.20 % of the robot's weight" in verdict.what
+    assert "moment about x 12.5 N m" in verdict.what
+
+
+def test_a_failed_check_warns_naming_itself_the_sample_and_the_time() -> None:
+    verdict = Verdict("joint torques", False, 1.19, 1.0, "x effortLimit", 4711, 4.711, "knee", "too much")
+    assert verdict.warning("circular") == (
+        "circular: 3-D check 'joint torques' fails at t = 4.7110 s (sample 4711) (knee): too much"
+    )
