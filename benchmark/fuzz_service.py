@@ -87,14 +87,18 @@ def payload(rng: random.Random) -> bytes:
     return json.dumps({**SMALL, "id": f"fuzz-{rng.randrange(10**9)}"}).encode()  # valid: planned
 
 
-def classify(replies: list[zenoh.Reply]) -> str:
-    """'ok', 'error:<code>', 'timeout' (zenoh's own error) or 'no reply'."""
+def classify(replies: list[zenoh.Reply], internal: list[str] | None = None) -> str:
+    """'ok', 'error:<code>', 'timeout' (zenoh's own error) or 'no reply'; an internal error's
+    message goes to ``internal`` (a bug to read, not only to count)."""
     if not replies:
         return "no reply"
     last = replies[-1]
     if last.err is not None:
         try:
-            return f"error:{json.loads(last.err.payload.to_bytes())['code']}"
+            error = json.loads(last.err.payload.to_bytes())
+            if error["code"] == "internal" and internal is not None:
+                internal.append(str(error.get("message")))
+            return f"error:{error['code']}"
         except (ValueError, KeyError, TypeError):
             return "timeout"
     body = json.loads(last.ok.payload.to_bytes())
@@ -136,13 +140,14 @@ def campaign(requests: int, clients: int, load: int, seed: int, rounds: int = 1)
             wait_for_replicas(session, 2)
             report["rss_before_mib"] = {n: round(rss_mib(r.process.pid), 1) for n, r in replicas.items()}
             latencies: dict[str, list[float]] = {}
+            internal: list[str] = []
 
             def fuzz(body_and_key: tuple[bytes, str]) -> str:
                 body, key = body_and_key
                 start = time.perf_counter()
                 got = session.get(key, payload=body, consolidation=zenoh.ConsolidationMode.NONE, timeout=120,
                                   congestion_control=BLOCK)  # fmt: skip
-                outcome = classify(list(got))
+                outcome = classify(list(got), internal)
                 latencies.setdefault(outcome, []).append(time.perf_counter() - start)
                 return outcome
 
@@ -155,6 +160,7 @@ def campaign(requests: int, clients: int, load: int, seed: int, rounds: int = 1)
                 report["rss_after_fuzz_mib"].append({n: round(rss_mib(r.process.pid), 1) for n, r in replicas.items()})
             report["fuzz_s"] = round(time.perf_counter() - started, 2)
             report["fuzz"] = dict(sorted(counts.items()))
+            report["internal"] = internal
             report["fuzz_p50_ms"] = {k: round(statistics.median(v) * 1e3, 2) for k, v in sorted(latencies.items())}
             report["crashes"] = sorted(n for n, r in replicas.items() if r.process.poll() is not None)
 

@@ -55,6 +55,8 @@ class StrategyPlan:
             cycloid begins at its own shape's instant).
         physics: the 3-D checks (a real robot's; None for the planar paper robot):
             :class:`~stairs.simulation.physics_report.PhysicsReport`.
+        simulation: the plan played in MuJoCo where the request asked it (``outputs.simulation``):
+            :class:`~stairs.simulation.simulation_report.SimulationReport`; else None.
     """
 
     strategy: str
@@ -79,6 +81,7 @@ class StrategyPlan:
     balance: BalanceReport | None = None
     swings: tuple[SwingShape, ...] = ()
     physics: Any = None
+    simulation: Any = None
 
 
 @dataclass(frozen=True)

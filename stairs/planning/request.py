@@ -139,6 +139,11 @@ class OutputsSpec(_Strict):
     ``example_robot_data.load(name)`` gives it (base position [m], base quaternion, then its
     joints [rad]); for the paper robot its planar model (hip x, z [m], then the joints
     theta1..theta9 in the model's order [rad]), so that anyone can recompute the ZMP."""
+    simulation: bool = False
+    """Play each strategy in MuJoCo after planning (``stairs simulate``'s default simulator: a
+    real robot's free root, its collision geometry, PD plus the plan's inverse dynamics) and
+    report it in ``plans.<s>.simulation`` (standing, fall time [s], errors [m, rad], slip [m],
+    saturation, force error; docs/simulate.md), the simulated root in the recording."""
     format: Literal["json", "arrow"] = "json"
     """Where the per-sample series go: the JSON document (``json``), or an Apache Arrow IPC
     stream beside it (``arrow``: ``plan.arrow``, the service's reply of encoding

@@ -51,6 +51,8 @@ def _strategy(sp: StrategyPlan, request: PlanRequest) -> dict[str, Any]:
         physics = sp.physics.as_dict()
         out["limits"] = physics.pop("limits")
         out["physics"] = physics
+    if sp.simulation is not None:
+        out["simulation"] = sp.simulation.as_dict()
     out["foot_distance"] = {
         f"leg{k + 1}": {"min_distance": d.minimum, "time": float(sp.t[d.index])} for k, d in enumerate(sp.foot_distance)
     }

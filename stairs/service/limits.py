@@ -10,15 +10,18 @@ from stairs.exceptions import StairsError
 from stairs.ik.cache_limits import CacheLimits
 from stairs.planning.request import PlanRequest
 from stairs.robot.urdf_text import MAX_URDF_BYTES
+from stairs.simulation import CHECK_RATE_HZ
 
 __all__ = [
     "BALANCE_SECONDS_PER_SAMPLE",
     "FIXED_SECONDS",
     "MAX_REQUEST_ENV",
     "REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE",
+    "REAL_ROBOT_CHECK_SECONDS",
     "REAL_ROBOT_FIXED_SECONDS",
     "REAL_ROBOT_SECONDS_PER_SAMPLE",
     "SECONDS_PER_SAMPLE",
+    "SIMULATION_SECONDS_PER_SECOND",
     "LimitExceeded",
     "ServiceLimits",
 ]
@@ -39,6 +42,16 @@ REAL_ROBOT_SECONDS_PER_SAMPLE = 6e-5
 """What a real robot adds per sample [s]: its batched whole-body leg IK and its feet's coal
 checks (measured 2026-12-15 on the default request: TALOS 27 us, the human 36 us per sample
 of the whole request, against 7.7 us for the paper robot; set at twice the human's 28 us)."""
+
+REAL_ROBOT_CHECK_SECONDS = 7e-4
+"""What a real robot's 3-D checks cost per sample they solve [s] (at most 100 per second of
+descent and strategy, stairs.simulation.CHECK_RATE_HZ): a contact QP each, 0.34 ms measured on
+TALOS (2026-12-24), set at twice that."""
+
+SIMULATION_SECONDS_PER_SECOND = 0.5
+"""What ``outputs.simulation`` costs per second of descent and strategy [s]: MuJoCo's 2000 steps
+and the feed-forward's 200 contact QPs (0.16-0.23 s measured on TALOS and the paper robot,
+2026-12-24; set at twice the most, rounded up)."""
 
 REAL_ROBOT_FIXED_SECONDS = 20.0
 """Time [s] a real robot's request may pay once: its whole-body IK's leg seed networks train
@@ -121,9 +134,11 @@ class ServiceLimits:
     def estimate(self, request: PlanRequest) -> float:
         """Estimated planning time of ``request`` on this project's 2-core machine, in [s]."""
         real = request.robot.whole_body
-        per_sample = _per_sample(request.solver, real, request.balance_mode)
+        per_sample = _per_sample(request.solver, real, request.balance_mode, request.rate_hz)
         fixed = FIXED_SECONDS.get(request.solver, 0.0) + (REAL_ROBOT_FIXED_SECONDS if real else 0.0)
-        return self.samples(request) * per_sample + fixed
+        motion = self.duration(request) * len(request.strategies)  # [s] of descent, all strategies
+        simulation = SIMULATION_SECONDS_PER_SECOND * motion if request.outputs.simulation else 0.0
+        return self.samples(request) * per_sample + fixed + simulation
 
     @staticmethod
     def duration(request: PlanRequest) -> float:
@@ -135,9 +150,10 @@ class ServiceLimits:
         """Samples over all strategies of ``request``."""
         return int(cls.duration(request) * request.rate_hz + 1) * len(request.strategies)
 
-    def max_samples_for(self, ik: str, real_robot: bool = False, balance: str = "lipm") -> int:
-        """Most samples over all strategies that fit :attr:`max_request_s` with solver ``ik``."""
-        per_sample = _per_sample(ik, real_robot, balance)
+    def max_samples_for(self, ik: str, real_robot: bool = False, balance: str = "lipm", rate_hz: float = 1000.0) -> int:
+        """Most samples over all strategies that fit :attr:`max_request_s` with solver ``ik`` at
+        ``rate_hz`` [Hz] (a real robot's 3-D checks cost more per sample below 100 Hz)."""
+        per_sample = _per_sample(ik, real_robot, balance, rate_hz)
         budget = self.max_request_s - FIXED_SECONDS.get(ik, 0.0) - (REAL_ROBOT_FIXED_SECONDS if real_robot else 0.0)
         return min(self.max_samples, max(0, math.floor(budget / per_sample)))
 
@@ -167,7 +183,7 @@ class ServiceLimits:
         estimate = self.estimate(request)
         if estimate > self.max_request_s:
             real = request.robot.whole_body
-            most = self.max_samples_for(request.solver, real, request.balance_mode)
+            most = self.max_samples_for(request.solver, real, request.balance_mode, request.rate_hz)
             if request.solver in ("neural-paper", "neural"):
                 where, hint = "ik", "use 'neural-amortised' or 'analytic', or lower rate_hz"
                 if request.solver == "neural-paper":
@@ -206,10 +222,13 @@ class ServiceLimits:
         return data
 
 
-def _per_sample(ik: str, real_robot: bool, balance: str) -> float:
+def _per_sample(ik: str, real_robot: bool, balance: str, rate_hz: float) -> float:
     """Planning time per sample [s] of solver ``ik`` for the paper robot or a real one, in a
-    balance mode."""
+    balance mode, at ``rate_hz`` [Hz] (a real robot's 3-D checks solve one sample in
+    ``rate_hz / CHECK_RATE_HZ``, every one below that rate)."""
     per_sample = SECONDS_PER_SAMPLE[ik] + (REAL_ROBOT_SECONDS_PER_SAMPLE if real_robot else 0.0)
+    if real_robot:
+        per_sample += REAL_ROBOT_CHECK_SECONDS * min(1.0, CHECK_RATE_HZ / rate_hz)
     if balance == "multibody":
         per_sample += REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE if real_robot else BALANCE_SECONDS_PER_SAMPLE
     return per_sample

@@ -27,6 +27,10 @@ def plan_command(args: argparse.Namespace) -> int:
         elif args.out is not None and (name != "arrow" or request.outputs.format == "arrow"):
             targets[name] = args.out / WRITERS[name].default_path
     result = plan(request.to_config())
+    if request.outputs.simulation:
+        from stairs.simulation.simulate_plan import simulate_plan
+
+        result = simulate_plan(result)
     # Everything is rendered before anything is written: an error leaves no half output.
     outputs, timing = render([WRITERS[name]() for name in targets], request, result)
     for name, target in targets.items():

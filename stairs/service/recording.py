@@ -19,7 +19,9 @@ apart in y (the ``/<s>`` entity carries the lane's translation). Entity tree:
 - ``/<s>/joints/{angle,velocity,acceleration,jerk}``: the legs' joints in [rad], [rad/s],
   [rad/s^2], [rad/s^3], named as the robot names them (the paper's theta1..theta4 for its
   robot); ``/<s>/hip/height`` [m]; ``/<s>/zmp/x``, ``/<s>/zmp/multibody_x`` [m].
-- ``/<s>/events``: the strategy's phase changes, as text log entries.
+- ``/<s>/events``: the strategy's phase changes, as text log entries (and MuJoCo's verdict).
+- ``/<s>/sim/root_path``, ``/<s>/sim/root``: with ``outputs.simulation``, the root as MuJoCo
+  moved it (world position [m], the lane's offset), beside the planned motion.
 """
 
 from __future__ import annotations
@@ -260,11 +262,41 @@ def build_recording(plan: Plan, recording_id: str | None = None) -> bytes:
             urdf_path.write_text(plan.robot.urdf_text)
         for lane, sp in enumerate(plan.plans.values()):
             _log_strategy(rec, plan, sp, lane, urdf_path)
+            if sp.simulation is not None:
+                _log_simulation(rec, sp)
     if plan.robot.urdf_text is None:
         _log_meshes(rec, plan)
     rec.flush()
     data = stream.read()
     return bytes(data) if data is not None else b""
+
+
+def _log_simulation(rec: rr.RecordingStream, sp: StrategyPlan) -> None:
+    """The root as MuJoCo moved it (``outputs.simulation``), in the strategy's lane beside the
+    planned one, and the verdict in the phase log when it came."""
+    name, report = sp.strategy, sp.simulation
+    rec.log(
+        f"/{name}/sim/root_path", rr.LineStrips3D([report.root], colors=[(230, 60, 40)], radii=[0.003]), static=True
+    )
+    rr.send_columns(
+        f"/{name}/sim/root", indexes=[rr.TimeColumn("t", duration=report.t)],
+        columns=rr.Points3D.columns(positions=report.root), recording=rec,
+    )  # fmt: skip
+    rec.log(f"/{name}/sim/root", rr.Points3D.from_fields(colors=[(230, 60, 40)], radii=_ZMP_RADIUS), static=True)
+    if report.standing:
+        verdict, level, at = "MuJoCo: reached the bottom standing", "INFO", float(report.t[-1])
+    elif report.fall_time is not None:
+        verdict, level, at = (
+            f"MuJoCo: fell (the root tilted or dropped), {report.as_dict()['model']}",
+            "WARN",
+            report.fall_time,
+        )
+    else:
+        verdict, level, at = "MuJoCo: stopped short of the bottom", "WARN", float(report.t[-1])
+    rr.send_columns(
+        f"/{name}/events", indexes=[rr.TimeColumn("t", duration=[at])],
+        columns=rr.TextLog.columns(text=[verdict], level=[level]), recording=rec,
+    )  # fmt: skip
 
 
 def _log_meshes(rec: rr.RecordingStream, plan: Plan) -> None:

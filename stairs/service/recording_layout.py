@@ -47,6 +47,7 @@ def blueprint(strategies: list[str], urdf_name: str | None, view: tuple[list[flo
             f"/{s}/zmp/point",
             f"/{s}/zmp/multibody_point",
             f"/{s}/support/**",
+            f"/{s}/sim/**",
         )
     ]
     scene = rrb.Spatial3DView(

@@ -42,6 +42,7 @@ def add_simulate_flags(p: argparse.ArgumentParser) -> None:
 def simulate_command(args: argparse.Namespace) -> int:
     from stairs.planning.planner import plan
     from stairs.planning.request import load_json, parse_request
+    from stairs.simulation.simulate_plan import simulate_plan
     from stairs.simulation.simulator import Simulator
 
     base, recorded = None, None
@@ -57,11 +58,10 @@ def simulate_command(args: argparse.Namespace) -> int:
         base, recorded = document["request"], document.get("plans", {})
     request = parse_request(request_data(args, base))
     result = plan(request.to_config())
-    strategies = list(result.plans)  # the request's (--strategy chooses)
-    for name in strategies:
+    for name in result.plans:  # the request's strategies (--strategy chooses)
         _check_recorded(recorded, name, result.plans[name].configuration)
     simulator = Simulator(planar=args.planar, feed_forward=not args.no_feed_forward, box_feet=args.box_feet)
-    reports = {name: simulator.run(result, name) for name in strategies}
+    reports = {name: sp.simulation for name, sp in simulate_plan(result, simulator).plans.items()}
     if args.report is not None:
         verdicts = {n: r.as_dict() for n, r in reports.items()}
         document = {"robot": result.robot_name, "simulator": simulator.describe(), "strategies": verdicts}

@@ -53,6 +53,10 @@ def plan_request(data: dict[str, Any]) -> tuple[bytes, bytes | None, bytes | Non
 
     request = parse_request(data)
     result = plan(request.to_config(), ServiceLimits.in_worker().retry_budget(request))
+    if request.outputs.simulation:
+        from stairs.simulation.simulate_plan import simulate_plan
+
+        result = simulate_plan(result)
     writers: list[Writer] = [JsonWriter(final=True)]
     if request.outputs.recording:
         writers.append(RerunWriter())

@@ -10,15 +10,12 @@ import numpy as np
 from stairs.planning.contact_forces import FRICTION
 from stairs.planning.stairs import Stairs
 from stairs.robot.robot import Robot
+from stairs.simulation import CHECK_RATE_HZ
 from stairs.simulation.checks import CHECKS, Verdict
 from stairs.simulation.checks.contact_wrench import HELP_TOLERANCE
 from stairs.simulation.plan_dynamics import PlanDynamics
 
 __all__ = ["CHECK_RATE_HZ", "PhysicsReport"]
-
-CHECK_RATE_HZ = 100.0
-"""[Hz] the planner solves the contact forces and torques at (every sample up to it; speeds at
-every sample): 0.34 ms a sample, 0.5 s a strategy of a 1 kHz TALOS plan."""
 
 
 @dataclass(frozen=True)

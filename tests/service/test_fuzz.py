@@ -14,7 +14,7 @@ def test_fuzzed_input_kill_and_term_lose_nothing_and_crash_nothing() -> None:
     fuzz = report["fuzz"]
     assert sum(fuzz.values()) == 120
     # Every query ended with a result or a coded error of bad input; none with a bug or silence.
-    assert set(fuzz) <= {"ok", "error:not_json", "error:schema", "error:limits", "error:infeasible"}
+    assert set(fuzz) <= {"ok", "error:not_json", "error:schema", "error:limits", "error:infeasible"}, report["internal"]
     assert report["crashes"] == []
     assert report["kill"] == {"ok": 8, "exit": -9, "lost": []}
     assert report["term"] == {"ok": 8, "exit": 0, "lost": []}

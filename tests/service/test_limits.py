@@ -15,12 +15,15 @@ from stairs.service.client import PlanClient
 from stairs.service.limits import (
     MAX_REQUEST_ENV,
     REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE,
+    REAL_ROBOT_CHECK_SECONDS,
     REAL_ROBOT_FIXED_SECONDS,
     REAL_ROBOT_SECONDS_PER_SAMPLE,
     SECONDS_PER_SAMPLE,
+    SIMULATION_SECONDS_PER_SECOND,
     LimitExceeded,
     ServiceLimits,
 )
+from stairs.simulation import CHECK_RATE_HZ
 
 CLIENT_TIMEOUT_S = inspect.signature(PlanClient).parameters["timeout"].default
 
@@ -51,7 +54,7 @@ def test_a_request_is_accepted_exactly_when_its_samples_fit_the_budget(
         "robot": {"name": robot}, "stairs": {"steps": steps}, "rate_hz": rate, "ik": ik, "strategies": names,
         "balance": balance,
     })  # fmt: skip
-    fits = limits.samples(request) <= limits.max_samples_for(ik, robot != "paper_toe_foot", balance)
+    fits = limits.samples(request) <= limits.max_samples_for(ik, robot != "paper_toe_foot", balance, rate)
     try:
         estimate = limits.check(request)
     except LimitExceeded as err:
@@ -84,9 +87,10 @@ def test_the_full_body_balance_is_charged_its_measured_cost() -> None:
     # A real robot's default request is balanced, and served at its measured cost.
     talos = parse_request({"robot": {"name": "talos_legs"}})
     assert talos.balance == "multibody"
+    checks = REAL_ROBOT_CHECK_SECONDS * CHECK_RATE_HZ / talos.rate_hz  # one sample in ten at 1 kHz
     assert limits.check(talos) == pytest.approx(
         limits.samples(talos) * (SECONDS_PER_SAMPLE["analytic"] + REAL_ROBOT_SECONDS_PER_SAMPLE
-                                 + REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE) + REAL_ROBOT_FIXED_SECONDS
+                                 + REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE + checks) + REAL_ROBOT_FIXED_SECONDS
     )  # fmt: skip
     assert limits.check(talos) <= limits.max_request_s
     # The human's three strategies balanced at 2 kHz would outlast the limit: refused, with the way out.
@@ -138,3 +142,11 @@ def test_the_replica_process_does_not_import_torch() -> None:
     code = "import sys, stairs.service.server, stairs.service.limits, stairs.service.cli; print('torch' in sys.modules)"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
     assert done.stdout == "False\n"
+
+
+def test_a_simulation_asked_for_is_charged_per_second_of_descent_and_strategy() -> None:
+    limits = ServiceLimits()
+    plain = parse_request({"strategies": ["circular", "virtual_slope"]})
+    simulated = parse_request({"strategies": ["circular", "virtual_slope"], "outputs": {"simulation": True}})
+    extra = limits.check(simulated) - limits.check(plain)
+    assert extra == pytest.approx(SIMULATION_SECONDS_PER_SECOND * limits.duration(plain) * 2)
