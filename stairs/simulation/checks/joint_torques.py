@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import numpy as np
-
-from stairs.simulation.checks.verdict import Verdict
+from stairs.simulation.checks.verdict import Verdict, worst_ratio
 from stairs.simulation.plan_dynamics import PlanDynamics
 
 __all__ = ["joint_torques"]
@@ -12,14 +10,10 @@ __all__ = ["joint_torques"]
 
 def joint_torques(dynamics: PlanDynamics) -> Verdict:
     """The largest torque over its limit (RNEA with the contact forces of the QP)."""
-    ratio = dynamics.torque_ratio
-    row, joint = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
-    worst = float(ratio[row, joint])
-    return Verdict(
-        check="joint torques", passed=worst <= 1.0, worst=worst, limit=1.0, unit="x effortLimit",
-        sample=int(dynamics.index[row]), time=float(dynamics.t[row]), where=dynamics.joints[joint],
-        what=(
-            f"{abs(dynamics.torques[row, joint]):.1f} N m asked of a {dynamics.effort[joint]:.1f} N m limit "
-            f"({worst:.2f} of it)"
+    d = dynamics
+    return worst_ratio(
+        "joint torques", d.torque_ratio, d.index, d.t, d.joints, "x effortLimit",
+        lambda row, j, worst: (
+            f"{abs(d.torques[row, j]):.1f} N m asked of a {d.effort[j]:.1f} N m limit ({worst:.2f} of it)"
         ),
     )  # fmt: skip

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["Verdict"]
+import numpy as np
+
+__all__ = ["Verdict", "worst_ratio"]
 
 
 @dataclass(frozen=True)
@@ -46,3 +49,17 @@ class Verdict:
             "passed": self.passed, "worst": self.worst, "limit": self.limit, "unit": self.unit,
             "sample": self.sample, "t": self.time, "where": self.where,
         }  # fmt: skip
+
+
+def worst_ratio(
+    check: str, ratio: np.ndarray, samples: np.ndarray, times: np.ndarray, joints: tuple[str, ...], unit: str,
+    what: Callable[[int, int, float], str],
+) -> Verdict:  # fmt: skip
+    """The verdict of a per-joint ratio to a limit of 1 (rows ``samples`` at ``times`` [s]):
+    the largest, where, when; ``what(row, joint, worst)`` says it in words."""
+    row, joint = (int(i) for i in np.unravel_index(int(np.argmax(ratio)), ratio.shape))
+    worst = float(ratio[row, joint])
+    return Verdict(
+        check=check, passed=worst <= 1.0, worst=worst, limit=1.0, unit=unit, sample=int(samples[row]),
+        time=float(times[row]), where=joints[joint], what=what(row, joint, worst),
+    )  # fmt: skip
