@@ -8,6 +8,7 @@ import numpy as np
 import pinocchio as pin
 
 from stairs.robot.robot import Robot
+from stairs.simulation.support_polygon import hull_corners
 
 __all__ = ["CONTACT_TOLERANCE", "MAX_POINTS", "FootContacts"]
 
@@ -67,32 +68,8 @@ class FootContacts:
         positions [m] and (m,) their joints."""
         points, owners = self.world(data, leg)
         low = np.flatnonzero(points[:, 2] <= points[:, 2].min() + CONTACT_TOLERANCE)
-        keep = low[_hull_corners(points[low, :2], MAX_POINTS)]
+        keep = low[hull_corners(points[low, :2], MAX_POINTS)]
         return points[keep], owners[keep]
-
-
-def _hull_corners(xy: np.ndarray, most: int) -> np.ndarray:
-    """Indices of the convex hull's corners of points ``xy`` (m, 2), counter-clockwise (Andrew's
-    monotone chain), thinned to ``most`` spread evenly around it; a point or segment as it is."""
-    order = np.lexsort((xy[:, 1], xy[:, 0]))
-    if order.size <= 2:
-        return order
-
-    def chain(indices: np.ndarray) -> list[int]:
-        out: list[int] = []
-        for i in indices:
-            while len(out) >= 2:
-                o, a = xy[out[-2]], xy[out[-1]]
-                if (a[0] - o[0]) * (xy[i][1] - o[1]) - (a[1] - o[1]) * (xy[i][0] - o[0]) > 1e-12:
-                    break
-                out.pop()
-            out.append(int(i))
-        return out
-
-    hull = np.array(chain(order)[:-1] + chain(order[::-1])[:-1])
-    if hull.size > most:
-        hull = hull[np.linspace(0, hull.size, most, endpoint=False).astype(int)]
-    return hull
 
 
 def _shape_points(shape: object) -> np.ndarray:

@@ -52,7 +52,9 @@ class PhysicsReport:
 
     def as_dict(self) -> dict[str, Any]:
         """``checks`` (each verdict), ``limits`` (per joint, the largest torque and speed over
-        their limits) and the 3-D support: the most outside help and when."""
+        their limits) and the 3-D support: the least margin of the multibody ZMP inside the
+        touching points' hull [m] and when, the most outside help and when, the fraction of
+        samples that need none."""
         d = self.dynamics
         torque, speed = d.torque_ratio.max(axis=0), d.speed_ratio.max(axis=0)
         return {
@@ -62,6 +64,8 @@ class PhysicsReport:
                 "speed_ratio": dict(zip(d.joints, map(float, speed), strict=True)),
             },
             "support_3d": {
+                "min_margin": float(d.support_margin.min(initial=np.inf)),
+                "min_margin_t": float(d.t[int(np.argmin(d.support_margin))]) if d.t.size else 0.0,
                 "max_outside_help": float(d.help_ratio.max(initial=0.0)),
                 "t": float(d.t[int(np.argmax(d.help_ratio))]) if d.t.size else 0.0,
                 "feasible_fraction": float(np.mean(d.help_ratio <= HELP_TOLERANCE)) if d.t.size else 1.0,

@@ -13,6 +13,7 @@ from stairs.planning.stairs import Stairs
 from stairs.robot.robot import Robot
 from stairs.simulation.contact_qp import ContactQP
 from stairs.simulation.foot_contacts import FootContacts
+from stairs.simulation.support_polygon import margin
 
 __all__ = ["DYNAMICS_RATE_HZ", "PlanDynamics", "root_dofs"]
 
@@ -50,6 +51,10 @@ class PlanDynamics:
             contact forces below [N, N m]: 0 where the forces make the motion.
         missing: (k, 6) the wrench no forces inside the friction pyramids give (outside help):
             force [N], moment [N m] about the world origin.
+        zmp: (k, 2) the multibody ZMP in x and y [m]: where the contact wrench has no horizontal
+            moment on the plane of the lowest touching point.
+        support_margin: (k,) its signed distance [m] inside the convex hull of the touching
+            points in x-y (both soles in double support; negative: outside).
         touch_gap: (k, 2) height [m] of each foot's lowest point above the tread under it while
             it is planned in contact (nan in the air): 0 where the foot's geometry meets the tread.
         times: (n,) every sample's time [s]; velocities: (n, j) joint speeds [rad/s] at each.
@@ -66,6 +71,8 @@ class PlanDynamics:
     part_wrenches: np.ndarray
     root_residual: np.ndarray
     missing: np.ndarray
+    zmp: np.ndarray
+    support_margin: np.ndarray
     touch_gap: np.ndarray
     times: np.ndarray
     velocities: np.ndarray
@@ -100,6 +107,8 @@ class PlanDynamics:
         forces = np.zeros((index.size, 2, 3))
         missing = np.zeros((index.size, 6))
         gap = np.full((index.size, 2), np.nan)
+        zmp = np.full((index.size, 2), np.nan)
+        support = np.full(index.size, -np.inf)
         part_ids = [joint for leg in feet.parts for joint, _ in leg]
         part_wrenches = np.zeros((index.size, len(part_ids), 6))
         for row, i in enumerate(index):
@@ -119,6 +128,11 @@ class PlanDynamics:
             leg_of = np.concatenate(legs) if legs else np.zeros(0, dtype=int)
             split = qp.split(stacked, wrench[row])
             missing[row] = split.missing
+            f, n = wrench[row, :3], wrench[row, 3:]
+            if stacked.shape[0] and f[2] > 0.0:
+                z0 = float(stacked[:, 2].min())
+                zmp[row] = ((z0 * f[0] - n[1]) / f[2], (z0 * f[1] + n[0]) / f[2])
+                support[row] = margin(stacked[:, :2], zmp[row])
             for joint in np.unique(owner):
                 mine = owner == joint
                 f = split.forces[mine]
@@ -134,7 +148,8 @@ class PlanDynamics:
         return cls(
             joints=names, index=index, t=t[index], torques=torques, foot_forces=forces,
             parts=tuple(model.names[j] for j in part_ids), part_wrenches=part_wrenches,
-            root_residual=residual, missing=missing, touch_gap=gap, times=t, velocities=v[:, root:],
+            root_residual=residual, missing=missing, zmp=zmp, support_margin=support, touch_gap=gap, times=t,
+            velocities=v[:, root:],
             effort=np.asarray(model.effortLimit[root:]), speed=np.asarray(model.velocityLimit[root:]),
             weight=float(pin.computeTotalMass(model)) * GRAVITY,
         )  # fmt: skip

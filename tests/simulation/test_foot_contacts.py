@@ -7,24 +7,7 @@ import pinocchio as pin
 import pytest
 
 from stairs.robot.paper_robot import PaperRobot
-from stairs.simulation.foot_contacts import CONTACT_TOLERANCE, MAX_POINTS, FootContacts, _hull_corners
-
-
-def test_hull_corners_are_the_outer_points_counter_clockwise_thinned_to_the_most() -> None:
-    rng = np.random.default_rng(2)
-    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
-    inner = rng.uniform(0.1, 0.9, (30, 2))
-    xy = np.concatenate([inner, square])
-    corners = _hull_corners(xy, 8)
-    assert sorted(map(tuple, xy[corners])) == sorted(map(tuple, square))
-    angles = np.linspace(0.0, 2.0 * np.pi, 40, endpoint=False)
-    ring = np.stack([np.cos(angles), np.sin(angles)], axis=1)
-    thinned = _hull_corners(ring, 8)
-    assert thinned.size == 8
-    a = ring[thinned] - ring[thinned].mean(axis=0)
-    b = np.roll(a, -1, axis=0)
-    signed = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    assert np.all(signed > 0)  # counter-clockwise
+from stairs.simulation.foot_contacts import CONTACT_TOLERANCE, MAX_POINTS, FootContacts
 
 
 @pytest.fixture(scope="module")

@@ -34,3 +34,5 @@ def test_todays_talos_plan_warns_of_its_3d_contact_and_toe_and_reports_its_limit
     assert max(document["limits"]["torque_ratio"].values()) == pytest.approx(sp.metrics.max_torque_ratio)
     assert document["physics"]["checks"]["joint torques"]["passed"] is True
     assert document["physics"]["support_3d"]["max_outside_help"] > 0.005
+    # Its CoM never moves sideways: the 3-D ZMP leaves the stance sole by centimetres.
+    assert document["physics"]["support_3d"]["min_margin"] < -0.01

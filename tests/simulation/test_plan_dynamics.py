@@ -80,3 +80,24 @@ def test_todays_talos_plan_is_flagged_in_three_dimensions_not_in_torque(talos_pl
         # Where help is needed, its moment is about the x axis (sideways), not y.
         worst = int(np.argmax(dynamics.help_ratio))
         assert abs(dynamics.missing[worst, 3]) > abs(dynamics.missing[worst, 4])
+
+
+def test_a_held_poses_zmp_is_its_centre_of_mass_over_the_soles(default_plan: Plan) -> None:
+    """Still, the ZMP is the CoM's ground projection; inside the feet by the margin the support
+    polygon gives it."""
+    from stairs.simulation.foot_contacts import FootContacts
+    from stairs.simulation.support_polygon import margin
+
+    dynamics = _static(default_plan, 0)
+    sp = next(iter(default_plan.plans.values()))
+    assert sp.configuration is not None
+    model = default_plan.robot.full_model
+    data = model.createData()
+    com = pin.centerOfMass(model, data, sp.configuration[0])
+    np.testing.assert_allclose(dynamics.zmp[0], com[:2], atol=1e-9)
+    feet = FootContacts.of(default_plan.robot)
+    pin.forwardKinematics(model, data, sp.configuration[0])
+    points = np.concatenate([feet.touching(data, leg)[0] for leg in (0, 1)
+                             if default_plan.feet.contact[leg, 0] != 3])  # fmt: skip
+    assert dynamics.support_margin[0] == pytest.approx(margin(points[:, :2], com[:2]))
+    assert dynamics.support_margin[0] > 0.0
