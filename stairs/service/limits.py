@@ -43,10 +43,10 @@ REAL_ROBOT_SECONDS_PER_SAMPLE = 6e-5
 checks (measured 2026-12-15 on the default request: TALOS 27 us, the human 36 us per sample
 of the whole request, against 7.7 us for the paper robot; set at twice the human's 28 us)."""
 
-REAL_ROBOT_CHECK_SECONDS = 7e-4
+REAL_ROBOT_CHECK_SECONDS = 8e-4
 """What a real robot's 3-D checks cost per sample they solve [s] (at most 100 per second of
-descent and strategy, stairs.simulation.CHECK_RATE_HZ): a contact QP each, 0.34 ms measured on
-TALOS (2026-12-24), set at twice that."""
+descent and strategy, stairs.simulation.CHECK_RATE_HZ): a contact QP and a support hull each,
+0.41 ms measured on TALOS (2026-12-24), set at about twice that."""
 
 SIMULATION_SECONDS_PER_SECOND = 0.5
 """What ``outputs.simulation`` costs per second of descent and strategy [s]: MuJoCo's 2000 steps
@@ -134,11 +134,11 @@ class ServiceLimits:
     def estimate(self, request: PlanRequest) -> float:
         """Estimated planning time of ``request`` on this project's 2-core machine, in [s]."""
         real = request.robot.whole_body
-        per_sample = _per_sample(request.solver, real, request.balance_mode, request.rate_hz)
+        per_sample = _per_sample(
+            request.solver, real, request.balance_mode, request.rate_hz, request.outputs.simulation
+        )
         fixed = FIXED_SECONDS.get(request.solver, 0.0) + (REAL_ROBOT_FIXED_SECONDS if real else 0.0)
-        motion = self.duration(request) * len(request.strategies)  # [s] of descent, all strategies
-        simulation = SIMULATION_SECONDS_PER_SECOND * motion if request.outputs.simulation else 0.0
-        return self.samples(request) * per_sample + fixed + simulation
+        return self.samples(request) * per_sample + fixed
 
     @staticmethod
     def duration(request: PlanRequest) -> float:
@@ -150,10 +150,18 @@ class ServiceLimits:
         """Samples over all strategies of ``request``."""
         return int(cls.duration(request) * request.rate_hz + 1) * len(request.strategies)
 
-    def max_samples_for(self, ik: str, real_robot: bool = False, balance: str = "lipm", rate_hz: float = 1000.0) -> int:
+    def max_samples_for(
+        self,
+        ik: str,
+        real_robot: bool = False,
+        balance: str = "lipm",
+        rate_hz: float = 1000.0,
+        simulation: bool = False,
+    ) -> int:
         """Most samples over all strategies that fit :attr:`max_request_s` with solver ``ik`` at
-        ``rate_hz`` [Hz] (a real robot's 3-D checks cost more per sample below 100 Hz)."""
-        per_sample = _per_sample(ik, real_robot, balance, rate_hz)
+        ``rate_hz`` [Hz] (a real robot's 3-D checks cost more per sample below 100 Hz), simulated
+        in MuJoCo or not (``outputs.simulation``)."""
+        per_sample = _per_sample(ik, real_robot, balance, rate_hz, simulation)
         budget = self.max_request_s - FIXED_SECONDS.get(ik, 0.0) - (REAL_ROBOT_FIXED_SECONDS if real_robot else 0.0)
         return min(self.max_samples, max(0, math.floor(budget / per_sample)))
 
@@ -183,7 +191,9 @@ class ServiceLimits:
         estimate = self.estimate(request)
         if estimate > self.max_request_s:
             real = request.robot.whole_body
-            most = self.max_samples_for(request.solver, real, request.balance_mode, request.rate_hz)
+            most = self.max_samples_for(
+                request.solver, real, request.balance_mode, request.rate_hz, request.outputs.simulation
+            )
             if request.solver in ("neural-paper", "neural"):
                 where, hint = "ik", "use 'neural-amortised' or 'analytic', or lower rate_hz"
                 if request.solver == "neural-paper":
@@ -222,11 +232,14 @@ class ServiceLimits:
         return data
 
 
-def _per_sample(ik: str, real_robot: bool, balance: str, rate_hz: float) -> float:
+def _per_sample(ik: str, real_robot: bool, balance: str, rate_hz: float, simulation: bool = False) -> float:
     """Planning time per sample [s] of solver ``ik`` for the paper robot or a real one, in a
     balance mode, at ``rate_hz`` [Hz] (a real robot's 3-D checks solve one sample in
-    ``rate_hz / CHECK_RATE_HZ``, every one below that rate)."""
+    ``rate_hz / CHECK_RATE_HZ``, every one below that rate), with the MuJoCo simulation or not
+    (its cost per second of descent spread over the second's samples)."""
     per_sample = SECONDS_PER_SAMPLE[ik] + (REAL_ROBOT_SECONDS_PER_SAMPLE if real_robot else 0.0)
+    if simulation:
+        per_sample += SIMULATION_SECONDS_PER_SECOND / rate_hz
     if real_robot:
         per_sample += REAL_ROBOT_CHECK_SECONDS * min(1.0, CHECK_RATE_HZ / rate_hz)
     if balance == "multibody":

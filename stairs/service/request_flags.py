@@ -11,7 +11,9 @@ from stairs.exceptions import StairsError
 __all__ = ["add_request_flags", "request_data", "section"]
 
 
-def add_request_flags(p: argparse.ArgumentParser) -> None:
+def add_request_flags(p: argparse.ArgumentParser, outputs: bool = True) -> None:
+    """The request's flags; ``outputs``: and the files a plan is written to (``stairs simulate``
+    writes none of them: it has its own)."""
     from stairs.ik import SOLVERS
     from stairs.planning.hip import STRATEGIES
     from stairs.robot.catalogue import ROBOT_NAMES
@@ -58,6 +60,10 @@ def add_request_flags(p: argparse.ArgumentParser) -> None:
         "(default pi + 0.01, Table III); the swing's fit keeps it where the foot clears the stairs by 1 cm, "
         "else adapts it (the result's swings say so)",
     )
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    if not outputs:
+        p.set_defaults(series_format=None, json_path=None, arrow_path=None, rrd=None)
+        return
     p.add_argument(
         "--format",
         choices=("json", "arrow"),
@@ -67,7 +73,6 @@ def add_request_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", type=Path, dest="json_path", help="write the result JSON here")
     p.add_argument("--arrow", type=Path, dest="arrow_path", help="write the Arrow series here (implies --format arrow)")
     p.add_argument("--rrd", type=Path, help="write a rerun recording (.rrd) here")
-    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
 
 def section(data: dict[str, Any], key: str) -> dict[str, Any]:
@@ -96,11 +101,12 @@ def request_data(args: argparse.Namespace, base: dict[str, Any] | None = None) -
         from stairs.planning.request import load_json
 
         try:
-            data = load_json(text)
+            config = load_json(text)
         except StairsError as err:
             raise StairsError("config", f"{args.config}: {err.reason}") from None
-        if not isinstance(data, dict):
+        if not isinstance(config, dict):
             raise StairsError("config", f"{args.config} must hold a JSON object")
+        data.update(config)  # its sections over ``base``'s
     if args.robot is not None:
         data["robot"] = {**section(data, "robot"), "name": args.robot}
     # The CLI reads the files named on its own command line; the request carries their text.

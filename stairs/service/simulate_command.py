@@ -24,11 +24,11 @@ _COLUMNS = (
 
 
 def add_simulate_flags(p: argparse.ArgumentParser) -> None:
-    add_request_flags(p)
+    add_request_flags(p, outputs=False)
     p.add_argument(
         "--result", type=Path,
         help="a result JSON (stairs plan --json): its request is planned again (the planner is deterministic; a "
-        "configuration the file holds must match) and simulated; request flags apply over it",
+        "configuration the file holds must match) and simulated; --config's sections and the flags apply over it",
     )  # fmt: skip
     p.add_argument(
         "--planar", action="store_true", help="a real robot's root in x, z and pitch only (the paper robot's always is)"

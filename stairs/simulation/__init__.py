@@ -7,4 +7,4 @@ This module holds only what the service's limits read without importing the rest
 
 CHECK_RATE_HZ = 100.0
 """[Hz] the planner solves the 3-D checks' contact forces and torques at (every sample up to it;
-speeds at every sample): 0.34 ms a sample, 0.5 s a strategy of a 1 kHz TALOS plan."""
+speeds at every sample): 0.41 ms a sample, 0.64 s a strategy of a 1 kHz TALOS plan."""

@@ -22,18 +22,22 @@ class ForceSplit:
 
     Attributes:
         forces: (m, 3) force [N] at each contact point, world axes.
-        missing: (6,) the part of the asked wrench (force [N], moment [N m] about the world
-            origin) no forces inside the pyramids give: outside help (zeros when feasible).
+        missing: (6,) the part of the asked wrench no forces inside the pyramids give (outside
+            help; zeros when feasible): force [N], and moment [N m] about ``centre``.
+        centre: (3,) the contact points' centroid [m], which ``missing``'s moment is about.
     """
 
     forces: np.ndarray
     missing: np.ndarray
+    centre: np.ndarray
 
 
 @dataclass(frozen=True)
 class ContactQP:
-    """``min |missing|^2 + 1e-10 |f|^2`` subject to ``sum f_i = F``, ``sum p_i x f_i = N`` (less
-    the missing wrench) and each ``f_i`` in its friction pyramid ``|f_x|, |f_y| <= mu f_z`` on a
+    """``min |missing|^2 + 1e-10 |f|^2`` subject to ``sum f_i = F``, ``sum (p_i - c) x f_i = N_c``
+    (less the missing wrench; moments about the points' centroid ``c``, so that a missing force
+    does not weigh as a moment by its distance from the world origin) and each ``f_i`` in its
+    friction pyramid ``|f_x|, |f_y| <= mu f_z`` on a
     horizontal tread (an inner bound of the cone by a factor up to sqrt 2 on the diagonals).
 
     CasADi's ``conic`` with DAQP, one solver per number of points (DAQP is exact for these dense
@@ -44,13 +48,15 @@ class ContactQP:
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False, compare=False)
 
     def split(self, points: np.ndarray, wrench: np.ndarray) -> ForceSplit:
-        """Forces at ``points`` (m, 3) [m] (world) making ``wrench`` (6,) [N, N m about the origin]."""
+        """Forces at ``points`` (m, 3) [m] (world) making ``wrench`` (6,) [N, N m about the world origin]."""
         m = points.shape[0]
         if m == 0:
-            return ForceSplit(np.zeros((0, 3)), np.asarray(wrench, dtype=float).copy())
+            return ForceSplit(np.zeros((0, 3)), np.asarray(wrench, dtype=float).copy(), np.zeros(3))
+        centre = points.mean(axis=0)
+        wrench = np.concatenate([wrench[:3], wrench[3:] - np.cross(centre, wrench[:3])])  # moment about c
         n = 3 * m + 6
         a = np.zeros((6 + 4 * m, n))
-        for i, (px, py, pz) in enumerate(points):
+        for i, (px, py, pz) in enumerate(points - centre):
             a[0:3, 3 * i : 3 * i + 3] = np.eye(3)
             a[3:6, 3 * i : 3 * i + 3] = [[0.0, -pz, py], [pz, 0.0, -px], [-py, px, 0.0]]
             mu = self.friction
@@ -63,7 +69,7 @@ class ContactQP:
         with self._lock:  # a CasADi function's memory is not for two threads at once
             answer = _solver(m)(h=h, a=a, g=np.zeros(n), lba=lba, uba=uba, lbx=-np.inf, ubx=np.inf)
         x = np.asarray(answer["x"]).ravel()
-        return ForceSplit(x[: 3 * m].reshape(m, 3), x[3 * m :])
+        return ForceSplit(x[: 3 * m].reshape(m, 3), x[3 * m :], centre)
 
 
 @functools.cache

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from stairs.exceptions import RequestError
 from stairs.planning.contact_forces import FRICTION
 from stairs.planning.stairs import LANDING_MARGIN, Stairs
 from stairs.robot.robot import Robot
@@ -65,7 +66,7 @@ def joint_kind(joint: Any) -> dict[str, Any]:
         return {"type": mujoco.mjtJoint.mjJNT_HINGE, "axis": np.asarray(joint.extract().axis)}
     if kind.startswith("JointModelP") and kind[-1] in axes:
         return {"type": mujoco.mjtJoint.mjJNT_SLIDE, "axis": axes[kind[-1]]}
-    raise ValueError(f"joint type {kind} is not supported by the simulation")
+    raise RequestError("robot", f"joint type {kind} cannot be simulated")
 
 
 def add_stairs(spec: Any, stairs: Stairs) -> None:
@@ -137,18 +138,23 @@ def add_feet(
             geom = {"type": mujoco.mjtGeom.mjGEOM_SPHERE, "size": [shape.radius, 0, 0]}
         elif isinstance(shape, coal.Capsule) and shape.radius < _THIN:
             # A line (the paper robot's foot and toe): a slab on it, _LINE_WIDTH wide across
-            # the sagittal plane and no thicker than the line's own tolerance, meets a tread
-            # along a face rather than at two chattering points.
+            # the sagittal plane and 2 _THIN thick, its bottom on the line (its centre _THIN
+            # above it: a slab centred on the line began inside the tread and kicked the robot
+            # up with 29 weights at t = 0), meets a tread along a face rather than at two
+            # chattering points.
             across = int(np.argmax(np.abs(obj.placement.rotation.T @ axes[obj.parentJoint][:, 1])))  # along world y
             size = [_THIN, _THIN, shape.halfLength]
             size[across] = _LINE_WIDTH / 2
             geom = {"type": mujoco.mjtGeom.mjGEOM_BOX, "size": size}
+            placement["pos"] = obj.placement.translation + axes[obj.parentJoint][:, 2] * _THIN
         elif isinstance(shape, coal.Capsule):
             geom = {"type": mujoco.mjtGeom.mjGEOM_CAPSULE, "size": [shape.radius, shape.halfLength, 0]}
+        elif isinstance(shape, coal.Cylinder):
+            geom = {"type": mujoco.mjtGeom.mjGEOM_CYLINDER, "size": [shape.radius, shape.halfLength, 0]}
         elif isinstance(shape, coal.Box):
             geom = {"type": mujoco.mjtGeom.mjGEOM_BOX, "size": list(shape.halfSide)}
         else:
-            raise ValueError(f"foot geometry of type {type(shape).__name__} is not supported by the simulation")
+            raise RequestError("robot", f"foot geometry of type {type(shape).__name__} cannot be simulated")
         body.add_geom(name=f"foot{k}", **geom, **placement, **common)
         if body.name not in feet[leg - 1]:
             feet[leg - 1].append(body.name)

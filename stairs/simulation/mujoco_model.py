@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from stairs.exceptions import RequestError
 from stairs.planning.stairs import Stairs
 from stairs.robot.robot import Robot
 from stairs.simulation.mujoco_geometry import (
@@ -73,6 +74,7 @@ class SimModel:
 
         pmodel = robot.full_model
         root = root_dofs(pmodel)
+        planar = planar or pmodel.joints[1].shortname() != "JointModelFreeFlyer"  # the paper robot's slides
         spec = mujoco.MjSpec()
         spec.option.timestep = TIMESTEP
         spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
@@ -128,7 +130,10 @@ class SimModel:
             bodies[j] = body
             effort = float(pmodel.effortLimit[pmodel.joints[j].idx_v])
             if not np.isfinite(effort) or effort <= 0.0:
-                raise ValueError(f"joint {pmodel.names[j]} has no effort limit to simulate its motor with")
+                raise RequestError(
+                    "robot",
+                    f"joint {pmodel.names[j]} has no effort limit (effort {effort}): its motor cannot be simulated",
+                )
             kp, kd = gains(effort)
             # force = ctrl - kp q - kd qdot (ctrl = tau_ff + kp q_ref + kd v_ref), clamped to the
             # effort limit: MuJoCo integrates the damping implicitly, stable on light links.

@@ -17,6 +17,8 @@ from stairs.simulation.support_polygon import margin
 
 __all__ = ["DYNAMICS_RATE_HZ", "PlanDynamics", "root_dofs"]
 
+_MOMENT_ARM = 1.0  # [m] a missing moment counts as the weight over this arm
+
 DYNAMICS_RATE_HZ = 200.0
 """[Hz] at most the contact forces and torques are solved at (every sample up to it; a 1 kHz
 plan every fifth): a QP a sample costs 0.2-0.5 ms. Speeds are checked at every sample."""
@@ -50,7 +52,7 @@ class PlanDynamics:
         root_residual: (k, r) what the root's r unactuated variables would still need with the
             contact forces below [N, N m]: 0 where the forces make the motion.
         missing: (k, 6) the wrench no forces inside the friction pyramids give (outside help):
-            force [N], moment [N m] about the world origin.
+            force [N], moment [N m] about the touching points' centroid.
         zmp: (k, 2) the multibody ZMP in x and y [m]: where the contact wrench has no horizontal
             moment on the plane of the lowest touching point.
         support_margin: (k,) its signed distance [m] inside the convex hull of the touching
@@ -156,15 +158,26 @@ class PlanDynamics:
 
     @property
     def torque_ratio(self) -> np.ndarray:
-        """(k, j) |torque| over ``effortLimit`` [1]."""
-        return np.abs(self.torques) / self.effort
+        """(k, j) |torque| over ``effortLimit`` [1] (0 for a joint whose model gives no positive
+        finite limit: a URDF's 0 says none)."""
+        return _ratio(self.torques, self.effort)
 
     @property
     def speed_ratio(self) -> np.ndarray:
-        """(n, j) |speed| over ``velocityLimit`` [1]."""
-        return np.abs(self.velocities) / self.speed
+        """(n, j) |speed| over ``velocityLimit`` [1] (0 where the model gives none)."""
+        return _ratio(self.velocities, self.speed)
 
     @property
     def help_ratio(self) -> np.ndarray:
-        """(k,) the missing force over the robot's weight [1]: 0 where the feet can make the motion."""
-        return np.linalg.norm(self.missing[:, :3], axis=1) / self.weight
+        """(k,) outside help [1]: the larger of the missing force over the weight and the missing
+        moment over the weight times 1 m (1e-3: a thousandth of the weight, or the pressure
+        centre a millimetre beyond where the feet can put it); 0 where the feet make the motion."""
+        force = np.linalg.norm(self.missing[:, :3], axis=1) / self.weight
+        moment = np.linalg.norm(self.missing[:, 3:], axis=1) / (self.weight * _MOMENT_ARM)
+        return np.maximum(force, moment)
+
+
+def _ratio(values: np.ndarray, limits: np.ndarray) -> np.ndarray:
+    """|values| over ``limits`` per column; 0 in a column whose limit is not positive and finite."""
+    given = np.isfinite(limits) & (limits > 0.0)
+    return np.abs(values) / np.where(given, limits, 1.0) * given

@@ -15,6 +15,7 @@ __all__ = ["REACHED", "SimulationReport"]
 REACHED = 0.1
 """[m] the root ends this close (horizontally) to its planned end: the robot reached the bottom."""
 
+_LAST = 1e-6  # [s] the run ends at the plan's last instant (its steps' round-off)
 _SETTLE_S = 0.05  # [s] a foot's first instants flat on a tread: settling, not slip
 
 
@@ -72,7 +73,7 @@ class SimulationReport:
         t, root, ref = series["t"], series["root"], series["root_ref"]
         error = np.linalg.norm(root - ref, axis=1)
         end = float(np.linalg.norm(root[-1, :2] - ref[-1, :2]))
-        standing = fall_time is None and end <= REACHED and t[-1] >= t_plan[-1] - 1e-9
+        standing = fall_time is None and end <= REACHED and t[-1] >= t_plan[-1] - _LAST
         states = contact[:, np.minimum(np.searchsorted(t_plan, t), t_plan.size - 1)]
         slip = 0.0
         for leg in (0, 1):

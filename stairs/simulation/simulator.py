@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -73,14 +74,14 @@ class Simulator:
         mujoco.mj_forward(model, data)
         references = np.array([sim.state(robot, qi, np.zeros(robot.full_model.nv))[0] for qi in q])
         every = max(1, round(1.0 / (RECORD_RATE_HZ * model.opt.timestep)))
-        steps = round((t[-1] - t[0]) / model.opt.timestep)
+        steps = math.ceil((t[-1] - t[0]) / model.opt.timestep - 1e-9)  # to the plan's last instant at least
         records: dict[str, list[Any]] = {k: [] for k in _SERIES}
         saturated, fall_time, step = 0, None, 0
         qpos_of, dof_of = list(sim.qpos_of), list(sim.dof_of)
         for step in range(steps + 1):
             time = t[0] + step * model.opt.timestep
             if step % every == 0 or step == steps:
-                ref.qpos[:] = references[min(int(np.searchsorted(t, time)), t.size - 1)]
+                ref.qpos[:] = references[_nearest(t, time)]
                 mujoco.mj_kinematics(model, ref)
                 tilt = _tilt(data.xmat[sim.root_body], ref.xmat[sim.root_body])
                 row = (time, data.qpos.copy(), data.xpos[sim.root_body].copy(), ref.xpos[sim.root_body].copy(), tilt,
@@ -102,6 +103,14 @@ class Simulator:
             strategy, series, fall_time, saturated / max(1, step), plan.feet.contact, t, dynamics, planar,
             configurations,
         )  # fmt: skip
+
+
+def _nearest(t: np.ndarray, time: float) -> int:
+    """The index of the sample of ``t`` (sorted) nearest ``time``."""
+    k = int(np.searchsorted(t, time))
+    if k >= t.size:
+        return t.size - 1
+    return k - 1 if k > 0 and time - t[k - 1] < t[k] - time else k
 
 
 def _tilt(rotation: np.ndarray, reference: np.ndarray) -> float:

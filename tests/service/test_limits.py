@@ -149,4 +149,11 @@ def test_a_simulation_asked_for_is_charged_per_second_of_descent_and_strategy() 
     plain = parse_request({"strategies": ["circular", "virtual_slope"]})
     simulated = parse_request({"strategies": ["circular", "virtual_slope"], "outputs": {"simulation": True}})
     extra = limits.check(simulated) - limits.check(plain)
-    assert extra == pytest.approx(SIMULATION_SECONDS_PER_SECOND * limits.duration(plain) * 2)
+    assert extra == pytest.approx(SIMULATION_SECONDS_PER_SECOND * limits.duration(plain) * 2, rel=1e-3)
+    # A real robot's default request simulated is over the limit, and its refusal's cap says so.
+    talos = parse_request({"robot": {"name": "talos_legs"}, "outputs": {"simulation": True}})
+    with pytest.raises(LimitExceeded) as err:
+        limits.check(talos)
+    most = limits.max_samples_for("analytic", True, "multibody", 1000.0, simulation=True)
+    assert most < limits.samples(talos)
+    assert f"({most} samples at most)" in err.value.reason

@@ -64,12 +64,16 @@ def test_a_floating_foot_fails_the_toe_contact_with_its_gap(held: PlanDynamics) 
 def test_missing_help_fails_the_contact_wrench_and_says_how_much(held: PlanDynamics) -> None:
     missing = np.zeros_like(held.missing)
     missing[1, 2] = 2 * HELP_TOLERANCE * held.weight
-    missing[1, 3] = 12.5
     verdict = contact_wrench(dataclasses.replace(held, missing=missing))
     assert not verdict.passed
     assert verdict.worst == pytest.approx(2 * HELP_TOLERANCE)
-    assert "0.20 % of the robot's weight" in verdict.what
-    assert "moment about x 12.5 N m" in verdict.what
+    assert "(0.20 % of the weight)" in verdict.what
+    # A moment alone fails it too: the weight's moment over 3 mm, sideways.
+    missing[1, 2], missing[1, 3] = 0.0, 3e-3 * held.weight
+    verdict = contact_wrench(dataclasses.replace(held, missing=missing))
+    assert not verdict.passed
+    assert verdict.worst == pytest.approx(3e-3)
+    assert f"{3e-3 * held.weight:.1f} N m (about x" in verdict.what
 
 
 def test_a_failed_check_warns_naming_itself_the_sample_and_the_time() -> None:
@@ -77,3 +81,11 @@ def test_a_failed_check_warns_naming_itself_the_sample_and_the_time() -> None:
     assert verdict.warning("circular") == (
         "circular: 3-D check 'joint torques' fails at t = 4.7110 s (sample 4711) (knee): too much"
     )
+
+
+def test_a_joint_whose_model_gives_no_limit_is_not_judged_by_it(held: PlanDynamics) -> None:
+    """A URDF's effort or velocity 0 says "none given": no ratio, not an infinite one."""
+    unlimited = dataclasses.replace(held, effort=np.zeros_like(held.effort), speed=np.full_like(held.speed, np.inf))
+    assert joint_torques(unlimited).passed
+    assert joint_torques(unlimited).worst == 0.0
+    assert joint_speeds(unlimited).worst == 0.0

@@ -47,6 +47,17 @@ def test_two_soles_on_two_treads_share_a_centre_of_pressure_between_them() -> No
     assert split.forces[4:, 2].sum() > 0.1 * WEIGHT
 
 
+def test_a_sole_away_from_the_origin_lacks_only_the_moment_not_a_force() -> None:
+    """Pressure 1 cm past the toe of a sole 3 m from the origin: all the weight can still be
+    carried, what is missing is a moment (the weight over about the centimetre), and not a force
+    weighed by its distance from the origin."""
+    points = _sole(2.9, 3.1, -0.05, 0.05)
+    wrench = _wrench(np.array([0.0, 0.0, WEIGHT]), np.array([3.11, 0.0, 0.0]))
+    split = ContactQP(MU).split(points, wrench)
+    assert np.linalg.norm(split.missing[:3]) < 1e-3 * WEIGHT
+    assert 0.5 * WEIGHT * 0.01 < np.linalg.norm(split.missing[3:]) <= WEIGHT * 0.01 * 1.0001
+
+
 def test_a_centre_of_pressure_past_the_toe_needs_outside_help_of_the_moment_it_lacks() -> None:
     """1 cm past the toe: the forces can put the pressure at the toe edge at most, so the
     missing wrench is the weight's moment over that centimetre (within the QP's small force
@@ -57,7 +68,11 @@ def test_a_centre_of_pressure_past_the_toe_needs_outside_help_of_the_moment_it_l
     _assert_in_pyramids(split.forces)
     # Equality holds with the missing part: forces + missing = asked.
     np.testing.assert_allclose(split.forces.sum(axis=0) + split.missing[:3], wrench[:3], atol=TOL)
-    np.testing.assert_allclose(np.cross(points, split.forces).sum(axis=0) + split.missing[3:], wrench[3:], atol=TOL)
+    # The missing moment is about the points' centroid: what the asked one is about it.
+    about_centre = wrench[3:] - np.cross(split.centre, wrench[:3])
+    np.testing.assert_allclose(
+        np.cross(points - split.centre, split.forces).sum(axis=0) + split.missing[3:], about_centre, atol=TOL
+    )
     assert np.linalg.norm(split.missing) > 1.0  # no longer made: help is needed
     lacking = WEIGHT * 0.01  # [N m] about the toe edge
     assert np.linalg.norm(split.missing) <= lacking * 1.0001

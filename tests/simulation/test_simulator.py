@@ -86,3 +86,46 @@ def test_a_simulation_is_the_same_twice(paper_balanced: Plan) -> None:
 def test_pd_alone_is_weaker_than_pd_with_the_plans_inverse_dynamics(paper_balanced: Plan) -> None:
     alone = Simulator(feed_forward=False).run(paper_balanced, "brachistochrone")
     assert not alone.standing
+
+
+def test_a_plan_whose_last_instant_falls_between_two_steps_is_played_to_it() -> None:
+    """At 999 Hz the plan ends between two 0.5 ms steps: the run goes on to it, and stands."""
+    odd = plan(parse_request({"rate_hz": 999, "strategies": ["circular"], "stairs": {"steps": 1},
+                              "balance": "multibody"}).to_config())  # fmt: skip
+    report = Simulator().run(odd, "circular")
+    assert report.t[-1] >= odd.plans["circular"].t[-1] - 1e-9
+    assert report.standing
+
+
+def test_no_foot_starts_inside_a_tread(paper_balanced: Plan, talos: Plan) -> None:
+    """The first instant, as planned: every contact MuJoCo finds is on a tread's surface, none
+    inside it (the paper robot's line feet once began a tenth of a millimetre inside and were
+    kicked up with 29 weights)."""
+    import mujoco
+
+    from stairs.simulation.mujoco_model import SimModel
+
+    for result in (paper_balanced, talos):
+        sp = next(iter(result.plans.values()))
+        assert sp.configuration is not None
+        sim = SimModel.build(result.robot, result.stairs, False, sp.configuration[0])
+        data = mujoco.MjData(sim.model)
+        data.qpos[:] = sim.state(result.robot, sp.configuration[0], np.zeros(result.robot.full_model.nv))[0]
+        mujoco.mj_forward(sim.model, data)
+        tread = sim.model.geom("tread0").id
+        feet = [g for g in range(sim.model.ngeom) if sim.model.geom_bodyid[g] in sum(sim.feet, ())]
+        gaps = [mujoco.mj_geomDistance(sim.model, data, g, tread, 0.05, None) for g in feet]
+        assert min(gaps) > -1e-6  # none inside
+        assert min(gaps) < 1e-4  # and the soles on it
+
+
+def test_motors_too_weak_for_the_plan_saturate(paper_balanced: Plan) -> None:
+    model = paper_balanced.robot.full_model
+    saved = model.effortLimit.copy()
+    try:
+        model.effortLimit[:] = 5.0  # [N m]: far under what a stance knee needs
+        report = Simulator().run(paper_balanced, "brachistochrone")
+    finally:
+        model.effortLimit[:] = saved
+    assert report.saturation > 0.5
+    assert not report.standing
