@@ -67,7 +67,11 @@ class ContactQP:
         lba = np.concatenate([wrench, np.zeros(4 * m)])
         uba = np.concatenate([wrench, np.full(4 * m, np.inf)])
         with self._lock:  # a CasADi function's memory is not for two threads at once
-            answer = _solver(m)(h=h, a=a, g=np.zeros(n), lba=lba, uba=uba, lbx=-np.inf, ubx=np.inf)
+            solver = _solver(m)
+            answer = solver(h=h, a=a, g=np.zeros(n), lba=lba, uba=uba, lbx=-np.inf, ubx=np.inf)
+            solved = bool(solver.stats().get("success", False))
+        if not solved:  # numerically lost (its slacks keep it feasible): nothing is taken as held
+            return ForceSplit(np.zeros((m, 3)), wrench.copy(), centre)
         x = np.asarray(answer["x"]).ravel()
         return ForceSplit(x[: 3 * m].reshape(m, 3), x[3 * m :], centre)
 

@@ -184,6 +184,22 @@ class SimModel:
             qpos[address], qvel[dof] = angle, rate
         return qpos, qvel
 
+    def acceleration(self, robot: Robot, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """MuJoCo's ``qacc`` of the planning model's acceleration ``a`` (nv,) at ``q``, ``v``: the
+        joints' as they are, a free flyer's spatial acceleration as its origin's classical one in
+        world axes (``R (a_lin + w x v_lin)``; MuJoCo's free joint differentiates its world
+        velocity), its angular one as it is."""
+        qacc = self.state(robot, q, a)[1]
+        pmodel = robot.full_model
+        if pmodel.joints[1].shortname() == "JointModelFreeFlyer":
+            world = self.root_placement * pin.XYZQUATToSE3(q[:7])
+            linear = world.rotation @ (a[:3] + np.cross(v[3:6], v[:3]))
+            if self.planar:
+                qacc[0], qacc[1] = linear[0], linear[2]
+            else:
+                qacc[:3] = linear
+        return qacc
+
     def configuration(self, robot: Robot, qpos: np.ndarray) -> np.ndarray:
         """The planning model's configuration (nq,) of MuJoCo's ``qpos``: :meth:`state` undone."""
         pmodel = robot.full_model

@@ -103,7 +103,7 @@ def _feed_forward(
     try:
         for row, i in enumerate(dynamics.index):
             data.qpos[:], data.qvel[:] = sim.state(robot, q[i], v[i])
-            data.qacc[:] = sim.state(robot, q[i], a[i])[1]  # the upright root: maps as velocities do
+            data.qacc[:] = sim.acceleration(robot, q[i], v[i], a[i])
             mujoco.mj_inverse(model, data)
             applied[:] = 0.0
             for body, wrench in zip(bodies, dynamics.part_wrenches[row], strict=True):

@@ -122,3 +122,25 @@ def test_a_rigid_pose_with_its_centre_of_mass_over_the_soles_stands() -> None:
         data.ctrl[:] = 1e4 * target
         mujoco.mj_step(sim.model, data)
     assert np.linalg.norm(data.qpos[:3] - start) < 0.005
+
+
+def test_a_turning_roots_acceleration_is_its_origins_in_world_axes() -> None:
+    """MuJoCo's free joint differentiates its world velocity; Pinocchio's spatial acceleration
+    differs from it by w x v: with both turning and moving, the inverse dynamics still agree."""
+    robot = _robot("talos_legs")
+    model = robot.full_model
+    sim = SimModel.build(robot, STAIRS, False, pin.neutral(model))
+    sim.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
+    data, pdata = mujoco.MjData(sim.model), model.createData()
+    rng = np.random.default_rng(12)
+    q, v, a = _random_state(robot, rng)
+    v[3:6], a[3:6] = (0.7, -0.4, 0.3), (1.0, 0.5, -2.0)
+    data.qpos[:], data.qvel[:] = sim.state(robot, q, v)
+    data.qacc[:] = sim.acceleration(robot, q, v, a)
+    mujoco.mj_inverse(sim.model, data)
+    tau = pin.rnea(model, pdata, q, v, a)
+    dofs = [model.joints[model.getJointId(n)].idx_v for n in sim.joints]
+    extra = np.maximum(model.armature[dofs], ARMATURE) - model.armature[dofs]
+    np.testing.assert_allclose(
+        data.qfrc_inverse[list(sim.dof_of)], tau[dofs] + extra * a[dofs], atol=1e-6 * np.abs(tau).max()
+    )
