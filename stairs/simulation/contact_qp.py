@@ -12,7 +12,7 @@ import numpy as np
 __all__ = ["ContactQP", "ForceSplit"]
 
 # [1/N^2] against the missing wrench's 1 [1/N^2, 1/(N m)^2]: spread the forces, never at the
-# wrench's cost (a weight of 1e-6 left 6e-5 N of a feasible wrench unmade).
+# wrench's cost (at 1e-6 a feasible wrench is left short by 1e-7 of its size).
 _FORCE_WEIGHT = 1e-10
 
 

@@ -137,11 +137,10 @@ def add_feet(
         if isinstance(shape, coal.Sphere):
             geom = {"type": mujoco.mjtGeom.mjGEOM_SPHERE, "size": [shape.radius, 0, 0]}
         elif isinstance(shape, coal.Capsule) and shape.radius < _THIN:
-            # A line (the paper robot's foot and toe): a slab on it, _LINE_WIDTH wide across
-            # the sagittal plane and 2 _THIN thick, its bottom on the line (its centre _THIN
-            # above it: a slab centred on the line began inside the tread and kicked the robot
-            # up with 29 weights at t = 0), meets a tread along a face rather than at two
-            # chattering points.
+            # A line (the paper robot's foot and toe): a slab _LINE_WIDTH wide across the
+            # sagittal plane meets a tread along a face rather than at two chattering points.
+            # Its bottom is on the line (centre _THIN above it): centred, it would start inside
+            # the tread and kick the robot up.
             across = int(np.argmax(np.abs(obj.placement.rotation.T @ axes[obj.parentJoint][:, 1])))  # along world y
             size = [_THIN, _THIN, shape.halfLength]
             size[across] = _LINE_WIDTH / 2

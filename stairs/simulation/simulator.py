@@ -9,7 +9,6 @@ from typing import Any
 import numpy as np
 
 from stairs.planning.contact_forces import FRICTION
-from stairs.planning.full_model import motion
 from stairs.planning.plan_result import Plan
 from stairs.simulation.mujoco_model import CONTACT_TIME, TIMESTEP, SimModel
 from stairs.simulation.plan_dynamics import PlanDynamics
@@ -70,9 +69,8 @@ class Simulator:
         controller = TrackingController.build(sim, robot, q, t, dynamics, self.feed_forward)
         model = sim.model
         data, ref = mujoco.MjData(model), mujoco.MjData(model)
-        data.qpos[:], data.qvel[:] = sim.state(robot, q[0], motion(robot.full_model, q[:2], t[:2])[0][0])
+        data.qpos[:], data.qvel[:] = controller.qpos[0], controller.qvel[0]
         mujoco.mj_forward(model, data)
-        references = np.array([sim.state(robot, qi, np.zeros(robot.full_model.nv))[0] for qi in q])
         every = max(1, round(1.0 / (RECORD_RATE_HZ * model.opt.timestep)))
         steps = math.ceil((t[-1] - t[0]) / model.opt.timestep - 1e-9)  # to the plan's last instant at least
         records: dict[str, list[Any]] = {k: [] for k in _SERIES}
@@ -81,7 +79,7 @@ class Simulator:
         for step in range(steps + 1):
             time = t[0] + step * model.opt.timestep
             if step % every == 0 or step == steps:
-                ref.qpos[:] = references[_nearest(t, time)]
+                ref.qpos[:] = controller.qpos[_nearest(t, time)]
                 mujoco.mj_kinematics(model, ref)
                 tilt = _tilt(data.xmat[sim.root_body], ref.xmat[sim.root_body])
                 row = (time, data.qpos.copy(), data.xpos[sim.root_body].copy(), ref.xpos[sim.root_body].copy(), tilt,

@@ -42,14 +42,17 @@ class TrackingController:
     the plan; the PD corrects where contacts and model differ.
 
     Attributes:
-        t: (n,) reference times [s]; q_ref, v_ref: (n, j) joint angles [rad] and speeds [rad/s];
+        t: (n,) reference times [s]; qpos, qvel: (n, nq), (n, nv) the plan as MuJoCo's state at
+            them; qpos_of, dof_of: where the actuated joints are in them;
         tau_ff: (n, j) feed-forward torques [N m] at the same times.
         kp: (j,) [N m/rad]; kd: (j,) [N m s/rad]; effort: (j,) torque limits [N m].
     """
 
     t: np.ndarray
-    q_ref: np.ndarray
-    v_ref: np.ndarray
+    qpos: np.ndarray
+    qvel: np.ndarray
+    qpos_of: tuple[int, ...]
+    dof_of: tuple[int, ...]
     tau_ff: np.ndarray
     kp: np.ndarray
     kd: np.ndarray
@@ -62,24 +65,24 @@ class TrackingController:
         """For the plan ``q`` (n, nq) at ``t`` (n,) [s] on ``sim``; without ``feed_forward``, PD alone."""
         v, a = motion(robot.full_model, q, t)
         states = [sim.state(robot, qi, vi) for qi, vi in zip(q, v, strict=True)]
-        q_ref = np.array([qpos[list(sim.qpos_of)] for qpos, _ in states])
-        v_ref = np.array([qvel[list(sim.dof_of)] for _, qvel in states])
+        qpos, qvel = np.array([x for x, _ in states]), np.array([x for _, x in states])
         if feed_forward:
-            tau = _feed_forward(sim, robot, q, v, a, dynamics)
+            tau = _feed_forward(sim, robot, q, v, a, qpos, qvel, dynamics)
         else:
-            tau = np.zeros((dynamics.t.size, q_ref.shape[1]))
+            tau = np.zeros((dynamics.t.size, len(sim.joints)))
         tau_ff = np.stack([np.interp(t, dynamics.t, column) for column in tau.T], axis=1)
         effort = np.array([sim.model.actuator_forcerange[sim.model.actuator(n).id, 1] for n in sim.joints])
         kp, kd = np.array([gains(e) for e in effort]).T
-        return cls(t, q_ref, v_ref, tau_ff, kp, kd, effort)
+        return cls(t, qpos, qvel, sim.qpos_of, sim.dof_of, tau_ff, kp, kd, effort)
 
     def command(self, time: float) -> np.ndarray:
         """MuJoCo's ``ctrl`` (j,) at ``time`` [s]: ``tau_ff + kp q_ref + kd v_ref``."""
         k = float(np.interp(time, self.t, np.arange(self.t.size)))
         lo = min(int(k), max(self.t.size - 2, 0))
         hi, w = min(lo + 1, self.t.size - 1), k - lo
-        blend = lambda x: (1.0 - w) * x[lo] + w * x[hi]  # noqa: E731
-        return blend(self.tau_ff) + self.kp * blend(self.q_ref) + self.kd * blend(self.v_ref)
+        angles = (1.0 - w) * self.qpos[lo, list(self.qpos_of)] + w * self.qpos[hi, list(self.qpos_of)]
+        speeds = (1.0 - w) * self.qvel[lo, list(self.dof_of)] + w * self.qvel[hi, list(self.dof_of)]
+        return (1.0 - w) * self.tau_ff[lo] + w * self.tau_ff[hi] + self.kp * angles + self.kd * speeds
 
     def torque(self, time: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """The torques [N m] the law asks before the limits, for angles ``q`` and speeds ``v`` (j,)."""
@@ -87,10 +90,12 @@ class TrackingController:
 
 
 def _feed_forward(
-    sim: SimModel, robot: Robot, q: np.ndarray, v: np.ndarray, a: np.ndarray, dynamics: PlanDynamics
-) -> np.ndarray:
+    sim: SimModel, robot: Robot, q: np.ndarray, v: np.ndarray, a: np.ndarray, qpos: np.ndarray, qvel: np.ndarray,
+    dynamics: PlanDynamics,
+) -> np.ndarray:  # fmt: skip
     """(k, j) actuator torques [N m] at ``dynamics``' samples: MuJoCo's inverse dynamics of the
-    planned motion (its root as it moves there) less the contact wrenches' generalised forces."""
+    planned motion (its root as it moves there, ``qpos`` and ``qvel`` its states) less the contact
+    wrenches' generalised forces."""
     import mujoco
 
     model = sim.model
@@ -102,7 +107,7 @@ def _feed_forward(
     applied = np.zeros(model.nv)
     try:
         for row, i in enumerate(dynamics.index):
-            data.qpos[:], data.qvel[:] = sim.state(robot, q[i], v[i])
+            data.qpos[:], data.qvel[:] = qpos[i], qvel[i]
             data.qacc[:] = sim.acceleration(robot, q[i], v[i], a[i])
             mujoco.mj_inverse(model, data)
             applied[:] = 0.0
