@@ -10,11 +10,25 @@ import numpy as np
 from stairs.exceptions import NoSolutionFound, TargetOutOfReach
 from stairs.planning.hip_shift_qp import HipShiftQP, ShiftStep
 
-__all__ = ["BALANCE_MARGIN", "BALANCE_MODES", "COARSE_S", "MAX_ITERATIONS", "BalanceReport", "balance_hip"]
+__all__ = [
+    "BALANCED_MODES",
+    "BALANCE_MARGIN",
+    "BALANCE_MODES",
+    "COARSE_S",
+    "MAX_ITERATIONS",
+    "BalanceReport",
+    "balance_hip",
+]
 
-BALANCE_MODES = ("lipm", "multibody")
+BALANCE_MODES = ("lipm", "multibody", "multibody_3d")
 """``lipm``: the paper's one-mass plan as it is; ``multibody``: its hip x corrected until the
-full model's ZMP is :data:`BALANCE_MARGIN` inside the support polygon at every sample."""
+full model's ZMP is :data:`BALANCE_MARGIN` inside the support polygon at every sample;
+``multibody_3d``: for a 3-D robot, the hip moved in x and sideways until that holds in the
+soles' own 3-D support polygon, with the 3-D checks as constraints (a planar robot: as
+``multibody``)."""
+
+BALANCED_MODES = ("multibody", "multibody_3d")
+"""The modes that balance the full model (or refuse)."""
 
 BALANCE_MARGIN = 0.01
 """Least distance [m] of the multibody ZMP inside the support polygon that ``multibody`` asks."""
@@ -77,7 +91,7 @@ ankle angle inside its range [rad])."""
 
 def balance_hip(
     t: np.ndarray, hip_x: np.ndarray, evaluate: Evaluate, limits: Limits, support: tuple[np.ndarray, np.ndarray],
-    zmp: np.ndarray | None, height: np.ndarray | None, names: tuple[str, ...],
+    zmp: np.ndarray | None, height: np.ndarray | None, names: tuple[str, ...], pinned: bool = False,
 ) -> tuple[np.ndarray, BalanceReport]:  # fmt: skip
     """The hip x (n,) [m] whose multibody ZMP stays :data:`BALANCE_MARGIN` inside ``support``
     (lo, hi (n,) [m]), from the one-mass plan's ``hip_x`` and its ZMP ``zmp`` and CoM height
@@ -89,7 +103,8 @@ def balance_hip(
     on the shifted hip, which corrects the model's error (legs that do not move with the hip,
     angular momentum), until the margin holds or the steps run out. The steps evaluate the
     model every :data:`COARSE_S` only, corrected by the difference between the coarse and the
-    full evaluation last made, if any (what the coarse samples miss: the ZMP between them); a path that
+    full evaluation last made, if any (what the coarse samples miss: the ZMP between them); with
+    ``pinned`` the shift is also zero at both ends (the path starts and ends where it was). A path that
     meets the margin there is evaluated on every sample before it is accepted. The caller's
     last evaluation is always one on every sample. The caller refuses the plan when
     ``residual`` > 0.
@@ -102,7 +117,7 @@ def balance_hip(
         short = BALANCE_MARGIN - least if np.isfinite(least) else np.inf
         worst = int(np.argmin(np.minimum(zmp - lo, hi - zmp))) if t.size else 0
         return hip_x.copy(), BalanceReport(0, 1, least, max(0.0, short), 0.0, worst, "support" if short > 0 else "")
-    qp = HipShiftQP(t)
+    qp = HipShiftQP(t, pinned)
     jumps = _jumps(lo, hi)
     # The model is evaluated on a uniform grid: samples 1 ms apart beside others 10 ms apart
     # would difference a landing foot's velocity kink into a spurious ZMP (measured: -0.6 m).

@@ -10,7 +10,7 @@ import pinocchio as pin
 from stairs.planning.feet import AIRBORNE
 from stairs.robot.base_wrench import BaseWrench
 
-__all__ = ["GRAVITY", "contact_wrench", "ground_plane", "motion", "multibody_zmp", "real_ankles"]
+__all__ = ["GRAVITY", "contact_wrench", "ground_plane", "motion", "multibody_zmp", "multibody_zmp_xy", "real_ankles"]
 
 GRAVITY = 9.81
 """In [m/s^2], as in the planner's pendulum."""
@@ -46,13 +46,27 @@ def multibody_zmp(
         com: the centre of mass when the caller has it cheaper (the paper robot's, from its
             points); else ``pin.centerOfMass`` per sample.
     """
+    com, zmp = multibody_zmp_xy(model, q, t, points, contact, com)
+    return com, zmp[:, 0]
+
+
+def multibody_zmp_xy(
+    model: pin.Model,
+    q: np.ndarray,
+    t: np.ndarray,
+    points: dict[str, np.ndarray],
+    contact: np.ndarray,
+    com: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """True centre of mass (n, 3) and multibody ZMP (n, 2) in x and y [m], as
+    :func:`multibody_zmp` takes x; sideways ``y_zmp = (z0 f_y + n_x) / f_z``."""
     n = q.shape[0]
     if com is None:
         data = model.createData()
         com = np.array([pin.centerOfMass(model, data, qi) for qi in q]).reshape(n, 3)
     wrench = contact_wrench(model, q, t)
     z0 = ground_plane(points, contact)
-    zmp = (z0 * wrench[:, 0] - wrench[:, 4]) / wrench[:, 2]
+    zmp = np.stack([z0 * wrench[:, 0] - wrench[:, 4], z0 * wrench[:, 1] + wrench[:, 3]], axis=1) / wrench[:, 2:3]
     return com, zmp
 
 

@@ -39,12 +39,15 @@ class HipMotion:
         curves: per step, the hip curve in step-local coordinates (from (0, 0) to (dx, -dz);
             None for a step that holds the hip).
         segments: per step, the pendulum segment in step-local x (None likewise).
+        lateral: (n,) the hip's sideways position y [m] relative to its rest between the feet,
+            or None: in the sagittal plane (the paper's plan, a planar robot).
     """
 
     hip: np.ndarray
     zmp: np.ndarray
     curves: tuple[HipCurve | None, ...]
     segments: tuple[PendulumSegment | None, ...]
+    lateral: np.ndarray | None = None
 
     @classmethod
     def plan(

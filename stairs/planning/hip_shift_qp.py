@@ -65,13 +65,15 @@ class HipShiftQP:
     body, ``dp = dx - h / g d2x/dt2``, at the rows given. The margin rows are soft (one slack,
     costed far above the shift) so that the QP always has an answer and says where and by how
     much the margin cannot be had; the limits (each leg's reach and joint angles, linearised
-    by the caller) and the rest at the ends are hard.
+    by the caller) and the rest at the ends are hard; ``pinned``: the shift is zero at both
+    ends too.
     """
 
-    def __init__(self, t: np.ndarray) -> None:
+    def __init__(self, t: np.ndarray, pinned: bool = False) -> None:
         if t.size < 2 or not t[-1] > t[0]:
             raise ValueError("a hip shift needs at least two sample times, increasing")
         self.t = t
+        self.pinned = pinned
         span = float(t[-1] - t[0])
         self.h = span / max(1, round(span / KNOT_S))
         self.count = round(span / self.h) + 3
@@ -207,14 +209,18 @@ class HipShiftQP:
         return ShiftStep(self.shift(coefficients, self.t), slack, index, limit, status)
 
     def _ends(self) -> np.ndarray:
-        """Rows that hold the shift's velocity and acceleration at zero at both ends."""
+        """Rows that hold the shift's velocity and acceleration at zero at both ends (and
+        with ``pinned`` its value)."""
         first = np.zeros((2, self.count))
         first[0, :3] = (-0.5 / self.h, 0.0, 0.5 / self.h)
         first[1, :3] = (1 / self.h**2, -2 / self.h**2, 1 / self.h**2)
         last = np.zeros((2, self.count))
         last[0, -3:] = (-0.5 / self.h, 0.0, 0.5 / self.h)
         last[1, -3:] = (1 / self.h**2, -2 / self.h**2, 1 / self.h**2)
-        return np.vstack([first, last])
+        rows = [first, last]
+        if self.pinned:
+            rows.append(self.matrices(self.t[[0, -1]])[0])
+        return np.vstack(rows)
 
 
 def _weights(s: np.ndarray) -> list[np.ndarray]:

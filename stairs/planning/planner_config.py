@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 from stairs.exceptions import RequestError
 from stairs.ik import SOLVERS, make_solver
-from stairs.planning.balance import BALANCE_MODES
+from stairs.planning.balance import BALANCE_MODES, BALANCED_MODES
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.rest_pose import BALANCED_FOOT_MARGIN
@@ -154,7 +154,7 @@ class PlannerConfig:
     def rest_over_foot(self) -> float | None:
         """How far [m] the hip at rest stays inside the stance foot beyond what the paper's rule
         asks (:func:`~stairs.planning.rest_pose.rest_pose`): set for the ``multibody`` balance."""
-        return BALANCED_FOOT_MARGIN if self.balance == "multibody" else None
+        return BALANCED_FOOT_MARGIN if self.balance in BALANCED_MODES else None
 
     def stairs(self) -> Stairs:
         """The stairs, sized for the longer foot."""

@@ -164,7 +164,7 @@ class PlanRequest(_Strict):
     """The leg IK solver (:data:`~stairs.ik.SOLVERS`); unset, the robot's default:
     ``neural-amortised`` for the paper's robot, ``analytic`` (the closed form) for the others."""
     ik_seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
-    balance: Literal["lipm", "multibody"] | None = None
+    balance: Literal["lipm", "multibody", "multibody_3d"] | None = None
     """``lipm``: the paper's one-mass plan; ``multibody``: its hip x moved until the full
     model's ZMP is 1 cm inside the feet at every sample, or the request is refused
     (``infeasible`` on ``balance``; stairs/planning/balance.py). Unset, the robot's default:

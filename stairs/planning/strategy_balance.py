@@ -13,10 +13,12 @@ from stairs.planning.balance import BALANCE_MARGIN, BalanceReport, balance_hip
 from stairs.planning.contact_forces import ContactForces
 from stairs.planning.full_model import GRAVITY, ground_plane
 from stairs.planning.hip_motion import HipMotion, HipPose
+from stairs.planning.lateral_balance import LateralBalance, balance_lateral
 from stairs.planning.leg_limits import LegLimits
 from stairs.planning.metrics import support_interval
 from stairs.planning.planning_context import PlanningContext
 from stairs.planning.strategy_body import StrategyBody, hip_path, multibody, strategy_body
+from stairs.planning.support_region import SupportRegion
 from stairs.planning.weight_transfer import transfer_note
 
 __all__ = ["BALANCE_LOWERING", "balanced"]
@@ -25,6 +27,7 @@ BALANCE_LOWERING = 0.06
 """Most the ``multibody`` balance lowers the hip's rest height [m] to find a balanced path."""
 
 _LOWERING_STEP = 0.015  # [m] per try
+_ROUNDS = 2  # sagittal and lateral balances in turn, at most, after the first of each
 
 
 _Balanced = tuple[HipMotion, StrategyBody, np.ndarray, np.ndarray, BalanceReport]
@@ -64,7 +67,14 @@ def balanced(
             else:
                 moved, moved_body, moved_com, moved_zmp, report = attempt
                 shift = moved.hip[:, 0] - lipm.hip[:, 0]
-                if report.residual == 0.0:
+                if report.residual == 0.0 and _in_3d_mode(ctx):
+                    side = _in_3d(name, ctx, moved, moved_body)
+                    if isinstance(side, LateralBalance):
+                        shift = side.motion.hip[:, 0] - lipm.hip[:, 0]
+                        report = replace(report, shift=float(np.abs(shift).max()))
+                        return side.motion, pose, side.body, side.com, side.zmp[:, 0], report
+                    report = side
+                elif report.residual == 0.0:
                     report = replace(report, shift=float(np.abs(shift).max()))
                     return moved, pose, moved_body, moved_com, moved_zmp, report
                 refusal = Unbalanced(
@@ -90,6 +100,35 @@ def balanced(
         if lowered + _LOWERING_STEP > BALANCE_LOWERING + 1e-12:
             raise _explained(closest or first, ctx) from None
         lowered += _LOWERING_STEP
+
+
+def _in_3d_mode(ctx: PlanningContext) -> bool:
+    """Whether the plan is balanced in 3-D (``multibody_3d`` on a 3-D robot)."""
+    return ctx.config.balance == "multibody_3d" and ctx.robot.three_dimensional
+
+
+def _in_3d(name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBody) -> LateralBalance | BalanceReport:
+    """The sagittally balanced ``motion`` balanced sideways too (:func:`balance_lateral`), and
+    where the sway moves the ZMP's x off its margin, balanced in x again at the ZMP's new y
+    and then sideways again, up to _ROUNDS times: the result, or the report of what failed
+    (its limit named "... sideways" where the sides held the ZMP back)."""
+    side = balance_lateral(name, ctx, motion, body)
+    for _ in range(_ROUNDS):
+        if side.report.residual > 0.0:
+            limit = "the support's sides" if side.report.limit == "support" else side.report.limit
+            return replace(side.report, limit=limit)
+        x_lo, x_hi = SupportRegion.of(ctx.robot, body.points, ctx.feet.contact, ctx.dt).sagittal_bounds(
+            side.zmp[:, 1], BALANCE_MARGIN
+        )
+        if float(np.min(np.minimum(side.zmp[:, 0] - x_lo, x_hi - side.zmp[:, 0]))) >= 0.0:
+            return side
+        moved, moved_body, _, _, report = _balance(
+            name, ctx, side.motion, side.body, side.com, side.zmp[:, 0], side.zmp[:, 1]
+        )
+        if report.residual > 0.0:
+            return report
+        side = balance_lateral(name, ctx, moved, moved_body)
+    return side.report if side.report.residual > 0.0 else side
 
 
 def _explained(err: InfeasiblePlan | None, ctx: PlanningContext) -> InfeasiblePlan:
@@ -149,7 +188,7 @@ def _limits(ctx: PlanningContext, motion: HipMotion) -> LegLimits:
 
 def _balance(
     name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBody | None,
-    com: np.ndarray | None = None, zmp: np.ndarray | None = None,
+    com: np.ndarray | None = None, zmp: np.ndarray | None = None, zmp_y: np.ndarray | None = None,
 ) -> _Balanced:  # fmt: skip
     """The hip path moved until the multibody ZMP is BALANCE_MARGIN inside the feet
     (:func:`~stairs.planning.balance.balance_hip`), from ``motion`` and its ``body``, CoM and
@@ -157,7 +196,12 @@ def _balance(
     CoM, multibody ZMP and the report (``residual`` > 0: not balanced)."""
     feet = ctx.feet.points(ctx.legs)  # the feet do not move with the hip
     plane = ground_plane(feet, ctx.feet.contact)
-    support = support_interval(feet, ctx.feet.contact, ctx.robot.heel)
+    if _in_3d_mode(ctx):  # the soles' own polygons: the sagittal points overhang them
+        region = SupportRegion.of(ctx.robot, feet, ctx.feet.contact, ctx.dt)
+        lo, hi = region.sagittal_bounds(zmp_y, BALANCE_MARGIN)
+        support = (lo - BALANCE_MARGIN, hi + BALANCE_MARGIN)  # the margin as a distance, as the lateral's
+    else:
+        support = support_interval(feet, ctx.feet.contact, ctx.robot.heel)
     latest: dict[str, tuple] = {"path": (motion, body, com, zmp)}
 
     def evaluate(x: np.ndarray, index: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
@@ -169,7 +213,8 @@ def _balance(
             return moved_zmp, moved_com[:, 2] - plane
         # The same stages on fewer samples: a context of its own (its warnings are not the plan's).
         few = replace(ctx, t=ctx.t[index], feet=ctx.feet.at(index), warnings=[])
-        part = replace(moved, hip=moved.hip[index], zmp=moved.zmp[index])
+        side = None if moved.lateral is None else moved.lateral[index]
+        part = replace(moved, hip=moved.hip[index], zmp=moved.zmp[index], lateral=side)
         try:
             part_body = strategy_body(name, few, part)
         except TargetOutOfReach as err:  # its sample numbered as the plan's

@@ -43,7 +43,7 @@ def strategy_body(name: str, ctx: PlanningContext, motion: HipMotion) -> Strateg
     points = {p: xyz[:, i] for i, p in enumerate(POINTS)}
     ctx.clock.lap("kinematics")
     try:
-        q_full = ctx.robot.whole_body(points, ctx.t, q_planar)
+        q_full = ctx.robot.whole_body(points, ctx.t, q_planar, motion.lateral)
     except RobotCannotFollow as err:
         raise RobotCannotFollow(err.solver, err.leg, err.index, f"{name}: {err.problem}", err.time) from None
     ctx.clock.lap("whole_body")

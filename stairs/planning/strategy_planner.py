@@ -9,6 +9,7 @@ import numpy as np
 
 from stairs.exceptions import CollisionError, InfeasiblePlan
 from stairs.planning.adaptive_height import KNEE_LIMIT
+from stairs.planning.balance import BALANCED_MODES
 from stairs.planning.contact_forces import ContactForces
 from stairs.planning.feet import AIRBORNE
 from stairs.planning.full_model import ground_plane
@@ -53,7 +54,7 @@ def plan_strategy(name: str, ctx: PlanningContext) -> StrategyPlan:
 def _planned(name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose) -> StrategyPlan:
     """The stages after the hip path and the swings: balance or body, checks, metrics."""
     balance = None
-    if ctx.config.balance == "multibody":
+    if ctx.config.balance in BALANCED_MODES:
         # The one-mass plan's whole body is not evaluated: the balance starts from its coarse samples.
         motion, pose, body, com, zmp_multibody, balance = balanced(name, ctx, motion, pose)
         ctx.clock.lap("balance")
@@ -62,8 +63,11 @@ def _planned(name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose) 
         com, zmp_multibody = multibody(ctx, body)
     joints, iterations, residual, points, q_full = body
     contact = ContactForces.of(ctx.robot.full_model, q_full, ctx.t)
-    lost = contact.lost(name, ctx.t) or contact.unheld(name, ctx.t, points, ctx.feet.contact, ctx.robot.heel)
-    if lost is not None and ctx.config.balance == "multibody":
+    in_3d = ctx.config.balance == "multibody_3d" and ctx.robot.three_dimensional
+    lost = contact.lost(name, ctx.t)
+    if lost is None and not in_3d:  # the 3-D soles are the 3-D check's
+        lost = contact.unheld(name, ctx.t, points, ctx.feet.contact, ctx.robot.heel)
+    if lost is not None and ctx.config.balance in BALANCED_MODES:
         raise lost
     clearance, distances = _swing_checks(ctx, points, q_full, residual)
     targets = {"A1": ctx.feet.ankle[0], "A2": ctx.feet.ankle[1]}
@@ -79,11 +83,14 @@ def _planned(name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose) 
         ctx.warnings.append(f"{name}: the contact force leaves its bounds: {lost.what}")
     physics = None
     if ctx.robot.three_dimensional:
-        # Warnings for now, in both modes: the 3-D balance makes multibody enforce them.
+        # Constraints under multibody_3d (a plan that breaks one is refused), else warnings.
         from stairs.simulation.physics_report import PhysicsReport  # the simulation package builds on planning
 
         physics = PhysicsReport.of(ctx.robot, q_full, ctx.t, ctx.feet.contact, ctx.stairs)
-        ctx.warnings.extend(physics.warnings(name))
+        broken = physics.broken
+        if in_3d and broken is not None:
+            raise InfeasiblePlan("balance", broken.warning(name))
+        ctx.warnings.extend(physics.warnings(name, constraints=not in_3d))
         metrics = replace(metrics, max_torque_ratio=physics.max_torque_ratio)
     ctx.clock.lap("metrics")
     return StrategyPlan(

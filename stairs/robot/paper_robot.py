@@ -97,7 +97,11 @@ class PaperRobot(Robot):
                 )
         return feet, FOOT_RADIUS
 
-    def whole_body(self, points: dict[str, np.ndarray], t: np.ndarray, q_planar: np.ndarray) -> np.ndarray:
+    def whole_body(
+        self, points: dict[str, np.ndarray], t: np.ndarray, q_planar: np.ndarray, lateral: np.ndarray | None = None
+    ) -> np.ndarray:
+        if lateral is not None and np.any(lateral):
+            raise ValueError("the paper's robot is planar: its hip cannot move sideways")
         return q_planar
 
     def centre_of_mass(self, points: dict[str, np.ndarray]) -> np.ndarray:

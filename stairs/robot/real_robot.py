@@ -205,18 +205,25 @@ class RealRobot(Robot):
                 feet.append((leg, pin.GeometryObject(obj.name, jid, obj.placement, shape)))
         return feet, 0.0
 
-    def whole_body(self, points: dict[str, np.ndarray], t: np.ndarray, q_planar: np.ndarray) -> np.ndarray:
-        return self.solve_whole_body(points, t).q
+    def whole_body(
+        self, points: dict[str, np.ndarray], t: np.ndarray, q_planar: np.ndarray, lateral: np.ndarray | None = None
+    ) -> np.ndarray:
+        return self.solve_whole_body(points, t, lateral).q
 
-    def solve_whole_body(self, points: dict[str, np.ndarray], t: np.ndarray) -> WholeBodySolution:
-        """Joint trajectories that put the hips on H and the soles on the planned feet, every
-        sample at once (:class:`~stairs.robot.batched_whole_body_ik.BatchedWholeBodyIK`), with
-        the solver's errors and iterations."""
+    def solve_whole_body(
+        self, points: dict[str, np.ndarray], t: np.ndarray, lateral: np.ndarray | None = None
+    ) -> WholeBodySolution:
+        """Joint trajectories that put the hips on H, moved sideways by ``lateral`` (n,) [m]
+        where given, and the soles on the planned feet, every sample at once
+        (:class:`~stairs.robot.batched_whole_body_ik.BatchedWholeBodyIK`), with the solver's
+        errors and iterations."""
         from stairs.robot.batched_whole_body_ik import BatchedWholeBodyIK
 
         hip = points["H"]
         base = np.zeros((hip.shape[0], 3))
         base[:, 0] = hip[:, 0] - self.geometry.hip_offset[0]
+        if lateral is not None:
+            base[:, 1] = lateral
         base[:, 2] = hip[:, 1] - self.geometry.hip_offset[1]
         targets = sole_targets(points, self.geometry.leg_y, self.sole_offsets)
         return BatchedWholeBodyIK(self).solve(base, targets, t)

@@ -137,10 +137,13 @@ class Robot(ABC):
         and the padding [m] added to every distance (a capsule's radius on a segment foot)."""
 
     @abstractmethod
-    def whole_body(self, points: dict[str, np.ndarray], t: np.ndarray, q_planar: np.ndarray) -> np.ndarray:
+    def whole_body(
+        self, points: dict[str, np.ndarray], t: np.ndarray, q_planar: np.ndarray, lateral: np.ndarray | None = None
+    ) -> np.ndarray:
         """Configurations (n, full_model.nq) that carry the planned points (``H`` and both feet,
-        (n, 2) each in [m]) at times ``t`` [s] to the full model; ``q_planar`` are the planar
-        model's. Raises RobotCannotFollow where the robot's joints cannot."""
+        (n, 2) each in [m]) at times ``t`` [s] to the full model, the hip moved sideways by
+        ``lateral`` (n,) [m] where given; ``q_planar`` are the planar model's. Raises
+        RobotCannotFollow where the robot's joints cannot."""
 
     def centre_of_mass(self, points: dict[str, np.ndarray]) -> np.ndarray | None:
         """The full model's centre of mass (n, 3) in [m] at the planned ``points`` where this

@@ -8,6 +8,7 @@ from dataclasses import asdict, dataclass, field
 
 from stairs.exceptions import StairsError
 from stairs.ik.cache_limits import CacheLimits
+from stairs.planning.balance import BALANCED_MODES
 from stairs.planning.request import PlanRequest
 from stairs.robot.urdf_text import MAX_URDF_BYTES
 from stairs.simulation import CHECK_RATE_HZ
@@ -15,6 +16,7 @@ from stairs.simulation import CHECK_RATE_HZ
 __all__ = [
     "BALANCE_SECONDS_PER_SAMPLE",
     "FIXED_SECONDS",
+    "LATERAL_BALANCE_SECONDS_PER_SAMPLE",
     "MAX_REQUEST_ENV",
     "REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE",
     "REAL_ROBOT_CHECK_SECONDS",
@@ -61,6 +63,11 @@ BALANCE_SECONDS_PER_SAMPLE = 4.6e-4
 """What ``"balance": "multibody"`` adds per sample [s] for the paper robot: its QP steps and
 full-model evaluations (measured 2026-12-16: 30-228 us per sample over ten stair sets,
 benchmark/bench_balance.py; set at twice the most)."""
+
+LATERAL_BALANCE_SECONDS_PER_SAMPLE = 1e-3
+"""What ``multibody_3d`` adds for a 3-D robot [s] per sample and strategy: the sway's whole-body
+evaluations, the sagittal balance again at the sway's ZMP, the support polygons (TALOS, default
+stairs, 1 kHz, docs/results/2026-12-24-lateral-balance.md: about 0.5 ms; set at twice that)."""
 
 REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE = 4e-4
 """The same for a real robot [s]: its whole-body IK in every evaluation, and the rest-height
@@ -200,10 +207,10 @@ class ServiceLimits:
                     hint = "use 'neural' (the same networks, batched) or lower rate_hz"
             else:
                 where, hint = "rate_hz", "lower rate_hz or plan fewer strategies or steps"
-                if request.balance_mode == "multibody":
+                if request.balance_mode in BALANCED_MODES:
                     hint += ', or use "balance": "lipm"'
             who = f"{request.robot.name} with ik '{request.solver}'" if real else f"ik '{request.solver}'"
-            if request.balance_mode == "multibody":
+            if request.balance_mode in BALANCED_MODES:
                 who += " balanced for the full body"
             raise LimitExceeded(
                 where,
@@ -242,6 +249,8 @@ def _per_sample(ik: str, real_robot: bool, balance: str, rate_hz: float, simulat
         per_sample += SIMULATION_SECONDS_PER_SECOND / rate_hz
     if real_robot:
         per_sample += REAL_ROBOT_CHECK_SECONDS * min(1.0, CHECK_RATE_HZ / rate_hz)
-    if balance == "multibody":
+    if balance in BALANCED_MODES:
         per_sample += REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE if real_robot else BALANCE_SECONDS_PER_SAMPLE
+    if balance == "multibody_3d" and real_robot:
+        per_sample += LATERAL_BALANCE_SECONDS_PER_SAMPLE
     return per_sample

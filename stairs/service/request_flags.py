@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from stairs.exceptions import StairsError
+from stairs.planning.balance import BALANCE_MODES
 
 __all__ = ["add_request_flags", "request_data", "section"]
 
@@ -49,9 +50,11 @@ def add_request_flags(p: argparse.ArgumentParser, outputs: bool = True) -> None:
     p.add_argument("--ik-seed", type=int, dest="ik_seed", help="seed of the neural IK solvers (default 0)")
     p.add_argument(
         "--balance",
-        choices=("lipm", "multibody"),
+        choices=BALANCE_MODES,
         help="lipm: the paper's one-mass plan (the paper robot's default); multibody: the hip moved until the "
-        "full model's ZMP is 1 cm inside the feet, or refused (every real robot's default)",
+        "full model's ZMP is 1 cm inside the feet, or refused (every real robot's default); multibody_3d: a 3-D "
+        "robot's hip moved in x and sideways until that holds in the soles' 3-D polygon, the 3-D checks as "
+        "constraints",
     )
     p.add_argument(
         "--theta-c0",

@@ -11,7 +11,7 @@ from stairs.planning.contact_forces import FRICTION
 from stairs.planning.stairs import Stairs
 from stairs.robot.robot import Robot
 from stairs.simulation import CHECK_RATE_HZ
-from stairs.simulation.checks import CHECKS, Verdict
+from stairs.simulation.checks import CHECKS, CONSTRAINTS, Verdict
 from stairs.simulation.checks.contact_wrench import HELP_TOLERANCE
 from stairs.simulation.plan_dynamics import PlanDynamics
 
@@ -46,9 +46,16 @@ class PhysicsReport:
         """The largest |torque| over ``effortLimit`` of any joint at any sample checked [1]."""
         return float(self.dynamics.torque_ratio.max(initial=0.0))
 
-    def warnings(self, strategy: str) -> list[str]:
-        """One warning per failed check."""
-        return [v.warning(strategy) for v in self.verdicts if not v.passed]
+    def warnings(self, strategy: str, constraints: bool = True) -> list[str]:
+        """One warning per failed check (without ``constraints``: of those that only warn)."""
+        return [
+            v.warning(strategy) for v in self.verdicts if not v.passed and (constraints or v.check not in CONSTRAINTS)
+        ]
+
+    @property
+    def broken(self) -> Verdict | None:
+        """The first failed check of :data:`~stairs.simulation.checks.CONSTRAINTS`, or None."""
+        return next((v for v in self.verdicts if not v.passed and v.check in CONSTRAINTS), None)
 
     def as_dict(self) -> dict[str, Any]:
         """``checks`` (each verdict), ``limits`` (per joint, the largest torque and speed over

@@ -36,3 +36,10 @@ def centroidal_force(model: pin.Model, t: np.ndarray, q: np.ndarray) -> np.ndarr
     linear momentum's rate plus its weight."""
     _, rate = _momentum(model, t, q)
     return rate[:, :3] + np.array([0.0, 0.0, pin.computeTotalMass(model) * GRAVITY])
+
+
+def centroidal_zmp_y(model: pin.Model, t: np.ndarray, q: np.ndarray, plane: np.ndarray) -> np.ndarray:
+    """ZMP y [m] on the ground heights ``plane`` (n,), as :func:`centroidal_zmp` takes x."""
+    com, rate = _momentum(model, t, q)
+    mass = pin.computeTotalMass(model)
+    return com[:, 1] - ((com[:, 2] - plane) * rate[:, 1] - rate[:, 3]) / (rate[:, 2] + mass * GRAVITY)

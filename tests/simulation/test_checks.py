@@ -7,11 +7,13 @@ import dataclasses
 import numpy as np
 import pytest
 
+from stairs.planning.balance import BALANCE_MARGIN
 from stairs.planning.plan_result import Plan
 from stairs.simulation.checks import CHECKS, Verdict
 from stairs.simulation.checks.contact_wrench import HELP_TOLERANCE, contact_wrench
 from stairs.simulation.checks.joint_speeds import joint_speeds
 from stairs.simulation.checks.joint_torques import joint_torques
+from stairs.simulation.checks.support_margin import support_margin
 from stairs.simulation.checks.toe_contact import toe_contact
 from stairs.simulation.plan_dynamics import PlanDynamics
 from tests.simulation.test_plan_dynamics import _static
@@ -25,8 +27,13 @@ def held(default_plan: Plan) -> PlanDynamics:
 
 def test_a_feasible_held_pose_passes_every_check(held: PlanDynamics) -> None:
     verdicts = [check(held) for check in CHECKS]
-    assert [v.check for v in verdicts] == ["contact wrench", "joint torques", "joint speeds", "toe contact"]
-    assert all(v.passed for v in verdicts)
+    assert [v.check for v in verdicts] == [
+        "contact wrench", "support margin", "joint torques", "joint speeds", "toe contact",
+    ]  # fmt: skip
+    # The paper robot's feet are lines (its capsules' rims): a hull a sliver wide, which no ZMP
+    # is a centimetre inside; the support margin is a check of 3-D soles (the planner runs it on those).
+    assert [v.check for v in verdicts if not v.passed] == ["support margin"]
+    assert verdicts[1].worst < 1e-3
 
 
 def test_torques_past_their_limit_fail_at_the_joint_that_needs_most(held: PlanDynamics) -> None:
@@ -47,6 +54,16 @@ def test_speeds_past_their_limit_fail_at_the_fastest_joint(held: PlanDynamics) -
     assert not verdict.passed
     assert (verdict.where, verdict.sample, verdict.worst) == (held.joints[2], 1, pytest.approx(3.0))
     assert verdict.time == pytest.approx(held.times[1])
+
+
+def test_a_zmp_near_an_edge_fails_the_support_margin_where_it_is_least(held: PlanDynamics) -> None:
+    margins = np.full_like(held.support_margin, 0.05)
+    margins[1] = BALANCE_MARGIN - 1e-4
+    verdict = support_margin(dataclasses.replace(held, support_margin=margins))
+    assert not verdict.passed
+    assert (verdict.sample, verdict.worst) == (held.index[1], pytest.approx(BALANCE_MARGIN - 1e-4))
+    margins[1] = BALANCE_MARGIN
+    assert support_margin(dataclasses.replace(held, support_margin=margins)).passed
 
 
 def test_a_floating_foot_fails_the_toe_contact_with_its_gap(held: PlanDynamics) -> None:

@@ -18,15 +18,15 @@ def test_the_paper_robot_keeps_its_planar_checks(default_plan: Plan) -> None:
 
 
 @pytest.mark.slow
-def test_todays_talos_plan_warns_of_its_3d_contact_and_toe_and_reports_its_limits() -> None:
+def test_a_sagittal_talos_plan_warns_of_its_3d_contact_and_toe_and_reports_its_limits() -> None:
     request = parse_request({"robot": {"name": "talos_legs"}, "rate_hz": 100, "strategies": ["circular"]})
     result = plan(request.to_config())
     sp = result.plans["circular"]
     assert sp.physics is not None
     failed = {v.check for v in sp.physics.verdicts if not v.passed}
-    assert failed == {"contact wrench", "toe contact"}
+    assert failed == {"contact wrench", "support margin", "toe contact"}
     warned = [w for w in result.warnings if "3-D check" in w]
-    assert [w.split("'")[1] for w in warned] == ["contact wrench", "toe contact"]
+    assert [w.split("'")[1] for w in warned] == ["contact wrench", "support margin", "toe contact"]
     assert sp.metrics.max_torque_ratio == pytest.approx(float(sp.physics.dynamics.torque_ratio.max()))
     assert 0.2 < sp.metrics.max_torque_ratio < 1.0
     document = result_document(request, result)["plans"]["circular"]
@@ -34,5 +34,6 @@ def test_todays_talos_plan_warns_of_its_3d_contact_and_toe_and_reports_its_limit
     assert max(document["limits"]["torque_ratio"].values()) == pytest.approx(sp.metrics.max_torque_ratio)
     assert document["physics"]["checks"]["joint torques"]["passed"] is True
     assert document["physics"]["support_3d"]["max_outside_help"] > 0.005
-    # Its CoM never moves sideways: the 3-D ZMP leaves the stance sole by centimetres.
+    # Under "multibody" its CoM never moves sideways: the 3-D ZMP leaves the stance sole by
+    # centimetres ("multibody_3d" sways it: tests/planning/test_lateral_balance.py).
     assert document["physics"]["support_3d"]["min_margin"] < -0.01
