@@ -15,7 +15,7 @@ from stairs.planning.lateral_reach import LateralReach
 from stairs.planning.leg_limits import LegLimits
 from stairs.planning.planning_context import PlanningContext
 from stairs.planning.strategy_body import StrategyBody
-from stairs.planning.support_region import SupportRegion
+from stairs.planning.support_region import support_region
 from stairs.robot.real_robot import RealRobot
 
 __all__ = ["LateralBalance", "balance_lateral"]
@@ -56,7 +56,7 @@ def balance_lateral(name: str, ctx: PlanningContext, motion: HipMotion, body: St
     q_planar = ctx.model.configuration(motion.hip, body.joints)
     start = np.zeros(t.size) if motion.lateral is None else motion.lateral
     com, zmp = multibody_zmp_xy(model, body.q_full, t, body.points, contact)
-    region = SupportRegion.of(robot, body.points, contact, ctx.dt)
+    region = support_region(robot, ctx.feet, ctx.legs, ctx.dt)
     # balance_hip asks BALANCE_MARGIN of y: the sides moved in by it and out again along y make
     # that the distance to a slanted side (double support) too.
     lo, hi = region.lateral_bounds(zmp[:, 0], BALANCE_MARGIN)

@@ -18,7 +18,7 @@ from stairs.planning.leg_limits import LegLimits
 from stairs.planning.metrics import support_interval
 from stairs.planning.planning_context import PlanningContext
 from stairs.planning.strategy_body import StrategyBody, hip_path, multibody, strategy_body
-from stairs.planning.support_region import SupportRegion
+from stairs.planning.support_region import support_region
 from stairs.planning.weight_transfer import transfer_note
 
 __all__ = ["BALANCE_LOWERING", "balanced"]
@@ -117,7 +117,7 @@ def _in_3d(name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBod
         if side.report.residual > 0.0:
             limit = "the support's sides" if side.report.limit == "support" else side.report.limit
             return replace(side.report, limit=limit)
-        x_lo, x_hi = SupportRegion.of(ctx.robot, body.points, ctx.feet.contact, ctx.dt).sagittal_bounds(
+        x_lo, x_hi = support_region(ctx.robot, ctx.feet, ctx.legs, ctx.dt).sagittal_bounds(
             side.zmp[:, 1], BALANCE_MARGIN
         )
         if float(np.min(np.minimum(side.zmp[:, 0] - x_lo, x_hi - side.zmp[:, 0]))) >= 0.0:
@@ -197,7 +197,7 @@ def _balance(
     feet = ctx.feet.points(ctx.legs)  # the feet do not move with the hip
     plane = ground_plane(feet, ctx.feet.contact)
     if _in_3d_mode(ctx):  # the soles' own polygons: the sagittal points overhang them
-        region = SupportRegion.of(ctx.robot, feet, ctx.feet.contact, ctx.dt)
+        region = support_region(ctx.robot, ctx.feet, ctx.legs, ctx.dt)
         lo, hi = region.sagittal_bounds(zmp_y, BALANCE_MARGIN)
         support = (lo - BALANCE_MARGIN, hi + BALANCE_MARGIN)  # the margin as a distance, as the lateral's
     else:

@@ -3,16 +3,19 @@ sideways extent at a given x: where the lateral balance may put the ZMP."""
 
 from __future__ import annotations
 
+import functools
+import threading
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
-from stairs.planning.feet import AIRBORNE
+from stairs.planning.feet import AIRBORNE, FeetTrajectory
+from stairs.robot.parameters import LegGeometry
 from stairs.robot.real_robot import RealRobot
 from stairs.robot.robot import Robot
 
-__all__ = ["REGION_RATE_HZ", "SupportRegion"]
+__all__ = ["REGION_RATE_HZ", "SupportRegion", "support_region"]
 
 REGION_RATE_HZ = 200.0
 """[Hz] at most the polygons are computed at, besides the first and last sample of each contact
@@ -68,14 +71,20 @@ class SupportRegion:
         world = [soles[leg][:, None, :3, :3] @ local[leg][None, :, :, None] for leg in (0, 1)]
         world = [w[..., 0] + soles[leg][:, None, :3, 3] for leg, w in enumerate(world)]
         corners = []
+        # A foot's touching points lie in one plane, which the foot's motion maps affinely onto
+        # the ground: the same points have the same hull corners, found once.
+        hulls: dict[tuple[int, bytes], np.ndarray] = {}
         for row, i in enumerate(index):
             touching = []
             for leg in (0, 1):
                 if contact[leg, i] == AIRBORNE:
                     continue
                 z = world[leg][row, :, 2]
-                low = world[leg][row, z <= z.min() + CONTACT_TOLERANCE, :2]
-                touching.append(low[hull_corners(low, MAX_POINTS)])  # as the 3-D checks take them
+                low = np.flatnonzero(z <= z.min() + CONTACT_TOLERANCE)
+                key = (leg, low.tobytes())
+                if key not in hulls:
+                    hulls[key] = low[hull_corners(world[leg][row, low, :2], MAX_POINTS)]  # as the 3-D checks take them
+                touching.append(world[leg][row, hulls[key], :2])
             xy = np.concatenate(touching) if touching else np.zeros((0, 2))
             corners.append(xy[hull_corners(xy, len(xy))])
         return cls(index, tuple(corners), phase)
@@ -101,12 +110,7 @@ class SupportRegion:
     def _bounds(self, at: np.ndarray | None, margin: float, axis: int) -> tuple[np.ndarray, np.ndarray]:
         """Each sample's interval along ``axis`` (0: x, 1: y) at the other coordinate ``at``
         (None: the middle of the polygon's extent in it)."""
-        lo_k = np.empty(self.index.size)
-        hi_k = np.empty(self.index.size)
-        for row, (i, corners) in enumerate(zip(self.index, self.corners, strict=True)):
-            other = corners[:, 1 - axis] if len(corners) else np.zeros(1)
-            where = 0.5 * (other.min() + other.max()) if at is None else float(at[i])
-            lo_k[row], hi_k[row] = _slice(corners, where, margin, axis)
+        lo_k, hi_k = _slices(self._padded, self._counts, None if at is None else at[self.index], margin, axis)
         lo = np.empty(self.phase.size)
         hi = np.empty(self.phase.size)
         samples = np.arange(self.phase.size)
@@ -117,10 +121,72 @@ class SupportRegion:
             hi[inside] = np.interp(samples[inside], self.index[mine], hi_k[mine])
         return lo, hi
 
+    @functools.cached_property
+    def _padded(self) -> np.ndarray:
+        """(k, m, 2) every computed polygon's corners, the last repeated up to the most any has."""
+        most = max((len(c) for c in self.corners), default=0)
+        out = np.zeros((len(self.corners), max(most, 1), 2))
+        for row, c in enumerate(self.corners):
+            if len(c):
+                out[row, : len(c)] = c
+                out[row, len(c) :] = c[-1]
+        return out
+
+    @functools.cached_property
+    def _counts(self) -> np.ndarray:
+        return np.array([len(c) for c in self.corners], dtype=int)
+
     def polygon(self, sample: int) -> np.ndarray:
         """(m, 2) the corners [m] of the polygon computed nearest before ``sample``."""
         row = int(np.searchsorted(self.index, sample, side="right")) - 1
         return self.corners[max(row, 0)]
+
+
+def support_region(
+    robot: Robot, feet: FeetTrajectory, legs: tuple[LegGeometry, LegGeometry], dt: float
+) -> SupportRegion:
+    """:meth:`SupportRegion.of` the planned ``feet``, built once per feet (a strategy's
+    balance asks for it in every round; the feet are the same)."""
+    key = (id(robot), id(feet), dt)
+    with _CACHE_LOCK:
+        found = _CACHE.get(key)
+        if found is not None and found[0] is robot and found[1] is feet:
+            return found[2]
+    region = SupportRegion.of(robot, feet.points(legs), feet.contact, dt)
+    with _CACHE_LOCK:
+        _CACHE[key] = (robot, feet, region)  # holds both, so their ids are not reused meanwhile
+        while len(_CACHE) > _CACHE_SIZE:
+            _CACHE.pop(next(iter(_CACHE)))
+    return region
+
+
+_CACHE: dict[tuple[int, int, float], tuple[Robot, FeetTrajectory, SupportRegion]] = {}
+_CACHE_SIZE = 8
+_CACHE_LOCK = threading.Lock()
+
+
+def _slices(
+    corners: np.ndarray, counts: np.ndarray, at: np.ndarray | None, margin: float, axis: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_slice` of every polygon ``corners`` (k, m, 2) with ``counts`` (k,) corners at
+    ``at`` (k,) (None: each one's middle), at once."""
+    uv = corners[..., [1 - axis, axis]]
+    where = 0.5 * (uv[..., 0].min(axis=1) + uv[..., 0].max(axis=1)) if at is None else at
+    sign = 1.0 if axis == 1 else -1.0
+    edges = np.roll(uv, -1, axis=1) - uv
+    lengths = np.hypot(edges[..., 0], edges[..., 1])
+    side = (np.abs(edges[..., 0]) > np.abs(edges[..., 1])) & (counts[:, None] >= 3)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bound = uv[..., 1] + (sign * margin * lengths + edges[..., 1] * (where[:, None] - uv[..., 0])) / edges[..., 0]
+    lower = side & (sign * edges[..., 0] > 0.0)
+    upper = side & (sign * edges[..., 0] < 0.0)
+    lo = np.where(lower, bound, -np.inf).max(axis=1)
+    hi = np.where(upper, bound, np.inf).min(axis=1)
+    none = ~(np.isfinite(lo) & np.isfinite(hi))
+    lo = np.where(none, uv[..., 1].min(axis=1), lo)
+    hi = np.where(none, uv[..., 1].max(axis=1), hi)
+    empty = counts == 0
+    return np.where(empty, -np.inf, lo), np.where(empty, np.inf, hi)
 
 
 def _slice(corners: np.ndarray, at: float, margin: float, axis: int) -> tuple[float, float]:

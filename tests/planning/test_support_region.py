@@ -96,3 +96,21 @@ def test_talos_region_is_its_soles_touching_points_and_holds_within_a_phase() ->
         expected = xy[hull_corners(xy, len(xy))]
         got = region.polygon(i)
         assert sorted(map(tuple, np.round(got, 6))) == sorted(map(tuple, np.round(expected, 6)))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 10_000), st.floats(0.0, 0.02), st.sampled_from([0, 1]))
+def test_the_slices_of_many_polygons_at_once_are_each_ones_slice(seed: int, want: float, axis: int) -> None:
+    from stairs.planning.support_region import _slices
+
+    rng = np.random.default_rng(seed)
+    polygons = []
+    for _ in range(6):
+        xy = rng.uniform(-0.2, 0.2, size=(int(rng.integers(1, 12)), 2))
+        polygons.append(xy[hull_corners(xy, len(xy))])
+    polygons.append(np.zeros((0, 2)))
+    region = SupportRegion(np.arange(len(polygons)), tuple(polygons), np.zeros(len(polygons), dtype=int))
+    at = rng.uniform(-0.2, 0.2, size=len(polygons))
+    lo, hi = _slices(region._padded, region._counts, at, want, axis)
+    for k, corners in enumerate(polygons):
+        assert (lo[k], hi[k]) == pytest.approx(_slice(corners, float(at[k]), want, axis), abs=1e-12)
