@@ -195,7 +195,48 @@ def _log_strategy(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, lane: i
         recording=rec,
     )
     rec.log(f"/{name}/support/edges", rr.LineStrips3D.from_fields(colors=[(30, 180, 30)], radii=[0.006]), static=True)
+    _log_top(rec, plan, sp, frames, anim)
     _log_series(rec, plan, sp, frames, anim, full)
+
+
+def _top(xy: np.ndarray) -> np.ndarray:
+    """Ground points (..., 2) [m] as the top view draws them: x to the right, the robot's left
+    (+y) up (a 2-D view's v axis points down)."""
+    return np.stack([xy[..., 0], -xy[..., 1]], axis=-1)
+
+
+def _log_top(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, frames: np.ndarray, anim: list) -> None:
+    """The top view: the support polygon of each frame, the true CoM and the multibody ZMP in
+    x-y (a 3-D robot's from its 3-D checks; the planar robot's at y = 0), and their paths."""
+    name = sp.strategy
+    com = sp.com[:, :2]
+    zmp = np.column_stack([sp.zmp_x_multibody, np.zeros(sp.t.size)])
+    if sp.physics is not None:
+        d = sp.physics.dynamics
+        zmp = np.column_stack([np.interp(sp.t, d.t, d.zmp[:, 0]), np.interp(sp.t, d.t, d.zmp[:, 1])])
+    if plan.robot.three_dimensional:
+        from stairs.planning.support_region import SupportRegion
+
+        region = SupportRegion.of(plan.robot, sp.points, plan.feet.contact, float(sp.t[1] - sp.t[0]))
+        outlines = [region.polygon(int(i)) for i in frames]
+        outlines = [np.vstack([c, c[:1]]) if len(c) else np.zeros((0, 2)) for c in outlines]
+    else:  # the planar feet: the support interval on the middle line
+        outlines = [np.array([[sp.support[0][i], 0.0], [sp.support[1][i], 0.0]]) for i in frames]
+    rr.send_columns(
+        f"/{name}/top/support", indexes=anim,
+        columns=rr.LineStrips2D.columns(strips=[_top(c) for c in outlines]).partition([1] * frames.size),
+        recording=rec,
+    )  # fmt: skip
+    rec.log(f"/{name}/top/support", rr.LineStrips2D.from_fields(colors=[(30, 180, 30)], radii=[0.002]), static=True)
+    for label, series, colour in (("com", com, (40, 90, 220)), ("zmp", zmp, (230, 140, 20))):
+        rr.send_columns(
+            f"/{name}/top/{label}", indexes=anim, columns=rr.Points2D.columns(positions=_top(series[frames])),
+            recording=rec,
+        )  # fmt: skip
+        rec.log(f"/{name}/top/{label}", rr.Points2D.from_fields(colors=[colour], radii=[0.006]), static=True)
+        rec.log(
+            f"/{name}/top/{label}_path", rr.LineStrips2D([_top(series)], colors=[colour], radii=[0.001]), static=True
+        )
 
 
 def _frames(sp: StrategyPlan) -> np.ndarray:

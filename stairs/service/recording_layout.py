@@ -1,7 +1,8 @@
 """Where a recording's parts go: the strategies' lanes in the scene and the viewer's layout.
 
 One 3D scene holds every strategy, each walking down its own lane; beside it a tab per
-strategy with its joint series, hip height and ZMP, and its own phase log; on the right the
+strategy with its joint series, hip height and ZMP, a top view (the support polygon, the CoM
+and the ZMP in x-y) and its own phase log; on the right the
 metrics table, one row per metric, so that every metric shows in a narrow panel.
 """
 
@@ -66,6 +67,7 @@ def blueprint(strategies: list[str], urdf_name: str | None, view: tuple[list[flo
                 name=f"{s}: hip height, ZMP, support [m]",
                 contents=[f"/{s}/hip/**", f"/{s}/zmp/x", f"/{s}/zmp/multibody_x"],
             ),
+            rrb.Spatial2DView(name=f"{s}: top view, CoM and ZMP over the support [m] (left up)", origin=f"/{s}/top"),
             rrb.TextLogView(name=f"{s}: phases", origin=f"/{s}/events"),
             name=s,
         )

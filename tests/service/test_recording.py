@@ -414,3 +414,30 @@ def test_one_scene_a_tab_per_strategy_with_its_own_phases_and_a_wide_metrics_pan
             views[v.split("/")[1]] for v in tab["contents"] if views[v.split("/")[1]]["class_identifier"] == ["TextLog"]
         ]
         assert [log["space_origin"] for log in logs] == [[f"/{name}/events"]]
+
+
+def test_the_top_view_draws_the_com_and_zmp_over_each_frames_support(talos: tuple) -> None:
+    """TALOS: the CoM and the 3-D checks' multibody ZMP in x-y at every animation frame, the
+    robot's left up; each frame's support a closed outline of the soles' touching hull, which
+    the multibody ZMP of a frame lies in or beyond as the 3-D check says."""
+    from stairs.planning.support_region import SupportRegion
+    from stairs.simulation.support_polygon import margin
+
+    real, by_path, _ = talos
+    for name, sp in real.plans.items():
+        frames = np.arange(0, sp.t.size, max(1, round(1.0 / (float(sp.t[1] - sp.t[0]) * ANIMATION_RATE_HZ))))
+        com = np.array(_column(by_path[f"/{name}/top/com"], "Points2D:positions"))[:, 0]
+        assert com == pytest.approx(np.column_stack([sp.com[frames, 0], -sp.com[frames, 1]]), abs=1e-6)
+        zmp = np.array(_column(by_path[f"/{name}/top/zmp"], "Points2D:positions"))[:, 0]
+        strips = [np.array(s[0]) for s in _column(by_path[f"/{name}/top/support"], "LineStrips2D:strips")]
+        assert len(strips) == len(zmp) == frames.size
+        region = SupportRegion.of(real.robot, sp.points, real.feet.contact, float(sp.t[1] - sp.t[0]))
+        d = sp.physics.dynamics
+        for k, i in enumerate(frames):
+            assert np.allclose(strips[k][0], strips[k][-1])
+            assert np.allclose(strips[k][:-1], np.column_stack([region.polygon(i)[:, 0], -region.polygon(i)[:, 1]]))
+            row = np.flatnonzero(d.index == i)
+            if row.size:  # a checked sample: the drawn ZMP is the check's, its margin the check's
+                ground = np.array([zmp[k][0], -zmp[k][1]])
+                assert ground == pytest.approx(d.zmp[row[0]], abs=1e-6)  # rerun stores float32
+                assert margin(region.polygon(i), ground) == pytest.approx(d.support_margin[row[0]], abs=2e-3)
