@@ -31,6 +31,7 @@ install: $(BIN)/stairs
 demo: install
 	$(BIN)/stairs warm
 	$(BIN)/stairs plan --out $(OUT)
+	$(BIN)/stairs plan --balance lipm --out $(OUT)/lipm
 
 lint: install
 	$(MAKE) --no-print-directory check-lint BIN=$(BIN)

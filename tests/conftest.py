@@ -70,25 +70,27 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
 
 @pytest.fixture(scope="session")
 def default_config() -> PlannerConfig:
-    return PlannerConfig()
+    """The paper's plan: the default request but for its balance, ``lipm`` (the one-mass plan of
+    Table IV; the default, ``multibody``, moves the hip off the paper's path)."""
+    return PlannerConfig(balance="lipm")
 
 
 @pytest.fixture(scope="session")
 def default_plan(default_config: PlannerConfig) -> Plan:
-    """The default request's plan: the paper's robot, its IK from the amortised network."""
+    """The paper's plan (``lipm``): the paper's robot, its IK from the amortised network."""
     return plan(default_config)
 
 
 @pytest.fixture(scope="session")
 def analytic_plan() -> Plan:
-    """The default plan with the closed-form IK."""
-    return plan(PlannerConfig(ik="analytic"))
+    """The paper's plan with the closed-form IK."""
+    return plan(PlannerConfig(ik="analytic", balance="lipm"))
 
 
 @pytest.fixture(scope="session")
 def neural_plan() -> Plan:
-    """The default plan with the paper's neural IK (batched mode)."""
-    return plan(PlannerConfig(ik="neural"))
+    """The paper's plan with the paper's neural IK (batched mode)."""
+    return plan(PlannerConfig(ik="neural", balance="lipm"))
 
 
 @pytest.fixture(scope="session", params=["neural-amortised", "analytic", "neural"])

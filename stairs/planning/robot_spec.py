@@ -149,9 +149,9 @@ class RobotSpec(_Strict):
         return DEFAULT_PAPER_IK if self.name == PAPER_ROBOT else "analytic"
 
     def default_balance(self) -> str:
-        """The robot's default ``balance``: ``lipm`` for the paper's robot (its Table IV),
-        ``multibody`` for the real ones (known without building the robot)."""
-        return "lipm" if self.name == PAPER_ROBOT else "multibody"
+        """The robot's default ``balance``: ``multibody`` for every robot (``lipm`` reproduces
+        the paper's Table IV when asked for; known without building the robot)."""
+        return "multibody"
 
     def default_toe_off(self) -> float:
         """The robot's default ``foot.theta_b``, in [rad] (known without building the robot)."""

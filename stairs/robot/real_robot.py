@@ -228,11 +228,6 @@ class RealRobot(Robot):
         targets = sole_targets(points, self.geometry.leg_y, self.sole_offsets)
         return BatchedWholeBodyIK(self).solve(base, targets, t)
 
-    @property
-    def default_balance(self) -> str:
-        """``multibody``: a real robot's plan is balanced for its full body, or refused."""
-        return "multibody"
-
     def notes(self, theta_b: float, theta_l: float | None = None, heel_hold: float = 0.0) -> list[str]:
         notes = super().notes(theta_b, theta_l, heel_hold)
         if self.source is not None and self.source.left_out:

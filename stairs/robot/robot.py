@@ -88,8 +88,9 @@ class Robot(ABC):
     @property
     def default_balance(self) -> str:
         """The balance mode a request gets when it names none (``stairs.planning.balance``):
-        ``lipm``, the paper's one-mass plan (a real robot overrides it: ``multibody``)."""
-        return "lipm"
+        ``multibody``, balanced for the full body or refused (``lipm``, the paper's one-mass
+        plan, reproduces its Table IV when asked for)."""
+        return "multibody"
 
     @property
     def segment_feet(self) -> bool:

@@ -14,7 +14,7 @@ def plan_command(args: argparse.Namespace) -> int:
     # Imported here so that `stairs --help` answers without loading Pinocchio and CasADi.
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request
-    from stairs.service.table import comparison_table
+    from stairs.service.table import BALANCE_LABELS, comparison_table
     from stairs.service.writers import WRITERS, render
 
     request = parse_request(request_data(args))
@@ -26,7 +26,8 @@ def plan_command(args: argparse.Namespace) -> int:
             targets[name] = path
         elif args.out is not None and (name != "arrow" or request.outputs.format == "arrow"):
             targets[name] = args.out / WRITERS[name].default_path
-    result = plan(request.to_config())
+    config = request.to_config()
+    result = plan(config)
     if request.outputs.simulation:
         from stairs.simulation.simulate_plan import simulate_plan
 
@@ -39,6 +40,7 @@ def plan_command(args: argparse.Namespace) -> int:
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_bytes(data)
     if not args.quiet:
+        print(f"{config.robot.name}, balance {config.balance}: {BALANCE_LABELS[str(config.balance)]}")
         print(comparison_table({name: sp.metrics.as_dict() for name, sp in result.plans.items()}))
         for warning in result.warnings:
             print(f"warning: {warning}")

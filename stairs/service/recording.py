@@ -235,7 +235,9 @@ def _log_top(rec: rr.RecordingStream, plan: Plan, sp: StrategyPlan, frames: np.n
         )  # fmt: skip
         rec.log(f"/{name}/top/{label}", rr.Points2D.from_fields(colors=[colour], radii=[0.006]), static=True)
         rec.log(
-            f"/{name}/top/{label}_path", rr.LineStrips2D([_top(series)], colors=[colour], radii=[0.001]), static=True
+            f"/{name}/top/{label}_path",
+            rr.LineStrips2D([_top(series[frames])], colors=[colour], radii=[0.001]),
+            static=True,
         )
 
 

@@ -51,8 +51,8 @@ def add_request_flags(p: argparse.ArgumentParser, outputs: bool = True) -> None:
     p.add_argument(
         "--balance",
         choices=BALANCE_MODES,
-        help="lipm: the paper's one-mass plan (the paper robot's default); multibody: the hip moved until the "
-        "full model's ZMP is 1 cm inside the feet, or refused (every real robot's default); multibody_3d: a 3-D "
+        help="lipm: the paper's one-mass plan (its Table IV); multibody: the hip moved until the "
+        "full model's ZMP is 1 cm inside the feet, or refused (every robot's default); multibody_3d: a 3-D "
         "robot's hip moved in x and sideways until that holds in the soles' 3-D polygon, the 3-D checks as "
         "constraints",
     )

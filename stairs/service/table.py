@@ -6,7 +6,14 @@ from collections.abc import Mapping
 
 from stairs.planning.result_document import PAPER_TABLE_IV
 
-__all__ = ["comparison_table", "metrics_markdown", "text_table"]
+__all__ = ["BALANCE_LABELS", "comparison_table", "metrics_markdown", "text_table"]
+
+BALANCE_LABELS = {
+    "lipm": "the paper's one-mass plan (reproduces its Table IV)",
+    "multibody": "balanced for the full body (the default)",
+    "multibody_3d": "balanced for the full body in 3-D, the 3-D checks as constraints",
+}
+"""What each ``balance`` mode's table is, in the line above it."""
 
 _COLUMNS = (
     ("initial_hip_height", "initial hip height [m]", "{:.3f}"),

@@ -177,15 +177,18 @@ def test_strategy_subset_and_rate() -> None:
     assert list(result.plans) == ["virtual_slope"]
     sp = result.plans["virtual_slope"]
     assert sp.t.size == round((2 * TIMING.t3 + TIMING.t2) * 100) + 1
-    assert set(result.timing) == {"setup", "sampling", "curves", "ik", "kinematics", "whole_body", "metrics"}
+    stages = {"setup", "sampling", "curves", "ik", "kinematics", "whole_body", "metrics"}
+    assert set(result.timing) == stages | {"balance"}  # the default, multibody, balances
+    lipm = plan(PlannerConfig(strategies=("virtual_slope",), steps=1, rate_hz=100.0, balance="lipm"))
+    assert set(lipm.timing) == stages
 
 
 def test_steps_repeat_exactly_at_a_rate_that_does_not_divide_the_step() -> None:
     from stairs.planning.zmp import PendulumSegment
 
-    result = plan(PlannerConfig(strategies=("circular",), steps=3, rate_hz=37.0))
+    result = plan(PlannerConfig(strategies=("circular",), steps=3, rate_hz=37.0, balance="lipm"))
     sp = result.plans["circular"]
-    # Step 3 moves the hip from rest over tread 1 to rest over tread 2: compare with its own pendulum.
+    # The paper's plan (the balance moves the hip off its pendulum): step 3 moves the hip from rest over tread 1 to rest over tread 2: compare with its own pendulum.
     pose, d, h = sp.pose, result.stairs.tread, result.stairs.rise
     seg = PendulumSegment.rest_to_rest(0.0, d, pose.height + h, TIMING.t_stop)
     rows = (sp.t >= 2 * TIMING.t3) & (sp.t < 2 * TIMING.t3 + TIMING.t_stop)

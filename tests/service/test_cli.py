@@ -42,7 +42,9 @@ def test_plan_with_format_arrow_writes_the_series_beside_the_json(tmp_path: Path
 def test_plan_writes_json_recording_and_plots(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["plan", *FAST, "--out", str(tmp_path)]) == 0
     printed = capsys.readouterr().out
-    assert printed.splitlines()[0].startswith("strategy")
+    title, header = printed.splitlines()[:2]
+    assert title == "paper_toe_foot, balance multibody: balanced for the full body (the default)"
+    assert header.startswith("strategy")
     for name in ("brachistochrone", "circular", "virtual_slope"):
         assert f"\n{name} " in printed
     assert "(2000)" in printed  # the paper's jerk figure beside ours
@@ -146,7 +148,9 @@ def test_console_script_is_installed(tmp_path: Path) -> None:
         [exe, "plan", *FAST, "--strategy", "brachistochrone"], capture_output=True, text=True, timeout=120, check=False
     )
     assert ok.returncode == 0, ok.stderr
-    assert math.isfinite(float(ok.stdout.splitlines()[2].split()[1]))
+    lines = ok.stdout.splitlines()
+    assert lines[0] == "paper_toe_foot, balance multibody: balanced for the full body (the default)"
+    assert math.isfinite(float(lines[3].split()[1]))
 
 
 def test_unreachable_service_and_busy_port_are_errors_not_tracebacks(capsys: pytest.CaptureFixture[str]) -> None:

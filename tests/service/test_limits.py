@@ -68,7 +68,9 @@ def test_a_request_is_accepted_exactly_when_its_samples_fit_the_budget(
 
 def test_the_paper_solvers_old_cap_is_refused_with_the_time_it_would_take() -> None:
     # 20 000 samples of neural-paper took about 245 s here: over the client's 120 s.
-    request = parse_request({"ik": "neural-paper", "stairs": {"steps": 1}, "rate_hz": 1000, "strategies": ["circular"]})
+    request = parse_request(
+        {"ik": "neural-paper", "stairs": {"steps": 1}, "rate_hz": 1000, "strategies": ["circular"], "balance": "lipm"}
+    )
     assert ServiceLimits.samples(request) == 8501
     with pytest.raises(LimitExceeded) as err:
         ServiceLimits().check(request)
@@ -81,8 +83,9 @@ def test_the_paper_solvers_old_cap_is_refused_with_the_time_it_would_take() -> N
 
 def test_the_full_body_balance_is_charged_its_measured_cost() -> None:
     limits = ServiceLimits()
-    lipm = parse_request({})
-    multibody = parse_request({"balance": "multibody"})
+    lipm = parse_request({"balance": "lipm"})
+    multibody = parse_request({})  # every robot's default
+    assert multibody.balance == "multibody"
     assert limits.check(lipm) < limits.check(multibody) <= limits.max_request_s  # served, and dearer
     # A real robot's default request is balanced, and served at its measured cost.
     talos = parse_request({"robot": {"name": "talos_legs"}})
@@ -126,7 +129,7 @@ def test_info_lists_the_cache_bounds_and_the_caps_per_solver() -> None:
     assert data["max_samples_by_ik"] == {ik: ServiceLimits().max_samples_for(ik) for ik in SECONDS_PER_SAMPLE}
     # What info lists is what the estimate charges: the balanced request's extra cost per sample.
     one, balanced = (
-        parse_request({"strategies": ["circular"]}),
+        parse_request({"strategies": ["circular"], "balance": "lipm"}),
         parse_request({"balance": "multibody", "strategies": ["circular"]}),
     )
     extra = (ServiceLimits().estimate(balanced) - ServiceLimits().estimate(one)) / ServiceLimits.samples(one)

@@ -168,7 +168,7 @@ def errors_session() -> Iterator[zenoh.Session]:
         ({"strategies": ["spline"]}, "schema", "strategies.0", "Input should be 'brachistochrone', 'circular' or 'virtual_slope' (got 'spline')"),
         ({"stairs": {"rise": 0.24, "tread": 0.20}, "strategies": ["circular"], "rate_hz": 50}, "infeasible", "stairs", None),
         ({"stairs": {"steps": 20}, "rate_hz": 2000}, "limits", "rate_hz", None),
-        ({"ik": "neural-paper"}, "limits", "ik", "46503 samples over all strategies with ik 'neural-paper' would take about 656 s to plan, over this service's limit of 60 s per request (4255 samples at most); use 'neural' (the same networks, batched) or lower rate_hz"),
+        ({"ik": "neural-paper", "balance": "lipm"}, "limits", "ik", "46503 samples over all strategies with ik 'neural-paper' would take about 656 s to plan, over this service's limit of 60 s per request (4255 samples at most); use 'neural' (the same networks, batched) or lower rate_hz"),
         ({"robot": {"name": "talos_legs"}, "stairs": {"steps": 20}, "rate_hz": 2000}, "limits", "rate_hz", "450003 samples over all strategies exceed this service's limit of 300000; lower rate_hz or plan fewer strategies or steps"),
         (b'{"stairs": {"steps": ' + b"7" * 5000 + b"}}", "schema", "stairs.steps", "Input should be a finite number (got inf)"),
         ({"robot": {"links": {"l1": 1e200}}}, "schema", "robot.links.l1", "Input should be less than or equal to 2 (got 1e+200)"),

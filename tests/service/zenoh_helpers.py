@@ -157,9 +157,10 @@ def wait_for_replicas(session: zenoh.Session, count: int, prefix: str = "stairs"
     return sorted(seen)
 
 
-SLOW = {"stairs": {"steps": 1}, "rate_hz": 50, "strategies": ["circular"], "ik": "neural-paper"}
+SLOW = {"stairs": {"steps": 1}, "rate_hz": 50, "strategies": ["circular"], "ik": "neural-paper", "balance": "lipm"}
 """A request that plans for seconds every time: the paper's per-instant networks, trained one
-after another for its 426 samples and never cached (3.9 s measured, 2026-12-16): one a test can
+after another for its 426 samples and never cached (3.9 s measured, 2026-12-16; the one-mass
+plan, so that no balance runs them again and again): one a test can
 act on while it is planned, where the default plan (1-2 s) may be answered first. (The batched
 ``neural`` networks at 500 Hz were used before: once cached on disk they plan in 0.7 s, and a
 test that needed seconds failed.)"""
