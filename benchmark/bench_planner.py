@@ -114,9 +114,9 @@ def main() -> None:
         f"(format json: {plain_json / 1e6:.1f} MB)"
     )
     # The real robots' default request (balanced for the full body), end to end alike (their
-    # seed networks cached first), beside their one-mass plan.
-    for name, balance in (("talos_legs", "multibody"), ("talos_legs", "lipm"), ("human", "multibody"),
-                          ("human", "lipm")):  # fmt: skip
+    # seed networks cached first), beside their one-mass plan and TALOS's 3-D balance.
+    for name, balance in (("talos_legs", "multibody"), ("talos_legs", "lipm"), ("talos_legs", "multibody_3d"),
+                          ("human", "multibody"), ("human", "lipm")):  # fmt: skip
         request = {"robot": {"name": name}, "outputs": {"format": "arrow"}, "balance": balance}
         robot_request = parse_request(request)
         robot_config = robot_request.to_config()

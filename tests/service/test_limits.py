@@ -123,6 +123,19 @@ def test_the_lift_off_retries_are_given_what_the_time_limit_leaves_beyond_one_pl
     assert ServiceLimits.in_worker().max_request_s == 50.0
 
 
+def test_the_3d_balance_is_charged_its_own_cost_on_a_3d_robot_only() -> None:
+    from stairs.service.limits import LATERAL_BALANCE_SECONDS_PER_SAMPLE
+
+    limits = ServiceLimits()
+    for rate in (200, 500):
+        flat = parse_request({"robot": {"name": "talos_legs"}, "rate_hz": rate})
+        sway = parse_request({"robot": {"name": "talos_legs"}, "rate_hz": rate, "balance": "multibody_3d"})
+        extra = limits.estimate(sway) - limits.estimate(flat)
+        assert extra == pytest.approx(limits.samples(flat) * LATERAL_BALANCE_SECONDS_PER_SAMPLE, rel=1e-12)
+    # The planar paper robot has no sideways: multibody_3d is multibody there, at its cost.
+    assert limits.estimate(parse_request({"balance": "multibody_3d"})) == limits.estimate(parse_request({}))
+
+
 def test_info_lists_the_cache_bounds_and_the_caps_per_solver() -> None:
     data = ServiceLimits().as_dict()
     assert data["cache"] == {"max_files": 64, "max_bytes": 16 * 1024 * 1024, "max_in_memory": 8}
