@@ -111,12 +111,11 @@ def _in_3d(name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBod
     """The sagittally balanced ``motion`` balanced sideways too (:func:`balance_lateral`), and
     where the sway moves the ZMP's x off its margin, balanced in x again at the ZMP's new y
     and then sideways again, up to _ROUNDS times: the result, or the report of what failed
-    (its limit named "... sideways" where the sides held the ZMP back)."""
+    (:func:`_sideways`)."""
     side = balance_lateral(name, ctx, motion, body)
     for _ in range(_ROUNDS):
         if side.report.residual > 0.0:
-            limit = "the support's sides" if side.report.limit == "support" else side.report.limit
-            return replace(side.report, limit=limit)
+            return _sideways(ctx, side)
         x_lo, x_hi = support_region(ctx.robot, ctx.feet, ctx.legs, ctx.dt).sagittal_bounds(
             side.zmp[:, 1], BALANCE_MARGIN
         )
@@ -128,7 +127,35 @@ def _in_3d(name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBod
         if report.residual > 0.0:
             return report
         side = balance_lateral(name, ctx, moved, moved_body)
-    return side.report if side.report.residual > 0.0 else side
+    return _sideways(ctx, side) if side.report.residual > 0.0 else side
+
+
+def _sideways(ctx: PlanningContext, side: LateralBalance) -> BalanceReport:
+    """The failed lateral balance's report, its limit said for the refusal: where the support's
+    sides held the ZMP back, how far apart they are at the ZMP's x there, or where they come
+    closer than twice the margin (no ZMP is the margin inside them: the QP's one slack spreads
+    that shortfall over the samples, so the least margin may lie elsewhere), the narrowest."""
+    if side.report.limit != "support":
+        return side.report
+    region = support_region(ctx.robot, ctx.feet, ctx.legs, ctx.dt)
+    lo, hi = region.lateral_bounds(side.zmp[:, 0], 0.0)
+    width = hi - lo
+    i = side.report.index
+    narrowest = int(np.argmin(width))
+    depth = region.depth(narrowest) if width[narrowest] < 2.0 * BALANCE_MARGIN else np.inf
+    if depth < BALANCE_MARGIN:  # a proof: no ZMP of these feet is the margin inside there
+        limit = (
+            f"the support polygon at t = {ctx.t[narrowest]:.4f} s (sample {narrowest}), no point of which is "
+            f"{BALANCE_MARGIN * 1e3:.0f} mm inside it (the deepest {depth * 1e3:.1f} mm)"
+        )
+    elif width[narrowest] < 2.0 * BALANCE_MARGIN:
+        limit = (
+            f"the support's sides, {width[narrowest] * 1e3:.1f} mm apart at the ZMP's x at t = "
+            f"{ctx.t[narrowest]:.4f} s (sample {narrowest}), under twice the margin"
+        )
+    else:
+        limit = f"the support's sides, {width[i] * 1e3:.1f} mm apart at the ZMP's x there"
+    return replace(side.report, limit=limit)
 
 
 def _explained(err: InfeasiblePlan | None, ctx: PlanningContext) -> InfeasiblePlan:

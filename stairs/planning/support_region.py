@@ -136,6 +136,27 @@ class SupportRegion:
     def _counts(self) -> np.ndarray:
         return np.array([len(c) for c in self.corners], dtype=int)
 
+    def depth(self, sample: int) -> float:
+        """The most any point lies inside the polygon at ``sample`` [m] (its inscribed circle's
+        radius; 0 for a point or segment): no ZMP can be farther inside it. A grid of 1 mm,
+        then of 0.05 mm about the deepest point (exact to 0.05 mm)."""
+        corners = self.polygon(sample)
+        if len(corners) < 3:
+            return 0.0
+        edges = np.roll(corners, -1, axis=0) - corners
+        normals = np.stack([-edges[:, 1], edges[:, 0]], axis=1) / np.hypot(edges[:, 0], edges[:, 1])[:, None]
+
+        def inside(points: np.ndarray) -> np.ndarray:  # each point's distance inside the nearest edge
+            return np.min(np.einsum("pek,ek->pe", points[:, None, :] - corners[None], normals), axis=1)
+
+        lo, hi = corners.min(axis=0), corners.max(axis=0)
+        grid = np.stack(np.meshgrid(*(np.arange(a, b + 1e-3, 1e-3) for a, b in zip(lo, hi, strict=True))), -1)
+        points = grid.reshape(-1, 2)
+        best = points[int(np.argmax(inside(points)))]
+        fine = np.arange(-1e-3, 1e-3 + 1e-9, 5e-5)
+        points = (best + np.stack(np.meshgrid(fine, fine), -1).reshape(-1, 2)).reshape(-1, 2)
+        return max(0.0, float(inside(points).max()))
+
     def polygon(self, sample: int) -> np.ndarray:
         """(m, 2) the corners [m] of the polygon computed nearest before ``sample``."""
         row = int(np.searchsorted(self.index, sample, side="right")) - 1

@@ -114,3 +114,46 @@ def test_the_slices_of_many_polygons_at_once_are_each_ones_slice(seed: int, want
     lo, hi = _slices(region._padded, region._counts, at, want, axis)
     for k, corners in enumerate(polygons):
         assert (lo[k], hi[k]) == pytest.approx(_slice(corners, float(at[k]), want, axis), abs=1e-12)
+
+
+def test_the_depth_is_the_inscribed_circles_radius() -> None:
+    """A 0.2 x 0.1 m rectangle is 5 cm deep, a 0.3-0.4-0.5 m right triangle 10 cm (its inradius,
+    (a + b - c) / 2), a segment not at all; to the grid's 0.05 mm."""
+    shapes = (
+        (_rectangle(0.0, 0.2, 0.0, 0.1), 0.05),
+        (np.array([[0.0, 0.0], [0.3, 0.0], [0.0, 0.4]]), 0.1),
+        (np.array([[0.0, 0.0], [0.3, 0.0]]), 0.0),
+    )
+    for corners, depth in shapes:
+        region = SupportRegion(np.array([0]), (corners,), np.zeros(1, dtype=int))
+        assert region.depth(0) == pytest.approx(depth, abs=5e-5)
+
+
+@pytest.mark.slow
+def test_the_humans_3d_balance_is_refused_with_a_polygon_no_zmp_is_a_centimetre_inside() -> None:
+    """The human's feet on the default stairs, both on their toes in double support, leave a
+    sliver no point of which is 1 cm inside: the refusal names that instant and the depth, and
+    no point of that polygon (the 3-D checks' margin, random points) is deeper than it says."""
+    from stairs.exceptions import Unbalanced
+    from stairs.planning.balance import BALANCE_MARGIN
+    from stairs.planning.feet import TOE_PIVOT
+    from stairs.planning.planner import plan
+    from stairs.planning.request import parse_request
+
+    request = {"robot": {"name": "human"}, "rate_hz": 200, "strategies": ["brachistochrone"], "balance": "multibody_3d"}
+    with pytest.raises(Unbalanced) as err:
+        plan(parse_request(request).to_config())
+    limit = err.value.limit
+    assert limit.startswith("the support polygon at t = ")
+    assert "no point of which is 10 mm inside it" in limit
+    sample = int(limit.split("(sample ")[1].split(")")[0])
+    depth = float(limit.split("the deepest ")[1].split(" mm")[0]) * 1e-3
+    lipm = plan(parse_request({**request, "balance": "lipm"}).to_config())
+    assert lipm.feet.contact[:, sample].tolist() == [TOE_PIVOT, TOE_PIVOT]
+    sp = lipm.plans["brachistochrone"]
+    region = SupportRegion.of(lipm.robot, sp.points, lipm.feet.contact, float(sp.t[1] - sp.t[0]))
+    corners = region.polygon(sample)
+    rng = np.random.default_rng(0)
+    weights = rng.dirichlet(np.ones(len(corners)), size=20_000)
+    deepest = max(margin(corners, p) for p in weights @ corners)
+    assert deepest <= depth + 1e-4 < BALANCE_MARGIN
