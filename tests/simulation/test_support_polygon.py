@@ -29,6 +29,21 @@ def testhull_corners_are_the_outer_points_counter_clockwise_thinned_to_the_most(
     assert np.all(signed > 0)  # counter-clockwise
 
 
+@settings(max_examples=50, deadline=None)
+@given(st.integers(0, 10_000))
+def test_points_one_above_another_with_round_off_in_x_keep_the_hulls_extremes(seed: int) -> None:
+    """A toe edge beside a flat sole, both ending at the same x (two box feet side by side, one
+    on its toe): forward kinematics leaves 1e-16 m of noise in x, which must not drop the
+    edge's far corner (it did: the polygon lost the toe, and a ZMP 2.4 cm inside read 3.5 cm
+    outside)."""
+    rng = np.random.default_rng(seed)
+    xy = np.array([[0.16, 0.05], [0.16, 0.15], [-0.06, -0.05], [-0.06, -0.15], [0.16, -0.15], [0.16, -0.05]])
+    noisy = xy + rng.uniform(-3e-16, 3e-16, xy.shape)
+    corners = {tuple(np.round(p, 9)) for p in noisy[hull_corners(noisy, len(noisy))]}
+    assert corners >= {(0.16, 0.15), (0.16, -0.15), (-0.06, -0.15), (-0.06, -0.05)}
+    assert margin(noisy, np.array([0.1357879, -0.01526983])) == pytest.approx(0.0242121, abs=1e-6)
+
+
 @pytest.mark.parametrize(
     ("point", "expected"),
     [((0.5, 0.5), 0.5), ((0.9, 0.5), 0.1), ((1.2, 0.5), -0.2), ((0.5, -0.05), -0.05), ((0.0, 0.3), 0.0)],
