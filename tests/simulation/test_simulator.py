@@ -129,3 +129,23 @@ def test_motors_too_weak_for_the_plan_saturate(paper_balanced: Plan) -> None:
         model.effortLimit[:] = saved
     assert report.saturation > 0.5
     assert not report.standing
+
+
+def test_talos_balanced_in_3d_stands_on_its_meshes_where_the_sagittal_plan_falls(talos: Plan) -> None:
+    """``multibody_3d`` sways the hip over each stance sole: the 3-D TALOS on its own collision
+    meshes then walks the plan down to the bottom (within 3 cm of its end), where the sagittal
+    plan falls over a side."""
+    swayed = _plan({"robot": {"name": "talos_legs"}, "balance": "multibody_3d"})
+    report = Simulator().run(swayed, "brachistochrone")
+    assert report.standing
+    assert report.base_error_end < 0.03
+    assert not Simulator().run(talos, "brachistochrone").standing
+
+
+def test_the_box_biped_balanced_in_3d_stands_every_strategy(box_biped_robot: dict[str, object]) -> None:
+    request = {"robot": box_biped_robot, "rate_hz": 200, "balance": "multibody_3d"}
+    swayed = plan(parse_request(request).to_config())
+    for name in swayed.plans:
+        report = Simulator().run(swayed, name)
+        assert report.standing, name
+        assert report.base_error_end < 0.01
