@@ -238,6 +238,9 @@ class ServiceLimits:
         data["multibody_balance_seconds_per_sample"] = {
             "paper_robot": BALANCE_SECONDS_PER_SAMPLE, "real_robot": REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE
         }  # fmt: skip
+        data["multibody_3d_extra_seconds_per_sample"] = {
+            "paper_robot": 0.0, "real_robot": LATERAL_BALANCE_SECONDS_PER_SAMPLE
+        }  # fmt: skip
         return data
 
 

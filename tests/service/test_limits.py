@@ -148,6 +148,12 @@ def test_info_lists_the_cache_bounds_and_the_caps_per_solver() -> None:
     extra = (ServiceLimits().estimate(balanced) - ServiceLimits().estimate(one)) / ServiceLimits.samples(one)
     assert data["multibody_balance_seconds_per_sample"]["paper_robot"] == pytest.approx(extra, rel=1e-12)
     assert data["multibody_balance_seconds_per_sample"]["real_robot"] == REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE
+    # And what the 3-D balance adds on a 3-D robot (none on the planar paper robot).
+    flat = parse_request({"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 200})
+    sway = parse_request({"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 200,
+                          "balance": "multibody_3d"})  # fmt: skip
+    extra = (ServiceLimits().estimate(sway) - ServiceLimits().estimate(flat)) / ServiceLimits.samples(flat)
+    assert data["multibody_3d_extra_seconds_per_sample"] == {"paper_robot": 0.0, "real_robot": pytest.approx(extra)}
 
 
 def test_the_replica_process_does_not_import_torch() -> None:
