@@ -29,7 +29,6 @@ class LateralBalance:
         motion: the hip path with its sideways position (``motion.lateral``).
         body: its whole body. com: (n, 3) its centre of mass [m].
         zmp: (n, 2) its multibody ZMP in x and y [m].
-        bounds: (2, n) the y between the support polygon's sides at that ZMP's x [m] (lo, hi).
         report: how the balance went (its margin is the ZMP's least distance inside the sides).
     """
 
@@ -37,7 +36,6 @@ class LateralBalance:
     body: StrategyBody
     com: np.ndarray
     zmp: np.ndarray
-    bounds: np.ndarray
     report: BalanceReport
 
 
@@ -78,7 +76,7 @@ def balance_lateral(name: str, ctx: PlanningContext, motion: HipMotion, body: St
     y, q, com, zmp = latest["y"]
     moved = replace(motion, lateral=y)
     moved_body = body._replace(q_full=q)
-    return LateralBalance(moved, moved_body, com, zmp, np.stack([lo, hi]), report)
+    return LateralBalance(moved, moved_body, com, zmp, report)
 
 
 def _hip_offsets(ctx: PlanningContext, q: np.ndarray) -> np.ndarray:
