@@ -39,8 +39,11 @@ class LateralBalance:
     report: BalanceReport
 
 
-def balance_lateral(name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBody) -> LateralBalance:
-    """``motion`` (sagittally balanced, its ``body`` evaluated on every sample) with its hip
+def balance_lateral(
+    name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBody, com: np.ndarray
+) -> LateralBalance:
+    """``motion`` (sagittally balanced, its ``body`` and centre of mass ``com`` (n, 3) [m]
+    evaluated on every sample) with its hip
     moved sideways: the same dynamics filter as the sagittal balance
     (:func:`~stairs.planning.balance.balance_hip`), on y. The cart-table model's first step is
     the one-mass lateral plan, a C2 sway at rest at both ends that carries the ZMP over the
@@ -53,7 +56,7 @@ def balance_lateral(name: str, ctx: PlanningContext, motion: HipMotion, body: St
     plane = ground_plane(body.points, contact)
     q_planar = ctx.model.configuration(motion.hip, body.joints)
     start = np.zeros(t.size) if motion.lateral is None else motion.lateral
-    com, zmp = multibody_zmp_xy(model, body.q_full, t, body.points, contact)
+    com, zmp = multibody_zmp_xy(model, body.q_full, t, body.points, contact, com)
     region = support_region(robot, ctx.feet, ctx.legs, ctx.dt)
     # balance_hip asks BALANCE_MARGIN of y: the sides moved in by it and out again along y make
     # that the distance to a slanted side (double support) too.

@@ -21,7 +21,7 @@ from stairs.planning.strategy_body import StrategyBody, hip_path, multibody, str
 from stairs.planning.support_region import support_region
 from stairs.planning.weight_transfer import transfer_note
 
-__all__ = ["BALANCE_LOWERING", "balanced"]
+__all__ = ["BALANCE_LOWERING", "balanced", "balanced_in_3d"]
 
 BALANCE_LOWERING = 0.06
 """Most the ``multibody`` balance lowers the hip's rest height [m] to find a balanced path."""
@@ -67,8 +67,8 @@ def balanced(
             else:
                 moved, moved_body, moved_com, moved_zmp, report = attempt
                 shift = moved.hip[:, 0] - lipm.hip[:, 0]
-                if report.residual == 0.0 and _in_3d_mode(ctx):
-                    side = _in_3d(name, ctx, moved, moved_body)
+                if report.residual == 0.0 and balanced_in_3d(ctx):
+                    side = _in_3d(name, ctx, moved, moved_body, moved_com)
                     if isinstance(side, LateralBalance):
                         shift = side.motion.hip[:, 0] - lipm.hip[:, 0]
                         report = replace(report, shift=float(np.abs(shift).max()))
@@ -102,17 +102,19 @@ def balanced(
         lowered += _LOWERING_STEP
 
 
-def _in_3d_mode(ctx: PlanningContext) -> bool:
+def balanced_in_3d(ctx: PlanningContext) -> bool:
     """Whether the plan is balanced in 3-D (``multibody_3d`` on a 3-D robot)."""
     return ctx.config.balance == "multibody_3d" and ctx.robot.three_dimensional
 
 
-def _in_3d(name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBody) -> LateralBalance | BalanceReport:
+def _in_3d(
+    name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBody, com: np.ndarray
+) -> LateralBalance | BalanceReport:
     """The sagittally balanced ``motion`` balanced sideways too (:func:`balance_lateral`), and
     where the sway moves the ZMP's x off its margin, balanced in x again at the ZMP's new y
     and then sideways again, up to _ROUNDS times: the result, or the report of what failed
     (:func:`_sideways`)."""
-    side = balance_lateral(name, ctx, motion, body)
+    side = balance_lateral(name, ctx, motion, body, com)
     for _ in range(_ROUNDS):
         if side.report.residual > 0.0:
             return _sideways(ctx, side)
@@ -121,12 +123,12 @@ def _in_3d(name: str, ctx: PlanningContext, motion: HipMotion, body: StrategyBod
         )
         if float(np.min(np.minimum(side.zmp[:, 0] - x_lo, x_hi - side.zmp[:, 0]))) >= 0.0:
             return side
-        moved, moved_body, _, _, report = _balance(
+        moved, moved_body, moved_com, _, report = _balance(
             name, ctx, side.motion, side.body, side.com, side.zmp[:, 0], side.zmp[:, 1]
         )
         if report.residual > 0.0:
             return report
-        side = balance_lateral(name, ctx, moved, moved_body)
+        side = balance_lateral(name, ctx, moved, moved_body, moved_com)
     return _sideways(ctx, side) if side.report.residual > 0.0 else side
 
 
@@ -223,7 +225,7 @@ def _balance(
     CoM, multibody ZMP and the report (``residual`` > 0: not balanced)."""
     feet = ctx.feet.points(ctx.legs)  # the feet do not move with the hip
     plane = ground_plane(feet, ctx.feet.contact)
-    if _in_3d_mode(ctx):  # the soles' own polygons: the sagittal points overhang them
+    if balanced_in_3d(ctx):  # the soles' own polygons: the sagittal points overhang them
         region = support_region(ctx.robot, ctx.feet, ctx.legs, ctx.dt)
         lo, hi = region.sagittal_bounds(zmp_y, BALANCE_MARGIN)
         support = (lo - BALANCE_MARGIN, hi + BALANCE_MARGIN)  # the margin as a distance, as the lateral's

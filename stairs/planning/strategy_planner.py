@@ -17,7 +17,7 @@ from stairs.planning.hip_motion import HipMotion, HipPose
 from stairs.planning.metrics import Metrics, joint_derivatives, support_interval
 from stairs.planning.plan_result import StrategyPlan
 from stairs.planning.planning_context import PlanningContext
-from stairs.planning.strategy_balance import balanced
+from stairs.planning.strategy_balance import balanced, balanced_in_3d
 from stairs.planning.strategy_body import hip_path, multibody, strategy_body
 from stairs.planning.swing_checks import IK_ALLOWANCE, foot_clearances, ignore_masks
 from stairs.planning.swing_refit import refit_swings
@@ -63,7 +63,7 @@ def _planned(name: str, ctx: PlanningContext, motion: HipMotion, pose: HipPose) 
         com, zmp_multibody = multibody(ctx, body)
     joints, iterations, residual, points, q_full = body
     contact = ContactForces.of(ctx.robot.full_model, q_full, ctx.t)
-    in_3d = ctx.config.balance == "multibody_3d" and ctx.robot.three_dimensional
+    in_3d = balanced_in_3d(ctx)
     lost = contact.lost(name, ctx.t)
     if lost is None and not in_3d:  # the 3-D soles are the 3-D check's
         lost = contact.unheld(name, ctx.t, points, ctx.feet.contact, ctx.robot.heel)
