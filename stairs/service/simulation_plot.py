@@ -36,7 +36,8 @@ def root_paths(reports: Mapping[str, SimulationReport], robot: str) -> bytes:
     axes[1][0].set_ylabel("root y [m] (top view)")
     axes[0][0].legend(loc="best", fontsize=8)
     model = next(iter(reports.values())).as_dict()["model"]
-    fig.suptitle(f"{robot}: the root as planned and in MuJoCo ({model})", fontsize=11)
+    # On two lines: one strategy's column is narrower than the title on one.
+    fig.suptitle(f"{robot}: the root as planned and in MuJoCo\n{model}", fontsize=11)
     fig.tight_layout()
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=100)
