@@ -11,8 +11,8 @@ def hull_corners(xy: np.ndarray, most: int) -> np.ndarray:
     """Indices of the convex hull's corners of points ``xy`` (m, 2), counter-clockwise (Andrew's
     monotone chain), thinned to ``most`` spread evenly around it; a point or segment as it is."""
     # x rounded to a nanometre: points one above another that forward kinematics puts 1e-16 m
-    # apart in x are then taken bottom to top, as the chain needs (sorted by the noise, the
-    # top one of a vertical edge came before the middle one and was dropped as collinear).
+    # apart in x are then taken bottom to top, as the chain needs (sorted by that noise, a
+    # vertical edge's top point can come before its middle one and be dropped as collinear).
     order = np.lexsort((xy[:, 1], np.round(xy[:, 0], 9)))
     if order.size <= 2:
         return order
