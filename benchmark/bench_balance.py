@@ -2,9 +2,11 @@
 
 Run: .venv/bin/python benchmark/bench_balance.py [--robots paper_toe_foot talos_legs ...]
      [--rises 0.12 0.16 0.20] [--treads 0.25 0.30 0.35] [--strategy brachistochrone] [--t-lower 1.5]
+     [--balance multibody] [--rate 1000]
 
 For every robot and stair set (three steps, 1 kHz, the robot's default IK) it plans the one-mass
-plan (``lipm``) and the balanced one (``multibody``) and prints a markdown table: the multibody
+plan (``lipm``) and the balanced one (``--balance``; unset, the robot's default: ``multibody_3d``
+for a 3-D robot, ``multibody`` for the paper's) and prints a markdown table: the multibody
 ZMP margin of each (the least distance inside the support polygon, in m; 0.01 is asked), the
 balance's QP steps and full evaluations, the wall time of each plan (after an untimed one that
 warms the process's caches: swing fits, networks), the lift-off pitch planned where the robot's
@@ -23,17 +25,18 @@ import time
 from machine import cpu_name
 
 from stairs.exceptions import StairsError
+from stairs.planning.balance import BALANCED_MODES
 from stairs.planning.planner import plan
 from stairs.planning.request import parse_request
 from stairs.robot.catalogue import PAPER_ROBOT
 
 
-def _request(robot: str, rise: float, tread: float, strategy: str, balance: str, t_lower: float | None) -> dict:
-    request: dict = {
-        "stairs": {"rise": rise, "tread": tread},
-        "strategies": [strategy],
-        "balance": balance,
-    }
+def _request(
+    robot: str, rise: float, tread: float, strategy: str, balance: str | None, t_lower: float | None, rate_hz: float
+) -> dict:
+    request: dict = {"stairs": {"rise": rise, "tread": tread}, "strategies": [strategy], "rate_hz": rate_hz}
+    if balance is not None:
+        request["balance"] = balance
     if t_lower is not None:
         request["timing"] = {"t_lower": t_lower}
     if robot != PAPER_ROBOT:
@@ -66,21 +69,25 @@ def main() -> None:
     parser.add_argument("--treads", nargs="+", type=float, default=[0.25, 0.30, 0.35])
     parser.add_argument("--strategy", default="brachistochrone")
     parser.add_argument("--t-lower", type=float, default=None, help="timing.t_lower [s] of every request")
+    parser.add_argument("--balance", choices=BALANCED_MODES, default=None, help="unset: each robot's default")
+    parser.add_argument("--rate", type=float, default=1000.0, help="rate_hz of every request [Hz]")
     args = parser.parse_args()
     lowering = "" if args.t_lower is None else f", timing.t_lower {args.t_lower:g} s"
-    print(f"machine: {cpu_name()}; strategy {args.strategy}, three steps, 1 kHz{lowering}")
+    mode = args.balance or "each robot's default balance"
+    print(f"machine: {cpu_name()}; strategy {args.strategy}, three steps, {args.rate:g} Hz{lowering}, {mode}")
     print()
     print(
-        "| robot | rise x tread [m] | lipm: multibody margin [m] | multibody: margin [m] | QP steps / full evaluations "
-        "| time lipm / multibody [s] | outcome |"
+        "| robot | rise x tread [m] | lipm: multibody margin [m] | balanced: margin [m] | QP steps / full evaluations "
+        "| time lipm / balanced [s] | outcome |"
     )
     print("|---|---|---|---|---|---|---|")
     for robot in args.robots:
         for rise in args.rises:
             for tread in args.treads:
-                _run(_request(robot, rise, tread, args.strategy, "lipm", args.t_lower))  # warm: swing fits, networks
-                t_lipm, out_lipm, one = _run(_request(robot, rise, tread, args.strategy, "lipm", args.t_lower))
-                t_mb, out_mb, balanced = _run(_request(robot, rise, tread, args.strategy, "multibody", args.t_lower))
+                asked = (robot, rise, tread, args.strategy)
+                _run(_request(*asked, "lipm", args.t_lower, args.rate))  # warm: swing fits, networks
+                t_lipm, out_lipm, one = _run(_request(*asked, "lipm", args.t_lower, args.rate))
+                t_mb, out_mb, balanced = _run(_request(*asked, args.balance, args.t_lower, args.rate))
                 lipm_margin = f"{one.metrics.zmp_margin_multibody:.4f}" if one is not None else out_lipm[:60]
                 if balanced is not None and balanced.balance is not None:
                     report = balanced.balance

@@ -2,9 +2,11 @@
 
 Run: .venv/bin/python benchmark/bench_crocoddyl.py [--peer-python /tmp/croc/bin/python] [--rate 1000]
 
-Ours: the balanced plan (``multibody``, one strategy) and the one-mass one (``lipm``) of
-``talos_legs`` on 3 steps of 0.17 x 0.29 m, each timed after an untimed one that warms the
-process; for each its outcome, the multibody ZMP margin, the least swing clearance (coal, the
+Ours: the plan balanced in 3-D (``multibody_3d``, TALOS's default, one strategy), the sagittal
+one (``multibody``) and the one-mass one (``lipm``) of ``talos_legs`` on 3 steps of 0.17 x 0.29
+m, each timed after an untimed one that warms the process; for each its outcome, the multibody
+ZMP margin in the sagittal plane and in 3-D (the 3-D checks': the least distance of the ZMP
+inside the touching points' hull), the least swing clearance (coal, the
 whole foot) and how far a standing sole sinks (0 by construction: the soles are set on the
 treads). The peer: benchmark/peer_crocoddyl.py in its own venv (crocoddyl 3.2.0 with pin
 3.9.0; its docstring says how to make it), run with ``--peer-python``, the best of three
@@ -34,7 +36,8 @@ def _ours(balance: str, strategy: str, rate: float) -> dict:
     for timed in (False, True):
         start = time.perf_counter()
         try:
-            metrics = plan(config).plans[strategy].metrics
+            planned = plan(config).plans[strategy]
+            metrics, physics = planned.metrics, planned.physics
             outcome = "planned"
         except StairsError as err:
             metrics, outcome = None, f"{err.code} on {err.field}: {err.reason}"
@@ -48,6 +51,8 @@ def _ours(balance: str, strategy: str, rate: float) -> dict:
             "swing_clearance_m": metrics.min_foot_clearance,
             "deepest_sink_m": 0.0,
         }
+        if physics is not None:
+            row["zmp_margin_3d_m"] = physics.as_dict()["support_3d"]["min_margin"]
     return row
 
 
@@ -80,15 +85,17 @@ def main() -> None:
     parser.add_argument("--rate", type=float, default=1000.0, help="our sampling rate [Hz]")
     parser.add_argument("--strategy", default="circular")
     args = parser.parse_args()
-    rows = [_ours(mode, args.strategy, args.rate) for mode in ("multibody", "lipm")] + [_peer(args.peer_python)]
+    modes = ("multibody_3d", "multibody", "lipm")
+    rows = [_ours(mode, args.strategy, args.rate) for mode in modes] + [_peer(args.peer_python)]
     print(f"TALOS legs, 3 steps of 0.17 x 0.29 m; {cpu_name()}; python {sys.version.split()[0]}\n")
-    print("| planner | time [s] | multibody ZMP margin [mm] | least swing clearance [mm] | deepest sink [mm] "
-          "| outcome |")  # fmt: skip
-    print("|---|---|---|---|---|---|")
+    print("| planner | time [s] | multibody ZMP margin [mm] | 3-D ZMP margin [mm] | least swing clearance [mm] "
+          "| deepest sink [mm] | outcome |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|")
     for row in rows:
         cells = [
             row["who"], _cell(row, "seconds", 1.0, "{:.2f}"), _cell(row, "zmp_margin_m", 1e3, "{:.1f}"),
-            _cell(row, "swing_clearance_m", 1e3, "{:.1f}"), _cell(row, "deepest_sink_m", 1e3, "{:.1f}"), row["outcome"],
+            _cell(row, "zmp_margin_3d_m", 1e3, "{:.1f}"), _cell(row, "swing_clearance_m", 1e3, "{:.1f}"),
+            _cell(row, "deepest_sink_m", 1e3, "{:.1f}"), row["outcome"],
         ]  # fmt: skip
         print("| " + " | ".join(cells) + " |")
 

@@ -48,8 +48,9 @@ class PlannerConfig:
         ik: name of the inverse-kinematics solver; None (the default) takes the robot's
             (:attr:`~stairs.robot.robot.Robot.default_ik`), and is replaced by it when built.
         ik_seed: seed of the neural solvers (same seed, same answers).
-        balance: ``lipm`` (the paper's one-mass plan) or ``multibody`` (its hip moved until the
-            full model's ZMP is 1 cm inside the feet); None takes the robot's default
+        balance: ``lipm`` (the paper's one-mass plan), ``multibody`` (its hip moved until the
+            full model's ZMP is 1 cm inside the feet) or ``multibody_3d`` (a 3-D robot's hip
+            swayed sideways too, the 3-D checks constraints); None takes the robot's default
             (:attr:`~stairs.robot.robot.Robot.default_balance`).
         theta_b_alternatives: further lift-off pitches ``foot.theta_b`` [rad] that :func:`plan`
             tries in turn where the plan at ``foot.theta_b`` is refused (a request fills in the

@@ -167,9 +167,10 @@ class PlanRequest(_Strict):
     balance: Literal["lipm", "multibody", "multibody_3d"] | None = None
     """``lipm``: the paper's one-mass plan; ``multibody``: its hip x moved until the full
     model's ZMP is 1 cm inside the feet at every sample, or the request is refused
-    (``infeasible`` on ``balance``; stairs/planning/balance.py). Unset, the robot's default:
-    ``lipm`` for the paper's robot (its Table IV), ``multibody`` for every real one;
-    validation fills it in."""
+    (``infeasible`` on ``balance``; stairs/planning/balance.py); ``multibody_3d`` (a 3-D robot):
+    the hip swayed over each stance sole as well, the 3-D checks constraints. Unset, the robot's
+    default: ``multibody_3d`` for a 3-D robot, ``multibody`` for the paper's planar one
+    (``lipm`` reproduces its Table IV); validation fills it in."""
     outputs: OutputsSpec = Field(default_factory=OutputsSpec)
 
     @field_validator("ik")

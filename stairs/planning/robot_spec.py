@@ -149,9 +149,10 @@ class RobotSpec(_Strict):
         return DEFAULT_PAPER_IK if self.name == PAPER_ROBOT else "analytic"
 
     def default_balance(self) -> str:
-        """The robot's default ``balance``: ``multibody`` for every robot (``lipm`` reproduces
-        the paper's Table IV when asked for; known without building the robot)."""
-        return "multibody"
+        """The robot's default ``balance`` (:attr:`Robot.default_balance`, known without
+        building the robot): ``multibody_3d`` for every 3-D robot, ``multibody`` for the
+        paper's planar one (``lipm`` reproduces its Table IV when asked for)."""
+        return "multibody_3d" if self.whole_body else "multibody"
 
     def default_toe_off(self) -> float:
         """The robot's default ``foot.theta_b``, in [rad] (known without building the robot)."""

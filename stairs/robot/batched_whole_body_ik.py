@@ -112,6 +112,21 @@ class BatchedWholeBodyIK:
         net = leg_seed_weights(chain, low, high)
         return np.clip(seed_guess(net, np.linalg.inv(root) @ target), bounds[0], bounds[1])
 
+    def seeds_cached(self) -> bool:
+        """Whether both legs' seed networks are in memory or in the disk cache, so that a plan
+        trains none (a replica's time estimate counts the training only where it is not)."""
+        from stairs.ik.leg_seed_weights import seed_key
+        from stairs.ik.network_cache import NetworkCache
+
+        model, cache = self.robot.model, NetworkCache.current()
+        crouch = WholeBodyIK(self.robot).crouch()
+        for leg in (0, 1):
+            chain = LegChain.build(model, self.robot.sole_ids[leg], self.robot.leg_q[leg])
+            key = seed_key(chain, *self.seed_range(chain, leg, crouch), 0)
+            if key not in cache.in_memory() and not cache.path(key).is_file():
+                return False
+        return True
+
     def seed_range(self, chain: LegChain, leg: int, crouch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The joint range (k,), (k,) [rad] a leg's seed network is trained on: the pitch joints
         (hip, knee, ankle) within SAGITTAL_SPAN of the crouch and their limits, the others at it."""

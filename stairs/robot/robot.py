@@ -88,9 +88,11 @@ class Robot(ABC):
     @property
     def default_balance(self) -> str:
         """The balance mode a request gets when it names none (``stairs.planning.balance``):
-        ``multibody``, balanced for the full body or refused (``lipm``, the paper's one-mass
-        plan, reproduces its Table IV when asked for)."""
-        return "multibody"
+        the full body balanced in every direction it can fall, or refused: ``multibody_3d`` for
+        a 3-D body (its hip sways over each stance sole, the 3-D checks are constraints),
+        ``multibody`` for a planar one (``lipm``, the paper's one-mass plan, reproduces its
+        Table IV when asked for)."""
+        return "multibody_3d" if self.three_dimensional else "multibody"
 
     @property
     def segment_feet(self) -> bool:

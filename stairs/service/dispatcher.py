@@ -30,12 +30,15 @@ class Job:
             None for one that is never joined (an oversized payload, refused for its size).
         queries: the zenoh queries to answer, in arrival order.
         data: the validated, normalised request (None until validated).
+        retry_budget_s: how long [s] its refused plans may take for one more of its alternatives
+            (:meth:`~stairs.service.limits.ServiceLimits.retry_budget`, set with ``data``).
         crashes: how many times a worker died while planning it.
     """
 
     key: str | None
     queries: list[Any]
     data: dict[str, Any] | None = None
+    retry_budget_s: float = 0.0
     crashes: int = 0
 
 
@@ -52,7 +55,7 @@ class Dispatcher:
         finish: called as ``finish(job, future)`` once per job, from the dispatcher's thread;
             ``future`` holds the worker's answer or its exception.
         retries: how many times a job whose worker died is planned again.
-        task: what a worker runs for a job's request (a module-level function: it is pickled).
+        task: what a worker runs for a job: ``task(request, retry_budget_s)`` (a module-level function: it is pickled).
         warm: what each new worker runs once before its first job.
     """
 
@@ -61,7 +64,7 @@ class Dispatcher:
         workers: int,
         finish: Callable[[Job, Future], None],
         retries: int = 1,
-        task: Callable[[dict[str, Any]], Any] = plan_request,
+        task: Callable[[dict[str, Any], float], Any] = plan_request,
         warm: Callable[[], None] = warm_up,
     ) -> None:
         self._finish = finish
@@ -172,7 +175,7 @@ class Dispatcher:
             try:
                 if pool is None:  # _free_slot only picks live pools; kept safe all the same
                     raise BrokenProcessPool("no worker process in this slot")
-                future = pool.submit(self._task, job.data)
+                future = pool.submit(self._task, job.data, job.retry_budget_s)
             except (BrokenProcessPool, RuntimeError) as err:
                 future = Future()
                 future.set_exception(BrokenProcessPool(str(err)))

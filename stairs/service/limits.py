@@ -17,7 +17,6 @@ __all__ = [
     "BALANCE_SECONDS_PER_SAMPLE",
     "FIXED_SECONDS",
     "LATERAL_BALANCE_SECONDS_PER_SAMPLE",
-    "MAX_REQUEST_ENV",
     "REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE",
     "REAL_ROBOT_CHECK_SECONDS",
     "REAL_ROBOT_FIXED_SECONDS",
@@ -57,7 +56,8 @@ and the feed-forward's 200 contact QPs (0.16-0.23 s measured on TALOS and the pa
 
 REAL_ROBOT_FIXED_SECONDS = 20.0
 """Time [s] a real robot's request may pay once: its whole-body IK's leg seed networks train
-when not cached (14-17 s measured for TALOS and the human; ``stairs warm --robot``)."""
+when not cached (14-17 s measured for TALOS and the human; ``stairs warm --robot``). Not
+counted for the robots a replica found trained (:attr:`ServiceLimits.trained`)."""
 
 BALANCE_SECONDS_PER_SAMPLE = 4.6e-4
 """What ``"balance": "multibody"`` adds per sample [s] for the paper robot: its QP steps and
@@ -79,8 +79,6 @@ the one-mass plan where balanced, under 0.01 ms where refused; set at five times
 a refusal that lowers the rest runs the filter up to five times; it was 3.6 ms when refusals
 retried lower rests for up to 26 s)."""
 
-MAX_REQUEST_ENV = "STAIRS_MAX_REQUEST_S"
-"""Environment variable that hands a replica's ``max_request_s`` to its workers."""
 
 FIXED_SECONDS = {"neural-amortised": 10.0}
 """Time [s] a request may pay once whatever its size: ``neural-amortised`` trains a network
@@ -114,6 +112,9 @@ class ServiceLimits:
         recent_s: how long [s] an answer is kept for the same request asked again (a client's
             retry after its own timeout), instead of planning it twice; 0 keeps none.
         recent_bytes: most bytes of answers kept so (the oldest go first).
+        trained: the real robots whose leg seed networks the replica found cached when it
+            started (:meth:`~stairs.robot.batched_whole_body_ik.BatchedWholeBodyIK.seeds_cached`):
+            their requests are not charged :data:`REAL_ROBOT_FIXED_SECONDS`.
     """
 
     max_payload_bytes: int = MAX_URDF_BYTES + 64 * 1024
@@ -127,11 +128,7 @@ class ServiceLimits:
     queue: int = 8
     recent_s: float = 30.0
     recent_bytes: int = 64 * 1024 * 1024
-
-    @classmethod
-    def in_worker(cls) -> ServiceLimits:
-        """The caps a worker plans under: its replica's (:meth:`export_to_workers`)."""
-        return cls(max_request_s=float(os.environ.get(MAX_REQUEST_ENV, cls.max_request_s)))
+    trained: frozenset[str] = frozenset()
 
     def retry_budget(self, request: PlanRequest) -> float:
         """How long [s] the refused plans of ``request`` may have taken for one more of its
@@ -146,7 +143,8 @@ class ServiceLimits:
         per_sample = _per_sample(
             request.solver, real, request.balance_mode, request.rate_hz, request.outputs.simulation
         )
-        fixed = FIXED_SECONDS.get(request.solver, 0.0) + (REAL_ROBOT_FIXED_SECONDS if real else 0.0)
+        training = real and request.robot.name not in self.trained
+        fixed = FIXED_SECONDS.get(request.solver, 0.0) + (REAL_ROBOT_FIXED_SECONDS if training else 0.0)
         return self.samples(request) * per_sample + fixed
 
     @staticmethod
@@ -166,12 +164,14 @@ class ServiceLimits:
         balance: str = "lipm",
         rate_hz: float = 1000.0,
         simulation: bool = False,
+        trained: bool = False,
     ) -> int:
         """Most samples over all strategies that fit :attr:`max_request_s` with solver ``ik`` at
         ``rate_hz`` [Hz] (a real robot's 3-D checks cost more per sample below 100 Hz), simulated
-        in MuJoCo or not (``outputs.simulation``)."""
+        in MuJoCo or not (``outputs.simulation``), for a real robot ``trained`` or not."""
         per_sample = _per_sample(ik, real_robot, balance, rate_hz, simulation)
-        budget = self.max_request_s - FIXED_SECONDS.get(ik, 0.0) - (REAL_ROBOT_FIXED_SECONDS if real_robot else 0.0)
+        training = real_robot and not trained
+        budget = self.max_request_s - FIXED_SECONDS.get(ik, 0.0) - (REAL_ROBOT_FIXED_SECONDS if training else 0.0)
         return min(self.max_samples, max(0, math.floor(budget / per_sample)))
 
     def check(self, request: PlanRequest) -> float:
@@ -201,8 +201,9 @@ class ServiceLimits:
         if estimate > self.max_request_s:
             real = request.robot.whole_body
             most = self.max_samples_for(
-                request.solver, real, request.balance_mode, request.rate_hz, request.outputs.simulation
-            )
+                request.solver, real, request.balance_mode, request.rate_hz, request.outputs.simulation,
+                request.robot.name in self.trained,
+            )  # fmt: skip
             if request.solver in ("neural-paper", "neural"):
                 where, hint = "ik", "use 'neural-amortised' or 'analytic', or lower rate_hz"
                 if request.solver == "neural-paper":
@@ -222,15 +223,16 @@ class ServiceLimits:
         return estimate
 
     def export_to_workers(self) -> None:
-        """Set the cache bounds and the time limit in the environment that spawned workers inherit."""
-        os.environ[MAX_REQUEST_ENV] = repr(self.max_request_s)
+        """Set the cache bounds in the environment that spawned workers inherit (the time limit
+        comes with each job: :attr:`~stairs.service.dispatcher.Job.retry_budget_s`)."""
         for name, variable in CacheLimits.ENV.items():
             os.environ[variable] = str(getattr(self.cache, name))
 
     def as_dict(self) -> dict[str, object]:
         """The caps as ``stairs/info`` lists them, with the per-solver sample caps they imply."""
-        data: dict[str, object] = {k: v for k, v in asdict(self).items() if k != "cache"}
+        data: dict[str, object] = {k: v for k, v in asdict(self).items() if k not in ("cache", "trained")}
         data["cache"] = asdict(self.cache)
+        data["trained"] = sorted(self.trained)
         data["seconds_per_sample"] = dict(SECONDS_PER_SAMPLE)
         data["real_robot_seconds_per_sample"] = REAL_ROBOT_SECONDS_PER_SAMPLE
         data["max_samples_by_ik"] = {ik: self.max_samples_for(ik) for ik in SECONDS_PER_SAMPLE}

@@ -52,9 +52,9 @@ def add_request_flags(p: argparse.ArgumentParser, outputs: bool = True) -> None:
         "--balance",
         choices=BALANCE_MODES,
         help="lipm: the paper's one-mass plan (its Table IV); multibody: the hip moved until the "
-        "full model's ZMP is 1 cm inside the feet, or refused (every robot's default); multibody_3d: a 3-D "
-        "robot's hip moved in x and sideways until that holds in the soles' 3-D polygon, the 3-D checks as "
-        "constraints",
+        "full model's ZMP is 1 cm inside the feet, or refused (the paper robot's default); multibody_3d: a "
+        "3-D robot's hip moved in x and sideways until that holds in the soles' 3-D polygon, the 3-D checks as "
+        "constraints (every 3-D robot's default)",
     )
     p.add_argument(
         "--theta-c0",

@@ -10,7 +10,7 @@ import re
 import socket
 import threading
 from concurrent.futures import Future
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import zenoh
@@ -87,11 +87,13 @@ class PlanningServer:
         self._recent = RecentAnswers(self.limits.recent_s, self.limits.recent_bytes)
 
     def preload(self) -> None:
-        """Load every real robot's model now, so that no request waits for it in a callback."""
+        """Load every real robot's model now, so that no request waits for it in a callback,
+        and note which have their leg seed networks cached (:attr:`ServiceLimits.trained`)."""
+        from stairs.robot.batched_whole_body_ik import BatchedWholeBodyIK
         from stairs.robot.real_robot import RealRobot
 
-        for name in REAL_ROBOTS:
-            RealRobot.load(name)
+        trained = {name for name in REAL_ROBOTS if BatchedWholeBodyIK(RealRobot.load(name)).seeds_cached()}
+        self.limits = replace(self.limits, trained=frozenset(trained))
 
     def run(self, stop: threading.Event, on_ready: Any = None) -> None:
         """Serve until ``stop`` is set; ``on_ready()`` is called once the replica is reachable."""
@@ -206,14 +208,14 @@ class PlanningServer:
                 query.reply(query.key_expr, json.dumps({**progress, "joined": True}).encode(), encoding=_JSON)
             return
         try:
-            data, estimate = self._validate(raw)
+            data, estimate, budget = self._validate(raw)
         except StairsError as err:
             self._fail(job, err.code, err.reason, err.field)
             return
         except Exception as err:  # noqa: BLE001  a bug in validation must not cost a slot or the reply
             self._fail(job, "internal", f"could not validate the request: {type(err).__name__}: {err}", None)
             return
-        job.data = data
+        job.data, job.retry_budget_s = data, budget
         try:
             query.reply(query.key_expr, json.dumps({**progress, "estimate_s": estimate}).encode(), encoding=_JSON)
             if self._dispatcher is None:
@@ -222,8 +224,9 @@ class PlanningServer:
         except Exception as err:  # noqa: BLE001  the slot must come back and the client hear why, whatever failed
             self._fail(job, "internal", f"could not start planning: {type(err).__name__}: {err}", None)
 
-    def _validate(self, raw: bytes) -> tuple[dict[str, Any], float]:
-        """The normalised request and its estimated planning time [s], or the error that refuses it."""
+    def _validate(self, raw: bytes) -> tuple[dict[str, Any], float, float]:
+        """The normalised request, its estimated planning time [s] and its retries' budget [s],
+        or the error that refuses it."""
         if len(raw) > self.limits.max_payload_bytes:
             raise LimitExceeded(
                 None, f"request of {len(raw)} bytes exceeds the limit of {self.limits.max_payload_bytes}"
@@ -232,7 +235,7 @@ class PlanningServer:
         request = parse_request(data)
         estimate = self.limits.check(request)
         request.to_config().stairs()  # the planner's own checks, before a worker is taken
-        return request.model_dump(mode="json"), round(estimate, 3)
+        return request.model_dump(mode="json"), round(estimate, 3), self.limits.retry_budget(request)
 
     def _fail(self, job: Job, code: str, message: str, field_name: str | None) -> None:
         """Answer every query of ``job`` with one error and free its slot."""

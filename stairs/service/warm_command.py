@@ -54,7 +54,11 @@ def _warm_robot(name: str) -> None:
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request
 
-    request = {"robot": {"name": name}, "stairs": {"steps": 1}, "rate_hz": 50, "strategies": ["circular"]}
+    # The one-mass plan: the networks are the IK's whatever the balance, and it plans where a
+    # balanced one may be refused (the human's).
+    request = {
+        "robot": {"name": name}, "stairs": {"steps": 1}, "rate_hz": 50, "strategies": ["circular"], "balance": "lipm"
+    }  # fmt: skip
     start = time.perf_counter()
     plan(parse_request(request).to_config())
     print(f"{name}: leg seed networks ready in {time.perf_counter() - start:.1f} s (trained where not cached)")

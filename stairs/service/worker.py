@@ -35,8 +35,9 @@ def warm_up() -> None:
     plan(PlannerConfig(strategies=("virtual_slope",), steps=1, rate_hz=50.0))
 
 
-def plan_request(data: dict[str, Any]) -> tuple[bytes, bytes | None, bytes | None]:
-    """Plan one validated request.
+def plan_request(data: dict[str, Any], retry_budget_s: float) -> tuple[bytes, bytes | None, bytes | None]:
+    """Plan one validated request, its refused plans taking at most ``retry_budget_s`` [s] for
+    one more of its alternatives (the replica's :meth:`ServiceLimits.retry_budget`).
 
     Returns:
         (result JSON bytes with ``"final": true``, recording bytes or None, the Arrow series
@@ -48,11 +49,10 @@ def plan_request(data: dict[str, Any]) -> tuple[bytes, bytes | None, bytes | Non
     """
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request
-    from stairs.service.limits import ServiceLimits
     from stairs.service.writers import ArrowWriter, JsonWriter, RerunWriter, Writer, render
 
     request = parse_request(data)
-    result = plan(request.to_config(), ServiceLimits.in_worker().retry_budget(request))
+    result = plan(request.to_config(), retry_budget_s)
     if request.outputs.simulation:
         from stairs.simulation.simulate_plan import simulate_plan
 

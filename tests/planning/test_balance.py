@@ -349,9 +349,9 @@ def test_a_one_mass_plan_the_legs_cannot_follow_is_refused_in_the_whole_body_iks
 
     monkeypatch.setattr(strategy_planner, "refit_swings", lambda ctx, hip, name: Refit(ctx.feet, [], []))
     request = {"robot": {"name": "talos_legs"}, "strategies": ["brachistochrone"], "rate_hz": 250,
-               "stairs": {"rise": 0.20, "tread": 0.35}, "foot": {"theta_b_alternatives": []}}  # fmt: skip
+               "stairs": {"rise": 0.20, "tread": 0.35}, "foot": {"theta_b_alternatives": []},
+               "balance": "multibody"}  # fmt: skip
     config = parse_request(request).to_config()
-    assert config.balance == "multibody"
     ctx = planning_context(config)
     motion, _ = hip_path("brachistochrone", ctx)
     with pytest.raises(RobotCannotFollow) as own:

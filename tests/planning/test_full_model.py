@@ -84,12 +84,14 @@ others cannot), and the box biped of docs/examples as a request's URDF robot."""
 
 @pytest.fixture(scope="module", params=PLANNABLE)
 def real_plan(request: pytest.FixtureRequest) -> Plan:
-    """The default request (every strategy, 1 kHz) for one real robot."""
+    """The default request (every strategy, 1 kHz) for one real robot; the human's balanced
+    in the plane (its 3-D default is refused, tests/planning/test_lateral_balance.py)."""
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request
 
     robot = request.getfixturevalue("box_biped_robot") if request.param == "urdf" else {"name": request.param}
-    return plan(parse_request({"robot": robot}).to_config())
+    sagittal = {"balance": "multibody"} if request.param == "human" else {}
+    return plan(parse_request({"robot": robot, **sagittal}).to_config())
 
 
 def _vertices(shape: object) -> np.ndarray:
@@ -269,7 +271,8 @@ def test_a_landing_pitch_too_large_for_talos_is_refused_at_its_plantar_flexion_l
     # ankle), so the one-mass plan stands, every joint in its limits; its balance needs the hip
     # where that ankle passes its limit in step 1's swing, and is refused naming it.
     foot = {"theta_l": 0.55, "theta_b_alternatives": []}
-    request = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100, "foot": foot}
+    request = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 100, "foot": foot,
+               "balance": "multibody"}  # fmt: skip
     with pytest.raises(Unbalanced) as err:
         plan(parse_request(request).to_config())
     assert err.value.limit == "leg 1 ankle plantar flexion"

@@ -18,7 +18,9 @@ from stairs.planning.strategy_body import hip_path, strategy_body
 @pytest.fixture(scope="module")
 def talos() -> Plan:
     return plan(
-        parse_request({"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 200}).to_config()
+        parse_request(
+            {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 200, "balance": "multibody"}
+        ).to_config()
     )
 
 

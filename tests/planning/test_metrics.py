@@ -37,7 +37,7 @@ def test_a_flat_real_foot_supports_from_its_heel_the_paper_foot_from_its_ankle()
     [
         {},
         {"robot": {"name": "talos_legs"}, "stairs": {"steps": 2}},
-        {"robot": {"name": "human"}, "stairs": {"steps": 2}},
+        {"robot": {"name": "human"}, "stairs": {"steps": 2}, "balance": "multibody"},
     ],
     ids=["paper_toe_foot", "talos_legs", "human"],
 )

@@ -199,7 +199,7 @@ def test_steps_repeat_exactly_at_a_rate_that_does_not_divide_the_step() -> None:
 # TALOS on a short tread, where its own lift-off pitch puts a heel into the stairs (since its
 # swings are refitted to its hip, the 0.35 m treads that once needed 0.9 rad plan at 0.6).
 _SHORT_TREADS = {"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 250,
-                 "stairs": {"rise": 0.17, "tread": 0.25}}  # fmt: skip
+                 "stairs": {"rise": 0.17, "tread": 0.25}, "balance": "multibody"}  # fmt: skip
 
 
 @pytest.mark.slow

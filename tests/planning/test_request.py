@@ -150,7 +150,7 @@ def test_a_real_robots_normalised_request_round_trips_with_the_angles_planned() 
     human = REAL_ROBOTS["human"]
     assert (doc["foot"]["theta_a"], doc["foot"]["theta_b"]) == (0.0, human.toe_off)
     assert (doc["foot"]["theta_l"], doc["foot"]["heel_hold"]) == (human.landing, RIGID_HEEL_HOLD)
-    assert doc["balance"] == "multibody"  # a real robot's default, filled in
+    assert doc["balance"] == "multibody_3d"  # a 3-D robot's default, filled in
     again = parse_request(doc)
     assert again == request
     assert again.to_config() == request.to_config()

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import shutil
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -60,6 +63,26 @@ def test_reaches_sole_poses_like_the_sequential_solver(name: str) -> None:
 
 
 @pytest.mark.slow
+def test_the_seed_networks_count_as_cached_where_their_files_are(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from stairs.ik.network_cache import NetworkCache
+
+    robot = RealRobot.load("talos_legs")
+    solver = BatchedWholeBodyIK(robot)
+    _, base, soles = _trajectory(robot, 20)
+    solver.solve(base, tuple(np.array([m.homogeneous for m in soles[leg]]) for leg in (0, 1)), np.arange(20) * 0.005)
+    assert solver.seeds_cached()  # the solve trained or read both legs' networks
+    trained = NetworkCache.current().store.directory
+    monkeypatch.setenv("STAIRS_CACHE_DIR", str(tmp_path))
+    assert not solver.seeds_cached()  # an empty cache: a plan would train them
+    (tmp_path / "ik").mkdir()
+    for file in trained.glob("leg-seed-*.npz"):
+        shutil.copy(file, tmp_path / "ik" / file.name)
+    assert solver.seeds_cached()  # found on disk, by their keys
+
+
+@pytest.mark.slow
 def test_an_unreachable_sole_is_named_like_the_sequential_solver_names_it() -> None:
     robot = RealRobot.load("talos_legs")
     _, base, soles = _trajectory(robot, 3)
@@ -76,7 +99,8 @@ def test_the_human_plan_is_solved_from_neighbours_where_the_crouch_fails(monkeyp
     from stairs.planning.planner import plan
     from stairs.planning.request import parse_request
 
-    config = parse_request({"robot": {"name": "human"}, "strategies": ["circular"], "rate_hz": 200}).to_config()
+    request = {"robot": {"name": "human"}, "strategies": ["circular"], "rate_hz": 200, "balance": "multibody"}
+    config = parse_request(request).to_config()
     robot = config.robot
     assert isinstance(robot, RealRobot)
     sp = plan(config).plans["circular"]

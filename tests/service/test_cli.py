@@ -226,16 +226,16 @@ def test_a_real_robot_the_gait_does_not_fit_is_an_error_not_a_traceback(
 def test_a_real_robot_plans_from_the_cli_with_its_meshes_and_plots(tmp_path: Path) -> None:
     assert main(["plan", *FAST, "--strategy", "circular", "--plots", str(tmp_path / "paper")]) == 0
     out, rrd, figures = tmp_path / "plan.json", tmp_path / "plan.rrd", tmp_path / "figures"
-    args = ["plan", *FAST, "--robot", "human", "--strategy", "circular", "--json", str(out), "--rrd", str(rrd)]
+    args = ["plan", *FAST, "--robot", "talos_legs", "--strategy", "circular", "--json", str(out), "--rrd", str(rrd)]
     assert main([*args, "--plots", str(figures)]) == 0
     assert sorted(p.name for p in figures.iterdir()) == sorted(p.name for p in (tmp_path / "paper").iterdir())
     doc = json.loads(out.read_text())
-    assert doc["robot"]["name"] == "human"
-    human = REAL_ROBOTS["human"]
-    assert (doc["request"]["foot"]["theta_b"], doc["request"]["foot"]["theta_l"]) == (human.toe_off, human.landing)
-    assert doc["request"]["balance"] == "multibody"  # a real robot's default
+    assert doc["robot"]["name"] == "talos_legs"
+    talos = REAL_ROBOTS["talos_legs"]
+    assert (doc["request"]["foot"]["theta_b"], doc["request"]["foot"]["theta_l"]) == (talos.toe_off, talos.landing)
+    assert doc["request"]["balance"] == "multibody_3d"  # a 3-D robot's default
     assert doc["plans"]["circular"]["foot_distance"]["leg1"]["min_distance"] > 0.0
-    assert rrd.stat().st_size > 1_000_000  # the human's meshes are in it
+    assert rrd.stat().st_size > 1_000_000  # TALOS's meshes are in it
 
 
 @pytest.mark.slow

@@ -15,7 +15,7 @@ from stairs.service.dispatcher import Dispatcher, Job, WorkerDied
 from tests.service.zenoh_helpers import patient
 
 
-def echo(data: dict[str, Any]) -> Any:
+def echo(data: dict[str, Any], retry_budget_s: float) -> Any:
     """A job's work in a worker: sleep, die, or die once (a marker file says it died already)."""
     time.sleep(data.get("sleep", 0.0))
     if data.get("die"):
@@ -24,7 +24,7 @@ def echo(data: dict[str, Any]) -> Any:
     if marker is not None and not os.path.exists(marker):
         open(marker, "w").close()
         os._exit(1)
-    return data["n"], os.getpid()
+    return data["n"], os.getpid(), retry_budget_s
 
 
 def nothing() -> None:
@@ -51,7 +51,7 @@ def _run(jobs: list[dict[str, Any]], workers: int) -> tuple[dict[int, Any], dict
     dispatcher.start()
     try:
         for data in jobs:
-            dispatcher.submit(Job(str(data["n"]), [], data))
+            dispatcher.submit(Job(str(data["n"]), [], data, retry_budget_s=data["n"] + 0.5))
         assert collect.done.wait(patient(120)), f"only {sorted(collect.outcomes)} of {len(jobs)} jobs finished"
         return collect.outcomes, dispatcher.stats()
     finally:
@@ -67,6 +67,7 @@ def test_a_crash_fails_only_its_own_job_after_one_retry() -> None:
     assert str(outcomes[0]) == "the worker process planning it died 2 times"
     assert sorted(n for n, v in outcomes.items() if not isinstance(v, Exception)) == [1, 2, 3, 4, 5]
     assert all(outcomes[n][0] == n for n in range(1, 6))
+    assert all(outcomes[n][2] == n + 0.5 for n in range(1, 6))  # each job's own retry budget reached its worker
     assert stats == {"queued": 0, "running": 0, "worker_restarts": 2}
 
 

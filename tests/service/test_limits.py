@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import inspect
-import os
 
 import pytest
 from hypothesis import given, settings
@@ -13,7 +12,6 @@ from stairs.ik import SOLVERS
 from stairs.planning.request import parse_request
 from stairs.service.client import PlanClient
 from stairs.service.limits import (
-    MAX_REQUEST_ENV,
     REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE,
     REAL_ROBOT_CHECK_SECONDS,
     REAL_ROBOT_FIXED_SECONDS,
@@ -87,15 +85,23 @@ def test_the_full_body_balance_is_charged_its_measured_cost() -> None:
     multibody = parse_request({})  # every robot's default
     assert multibody.balance == "multibody"
     assert limits.check(lipm) < limits.check(multibody) <= limits.max_request_s  # served, and dearer
-    # A real robot's default request is balanced, and served at its measured cost.
+    # A real robot's default request is balanced in 3-D, and served at its measured cost by a
+    # replica that found its networks trained; one that would train them first refuses it.
+    from stairs.service.limits import LATERAL_BALANCE_SECONDS_PER_SAMPLE
+
     talos = parse_request({"robot": {"name": "talos_legs"}})
-    assert talos.balance == "multibody"
+    assert talos.balance == "multibody_3d"
     checks = REAL_ROBOT_CHECK_SECONDS * CHECK_RATE_HZ / talos.rate_hz  # one sample in ten at 1 kHz
-    assert limits.check(talos) == pytest.approx(
+    warm = ServiceLimits(trained=frozenset({"talos_legs"}))
+    assert warm.check(talos) == pytest.approx(
         limits.samples(talos) * (SECONDS_PER_SAMPLE["analytic"] + REAL_ROBOT_SECONDS_PER_SAMPLE
-                                 + REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE + checks) + REAL_ROBOT_FIXED_SECONDS
+                                 + REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE + LATERAL_BALANCE_SECONDS_PER_SAMPLE
+                                 + checks)
     )  # fmt: skip
-    assert limits.check(talos) <= limits.max_request_s
+    assert warm.check(talos) <= warm.max_request_s
+    with pytest.raises(LimitExceeded) as err:
+        limits.check(talos)
+    assert (err.value.field, err.value.reason.endswith('or use "balance": "lipm"')) == ("rate_hz", True)
     # The human's three strategies balanced at 2 kHz would outlast the limit: refused, with the way out.
     human = parse_request({"robot": {"name": "human"}, "rate_hz": 2000})
     with pytest.raises(LimitExceeded) as err:
@@ -106,21 +112,25 @@ def test_the_full_body_balance_is_charged_its_measured_cost() -> None:
     limits.check(parse_request({"robot": {"name": "human"}, "rate_hz": 2000, "balance": "lipm"}))  # served
 
 
-def test_the_lift_off_retries_are_given_what_the_time_limit_leaves_beyond_one_plan(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
+def test_the_lift_off_retries_are_given_what_the_time_limit_leaves_beyond_one_plan() -> None:
     limits = ServiceLimits(max_request_s=50.0)
-    talos = parse_request({"robot": {"name": "talos_legs"}})
+    talos = parse_request({"robot": {"name": "talos_legs"}, "rate_hz": 200})
     assert limits.retry_budget(talos) == pytest.approx(50.0 - limits.estimate(talos))
     assert limits.retry_budget(talos) + limits.estimate(talos) <= limits.max_request_s
     assert ServiceLimits(max_request_s=10.0).retry_budget(talos) == 0.0  # admitted or not, never negative
-    # A worker plans under its replica's limit, handed over in the environment it inherits
-    # (a copy here: the test's own environment is left as it was).
-    monkeypatch.setattr(os, "environ", {k: v for k, v in os.environ.items() if k != MAX_REQUEST_ENV})
-    assert ServiceLimits.in_worker().max_request_s == ServiceLimits().max_request_s
-    limits.export_to_workers()
-    assert os.environ[MAX_REQUEST_ENV] == "50.0"
-    assert ServiceLimits.in_worker().max_request_s == 50.0
+
+
+def test_a_robot_found_trained_is_not_charged_the_training() -> None:
+    talos = parse_request({"robot": {"name": "talos_legs"}})
+    untrained, trained = ServiceLimits(), ServiceLimits(trained=frozenset({"talos_legs"}))
+    assert untrained.estimate(talos) - trained.estimate(talos) == pytest.approx(REAL_ROBOT_FIXED_SECONDS)
+    human = parse_request({"robot": {"name": "human"}})
+    assert untrained.estimate(human) == trained.estimate(human)  # only the robots found trained
+    assert trained.as_dict()["trained"] == ["talos_legs"]
+    # The samples a request may have grow with the time the training no longer takes.
+    small = ServiceLimits(max_request_s=REAL_ROBOT_FIXED_SECONDS + 10.0)
+    ratio = small.max_samples_for("analytic", True, trained=True) / small.max_samples_for("analytic", True)
+    assert ratio == pytest.approx((REAL_ROBOT_FIXED_SECONDS + 10.0) / 10.0, rel=1e-4)
 
 
 def test_the_3d_balance_is_charged_its_own_cost_on_a_3d_robot_only() -> None:
@@ -128,7 +138,7 @@ def test_the_3d_balance_is_charged_its_own_cost_on_a_3d_robot_only() -> None:
 
     limits = ServiceLimits()
     for rate in (200, 500):
-        flat = parse_request({"robot": {"name": "talos_legs"}, "rate_hz": rate})
+        flat = parse_request({"robot": {"name": "talos_legs"}, "rate_hz": rate, "balance": "multibody"})
         sway = parse_request({"robot": {"name": "talos_legs"}, "rate_hz": rate, "balance": "multibody_3d"})
         extra = limits.estimate(sway) - limits.estimate(flat)
         assert extra == pytest.approx(limits.samples(flat) * LATERAL_BALANCE_SECONDS_PER_SAMPLE, rel=1e-12)
@@ -149,7 +159,8 @@ def test_info_lists_the_cache_bounds_and_the_caps_per_solver() -> None:
     assert data["multibody_balance_seconds_per_sample"]["paper_robot"] == pytest.approx(extra, rel=1e-12)
     assert data["multibody_balance_seconds_per_sample"]["real_robot"] == REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE
     # And what the 3-D balance adds on a 3-D robot (none on the planar paper robot).
-    flat = parse_request({"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 200})
+    flat = parse_request({"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 200,
+                          "balance": "multibody"})  # fmt: skip
     sway = parse_request({"robot": {"name": "talos_legs"}, "strategies": ["circular"], "rate_hz": 200,
                           "balance": "multibody_3d"})  # fmt: skip
     extra = (ServiceLimits().estimate(sway) - ServiceLimits().estimate(flat)) / ServiceLimits.samples(flat)
@@ -176,6 +187,6 @@ def test_a_simulation_asked_for_is_charged_per_second_of_descent_and_strategy() 
     talos = parse_request({"robot": {"name": "talos_legs"}, "outputs": {"simulation": True}})
     with pytest.raises(LimitExceeded) as err:
         limits.check(talos)
-    most = limits.max_samples_for("analytic", True, "multibody", 1000.0, simulation=True)
+    most = limits.max_samples_for("analytic", True, "multibody_3d", 1000.0, simulation=True)
     assert most < limits.samples(talos)
     assert f"({most} samples at most)" in err.value.reason

@@ -178,7 +178,8 @@ def test_real_robots_are_loaded_before_the_replica_is_ready(monkeypatch: pytest.
         monkeypatch.setattr(example_robot_data, "load", no_loading)
         with client_session(port) as s:
             replies = ask(s, "stairs/plan", {"robot": {"name": "human"}, "stairs": {"steps": 1}, "rate_hz": 50,
-                                             "strategies": ["circular"], "outputs": {"joints": False}},
+                                             "strategies": ["circular"], "outputs": {"joints": False},
+                                             "balance": "lipm"},
                           timeout=150)  # the human's leg seed networks may be trained first  # fmt: skip
         assert json.loads(replies[0].ok.payload.to_bytes())["stage"] == "accepted"
         assert json.loads(replies[-1].ok.payload.to_bytes())["final"] is True

@@ -19,7 +19,9 @@ def test_the_paper_robot_keeps_its_planar_checks(default_plan: Plan) -> None:
 
 @pytest.mark.slow
 def test_a_sagittal_talos_plan_warns_of_its_3d_contact_and_toe_and_reports_its_limits() -> None:
-    request = parse_request({"robot": {"name": "talos_legs"}, "rate_hz": 100, "strategies": ["circular"]})
+    request = parse_request(
+        {"robot": {"name": "talos_legs"}, "rate_hz": 100, "strategies": ["circular"], "balance": "multibody"}
+    )
     result = plan(request.to_config())
     sp = result.plans["circular"]
     assert sp.physics is not None

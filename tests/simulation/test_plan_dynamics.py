@@ -58,7 +58,7 @@ def test_a_held_pose_is_carried_by_the_weight_and_its_torques_are_its_virtual_wo
 
 @pytest.fixture(scope="module")
 def talos_plan() -> Plan:
-    return plan(parse_request({"robot": {"name": "talos_legs"}, "rate_hz": 100}).to_config())
+    return plan(parse_request({"robot": {"name": "talos_legs"}, "rate_hz": 100, "balance": "multibody"}).to_config())
 
 
 @pytest.mark.slow

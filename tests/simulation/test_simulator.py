@@ -27,7 +27,8 @@ def paper_balanced() -> Plan:
 
 @pytest.fixture(scope="module")
 def talos() -> Plan:
-    return _plan({"robot": {"name": "talos_legs"}})
+    """TALOS's sagittal plan (``multibody``: its CoM never moves sideways)."""
+    return _plan({"robot": {"name": "talos_legs"}, "balance": "multibody"})
 
 
 def test_the_paper_robots_balanced_plan_reaches_the_bottom_in_its_planar_model(paper_balanced: Plan) -> None:
@@ -135,7 +136,7 @@ def test_talos_balanced_in_3d_stands_on_its_meshes_where_the_sagittal_plan_falls
     """``multibody_3d`` sways the hip over each stance sole: the 3-D TALOS on its own collision
     meshes then walks the plan down to the bottom (within 3 cm of its end), where the sagittal
     plan falls over a side."""
-    swayed = _plan({"robot": {"name": "talos_legs"}, "balance": "multibody_3d"})
+    swayed = _plan({"robot": {"name": "talos_legs"}})  # its default: balanced in 3-D
     report = Simulator().run(swayed, "brachistochrone")
     assert report.standing
     assert report.base_error_end < 0.03
