@@ -18,7 +18,7 @@ from stairs.exceptions import InvalidParameter, InvalidRobotModel, RequestError
 from stairs.planning.hip import choices_text
 from stairs.robot.catalogue import PAPER_ROBOT, REAL_ROBOTS, ROBOT_NAMES, URDF_ROBOT
 from stairs.robot.parameters import MAX_LENGTH_M, MAX_MASS_KG, BipedParameters
-from stairs.robot.robot import Robot
+from stairs.robot.robot import Robot, default_balance
 from stairs.robot.robot_description import LegChain, RobotDescription
 from stairs.robot.urdf_text import MAX_URDF_BYTES
 
@@ -149,10 +149,9 @@ class RobotSpec(_Strict):
         return DEFAULT_PAPER_IK if self.name == PAPER_ROBOT else "analytic"
 
     def default_balance(self) -> str:
-        """The robot's default ``balance`` (:attr:`Robot.default_balance`, known without
-        building the robot): ``multibody_3d`` for every 3-D robot, ``multibody`` for the
-        paper's planar one (``lipm`` reproduces its Table IV when asked for)."""
-        return "multibody_3d" if self.whole_body else "multibody"
+        """The robot's default ``balance`` (:func:`~stairs.robot.robot.default_balance`, known
+        without building the robot: every robot but the paper's is 3-D)."""
+        return default_balance(three_dimensional=self.whole_body)
 
     def default_toe_off(self) -> float:
         """The robot's default ``foot.theta_b``, in [rad] (known without building the robot)."""

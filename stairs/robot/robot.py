@@ -13,7 +13,15 @@ from stairs.robot.model import BipedModel
 from stairs.robot.parameters import BipedParameters
 from stairs.robot.sagittal_geometry import SagittalGeometry
 
-__all__ = ["Robot"]
+__all__ = ["Robot", "default_balance"]
+
+
+def default_balance(three_dimensional: bool) -> str:
+    """The balance mode a request gets when it names none (``stairs.planning.balance``): the
+    full body balanced in every direction it can fall, or refused. ``multibody_3d`` for a 3-D
+    body (its hip sways over each stance sole, the 3-D checks are constraints), ``multibody``
+    for a planar one (``lipm``, the paper's one-mass plan, reproduces its Table IV when asked)."""
+    return "multibody_3d" if three_dimensional else "multibody"
 
 
 class Robot(ABC):
@@ -87,12 +95,8 @@ class Robot(ABC):
 
     @property
     def default_balance(self) -> str:
-        """The balance mode a request gets when it names none (``stairs.planning.balance``):
-        the full body balanced in every direction it can fall, or refused: ``multibody_3d`` for
-        a 3-D body (its hip sways over each stance sole, the 3-D checks are constraints),
-        ``multibody`` for a planar one (``lipm``, the paper's one-mass plan, reproduces its
-        Table IV when asked for)."""
-        return "multibody_3d" if self.three_dimensional else "multibody"
+        """The balance mode a request gets when it names none (:func:`default_balance`)."""
+        return default_balance(self.three_dimensional)
 
     @property
     def segment_feet(self) -> bool:

@@ -9,6 +9,7 @@ import pytest
 from stairs.exceptions import RequestError
 from stairs.planning.planner import plan
 from stairs.planning.request import parse_request
+from stairs.robot.catalogue import REAL_ROBOTS
 from stairs.robot.paper_robot import PaperRobot
 from stairs.robot.real_robot import RealRobot
 from stairs.robot.urdf_text import UrdfText
@@ -45,6 +46,17 @@ def test_each_robot_kind_resolves_to_its_class(box_biped_robot: dict[str, object
     assert parse_request({"robot": {"name": "talos_legs"}}).to_config().robot is RealRobot.load("talos_legs")
     robot = parse_request({"robot": box_biped_robot}).to_config().robot
     assert (robot.name, robot.toe_joint, robot.toe_off) == ("urdf", False, 0.5)
+
+
+def test_the_default_balance_known_before_the_robot_is_built_is_the_built_robots(
+    box_biped_robot: dict[str, object],
+) -> None:
+    specs = [{}, box_biped_robot, *({"name": name} for name in REAL_ROBOTS)]
+    for spec in specs:
+        request = parse_request({"robot": spec})
+        robot = request.robot.resolve()
+        assert request.balance == robot.default_balance == request.to_config().balance
+        assert robot.default_balance == ("multibody_3d" if robot.three_dimensional else "multibody")
 
 
 def test_a_urdf_robots_foot_defaults_follow_its_toe_off(box_biped_robot: dict[str, object]) -> None:
