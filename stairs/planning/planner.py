@@ -7,8 +7,6 @@ import math
 import time
 from dataclasses import replace
 
-import numpy as np
-
 from stairs.exceptions import InfeasiblePlan
 from stairs.ik import make_solver
 from stairs.planning.adaptive_height import adaptive_pose
@@ -22,6 +20,7 @@ from stairs.planning.rest_pose import rest_pose
 from stairs.planning.stage_clock import StageClock
 from stairs.planning.strategy_planner import plan_strategy
 from stairs.planning.swing_fit import swing_notes
+from stairs.planning.time_grid import sample_times
 
 # The configuration is re-exported: callers plan with it.
 __all__ = ["LIMITS", "PlannerConfig", "plan", "planning_context"]
@@ -107,8 +106,7 @@ def planning_context(config: PlannerConfig) -> PlanningContext:
     stairs = config.stairs()
     steps = step_sequence(config.steps)
     dt = 1.0 / config.rate_hz
-    duration = len(steps) * config.timing.t3 + config.timing.t2
-    t = np.arange(round(duration / dt) + 1) * dt
+    t = sample_times(config.steps, config.timing, config.rate_hz)
     clock.lap("setup")
     initial_pose = rest_pose(
         adaptive_pose(stairs, legs, config.foot, config.timing), stairs, legs, config.foot, config.timing,

@@ -12,6 +12,7 @@ from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.rest_pose import BALANCED_FOOT_MARGIN
 from stairs.planning.stairs import Stairs
+from stairs.planning.time_grid import sample_count
 from stairs.robot.catalogue import REAL_ROBOTS
 from stairs.robot.paper_robot import PaperRobot
 from stairs.robot.robot import Robot
@@ -143,7 +144,7 @@ class PlannerConfig:
                     f"the phase ending at timing.{name} lasts {span:g} s, under {MIN_PHASE_SAMPLES} samples at "
                     f"{self.rate_hz:g} Hz; lengthen it or raise rate_hz",
                 )
-        samples = ((self.steps + 1) * t.t3 + t.t2) * self.rate_hz * len(self.strategies)
+        samples = sample_count(self.steps, t, self.rate_hz) * len(self.strategies)
         if samples > MAX_SAMPLES:
             raise RequestError(
                 "timing.t3",

@@ -10,6 +10,7 @@ from stairs.exceptions import StairsError
 from stairs.ik.cache_limits import CacheLimits
 from stairs.planning.balance import BALANCED_MODES
 from stairs.planning.request import PlanRequest
+from stairs.planning.time_grid import descent_duration, sample_count
 from stairs.robot.urdf_text import MAX_URDF_BYTES
 from stairs.simulation import CHECK_RATE_HZ
 
@@ -150,12 +151,12 @@ class ServiceLimits:
     @staticmethod
     def duration(request: PlanRequest) -> float:
         """How long the planned descent lasts, in [s]."""
-        return (request.stairs.steps + 1) * request.timing.t3 + request.timing.t2
+        return descent_duration(request.stairs.steps, request.timing)
 
     @classmethod
     def samples(cls, request: PlanRequest) -> int:
         """Samples over all strategies of ``request``."""
-        return int(cls.duration(request) * request.rate_hz + 1) * len(request.strategies)
+        return sample_count(request.stairs.steps, request.timing, request.rate_hz) * len(request.strategies)
 
     def max_samples_for(
         self,
