@@ -16,6 +16,7 @@ from pydantic import (
 
 from stairs.exceptions import RequestError
 from stairs.ik import SOLVERS
+from stairs.planning.balance import BALANCE_MODES
 from stairs.planning.gait_parameters import RIGID_HEEL_HOLD, FootParameters, Timing
 from stairs.planning.hip import STRATEGIES, choices_text
 from stairs.planning.planner import LIMITS, PlannerConfig
@@ -74,6 +75,10 @@ def _enum(registry: Any) -> Any:
 
 
 _known_strategy = _known(STRATEGIES, "strategy")
+BalanceMode = Annotated[
+    str, AfterValidator(_known(BALANCE_MODES, "balance")), Field(json_schema_extra=_enum(BALANCE_MODES))
+]
+"""A name in :data:`~stairs.planning.balance.BALANCE_MODES`."""
 StrategyName = Annotated[str, AfterValidator(_known_strategy), Field(json_schema_extra=_enum(STRATEGIES))]
 """A name in :data:`~stairs.planning.hip.STRATEGIES`."""
 
@@ -164,7 +169,7 @@ class PlanRequest(_Strict):
     """The leg IK solver (:data:`~stairs.ik.SOLVERS`); unset, the robot's default:
     ``neural-amortised`` for the paper's robot, ``analytic`` (the closed form) for the others."""
     ik_seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
-    balance: Literal["lipm", "multibody", "multibody_3d"] | None = None
+    balance: BalanceMode | None = None
     """``lipm``: the paper's one-mass plan; ``multibody``: its hip x moved until the full
     model's ZMP is 1 cm inside the feet at every sample, or the request is refused
     (``infeasible`` on ``balance``; stairs/planning/balance.py); ``multibody_3d`` (a 3-D robot):

@@ -7,6 +7,7 @@ import math
 import pytest
 
 from stairs.exceptions import RequestError
+from stairs.planning.balance import BALANCE_MODES
 from stairs.planning.gait_parameters import RIGID_HEEL_HOLD, FootParameters, Timing
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.planner_config import PlannerConfig
@@ -54,6 +55,13 @@ def test_schema_choices_are_the_registries() -> None:
     schema = PlanRequest.model_json_schema()
     assert schema["properties"]["strategies"]["items"]["enum"] == list(STRATEGIES)
     assert schema["$defs"]["RobotSpec"]["properties"]["name"]["enum"] == list(ROBOT_NAMES)
+    assert schema["properties"]["balance"]["anyOf"][0]["enum"] == list(BALANCE_MODES)
+    with pytest.raises(RequestError) as err:
+        parse_request({"balance": "sideways"})
+    assert (err.value.field, err.value.reason) == (
+        "balance",
+        "Input should be 'lipm', 'multibody' or 'multibody_3d' (got 'sideways')",
+    )
 
 
 def test_theta_c0_null_means_derive() -> None:
