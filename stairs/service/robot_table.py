@@ -13,7 +13,7 @@ _HEADER = (
     "| robot | mass [kg] | thigh [m] | shank [m] | ankle height [m] | foot ahead / behind ankle [m] "
     "| hip height max / min [m] | knee limit [rad] | ankle dorsi- / plantar-flexion [rad] | toe joint "
     "| toe-off theta_b [rad] | landing theta_l [rad] | theta_b alternatives [rad] | theta_l alternatives [rad] "
-    "| hip lowers from (t_lower) |"
+    "| hip lowers from (t_lower) | default ik | default balance |"
 )
 
 
@@ -25,10 +25,10 @@ def robot_table() -> str:
     p = paper.parameters
     rows = [
         _HEADER,
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
         f"| {PAPER_ROBOT} (Table I) | {p.total_mass:.1f} | {p.l1:.3f} | {p.l2:.3f} | 0 | {p.l6 + p.l7:.3f} / 0 "
         f"| {p.l1 + p.l2:.3f} / - | - | - | yes | {paper.toe_off:.3f} | {paper.toe_off:.3f} | - | - "
-        "| the step's start |",
+        f"| the step's start | {paper.default_ik} | {paper.default_balance} |",
     ]
     for name in REAL_ROBOTS:
         r = RealRobot.load(name)
@@ -42,6 +42,6 @@ def robot_table() -> str:
             f"| {g.foot_front:.3f} / {g.foot_back:.3f} | {g.hip_height_max:.3f} / {g.hip_height_min:.3f} "
             f"| {g.knee_limit:.3f} | {g.ankle_dorsiflexion:.3f} / {g.ankle_plantarflexion:.3f} "
             f"| {'yes' if r.toe_joint else 'no'} | {r.toe_off:.3f} | {landing:.3f} | {alternatives} | {landings} "
-            f"| {lowers} |"
+            f"| {lowers} | {r.default_ik} | {r.default_balance} |"
         )
     return "\n".join(rows)

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from stairs.planning.planner import PlannerConfig, plan
+from stairs.planning.request import parse_request
 from stairs.robot import POINTS
 from stairs.robot.catalogue import REAL_ROBOTS
 from stairs.service.cli import main
@@ -206,6 +207,12 @@ def test_robots_lists_every_robot_with_its_derived_geometry(capsys: pytest.Captu
     ]  # fmt: skip
     talos = lines[3].split(" | ")
     assert talos[2:4] == ["0.380", "0.325"]  # thigh and shank of TALOS, from its URDF
+    # The defaults a request gets, as validation fills them in.
+    header = [cell.strip() for cell in lines[0].strip("| ").split(" | ")]
+    for line, name in zip(lines[2:], ("paper_toe_foot", *REAL_ROBOTS), strict=True):
+        cells = dict(zip(header, (c.strip() for c in line.strip("| ").split(" | ")), strict=True))
+        request = parse_request({"robot": {"name": name}})
+        assert (cells["default ik"], cells["default balance"]) == (request.ik, request.balance)
 
 
 @pytest.mark.slow
