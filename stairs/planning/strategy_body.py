@@ -10,6 +10,7 @@ import numpy as np
 
 from stairs.exceptions import InfeasiblePlan, NoSolutionFound, RobotCannotFollow, TargetOutOfReach
 from stairs.planning.adaptive_height import check_height, hip_ceiling
+from stairs.planning.balance import BALANCED_MODES
 from stairs.planning.full_model import multibody_zmp, real_ankles
 from stairs.planning.hip import STRATEGIES
 from stairs.planning.hip_motion import HipMotion, HipPose
@@ -35,7 +36,8 @@ class StrategyBody(NamedTuple):
 
 def strategy_body(name: str, ctx: PlanningContext, motion: HipMotion) -> StrategyBody:
     """Leg IK, forward kinematics and the whole body for ``motion`` (the ik, kinematics and
-    whole_body stages)."""
+    whole_body stages; what a balance did since its last body, its QPs and ZMPs, is its own)."""
+    ctx.clock.lap("balance" if ctx.config.balance in BALANCED_MODES else "curves")
     joints, iterations, residual = _leg_ik(name, ctx, motion)
     ctx.clock.lap("ik")
     q_planar = ctx.model.configuration(motion.hip, joints)

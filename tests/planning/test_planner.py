@@ -359,3 +359,29 @@ def test_a_landing_alternative_names_what_was_asked_and_what_was_refused_before_
         "refused (infeasible on stairs.rise: no rest)); at its lift-off pitch (0.3 rad): stairs.rise: no rest"
     ]
     assert result.timing["refused_landing"] >= 0.0
+
+
+def test_the_balances_own_work_is_its_stage_not_the_ik(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The stage clock books what the balance does between two bodies (its QPs) as ``balance``:
+    here each QP step is made to take 100 s of the clock's time, and none of it is IK's."""
+    import time
+
+    import stairs.planning.stage_clock as stage_clock
+    import stairs.planning.strategy_balance as strategy_balance
+    from stairs.planning.request import parse_request
+
+    spent = [0.0]
+    monkeypatch.setattr(stage_clock.time, "perf_counter", lambda: time.monotonic() + spent[0])
+    balance_hip = strategy_balance.balance_hip
+
+    def slow(*args: object, **kwargs: object) -> object:
+        spent[0] += 100.0
+        return balance_hip(*args, **kwargs)
+
+    monkeypatch.setattr(strategy_balance, "balance_hip", slow)
+    result = plan(parse_request({"strategies": ["circular"], "rate_hz": 100, "stairs": {"steps": 1}}).to_config())
+    assert result.plans["circular"].balance is not None
+    steps = spent[0] / 100.0
+    assert steps >= 1
+    assert result.timing["balance"] >= 100.0 * steps
+    assert result.timing["ik"] < 100.0
