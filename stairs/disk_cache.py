@@ -9,19 +9,29 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import functools
 import logging
 import os
 import tempfile
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
+from importlib import metadata
 from pathlib import Path
 
-__all__ = ["DiskStore", "cache_dir"]
+__all__ = ["DiskStore", "cache_dir", "installed_version"]
 
 _log = logging.getLogger(__name__)
 
 _STALE_S = 3600.0  # [s] a temporary or lock file this old is left over, not in use
+
+
+@functools.cache
+def installed_version(package: str) -> str:
+    """The installed version of ``package``, which a cached file's key may depend on: read once
+    per process (each read parses the package's metadata, 2.5 ms, and a plan makes a key per leg
+    and balance step)."""
+    return metadata.version(package)
 
 
 def cache_dir() -> Path:

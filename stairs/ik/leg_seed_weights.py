@@ -8,10 +8,10 @@ Torch-free: a plan whose networks are cached imports no torch. Training is
 from __future__ import annotations
 
 import hashlib
-from importlib import metadata
 
 import numpy as np
 
+from stairs.disk_cache import installed_version
 from stairs.ik.network_cache import NetworkCache
 from stairs.ik.tanh_mlp import TanhMLP
 from stairs.robot.leg_chain import LegChain
@@ -34,7 +34,7 @@ def seed_key(chain: LegChain, low: np.ndarray, high: np.ndarray, seed: int) -> s
     digest = hashlib.sha256()
     for array in (chain.placements, chain.axes, low, high):
         digest.update(np.ascontiguousarray(array, dtype=np.float64).tobytes())
-    digest.update(f"seed={seed};version={VERSION};width={WIDTH};torch={metadata.version('torch')}".encode())
+    digest.update(f"seed={seed};version={VERSION};width={WIDTH};torch={installed_version('torch')}".encode())
     return "leg-seed-" + digest.hexdigest()[:32]
 
 

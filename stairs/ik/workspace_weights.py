@@ -9,10 +9,10 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from importlib import metadata
 
 import numpy as np
 
+from stairs.disk_cache import installed_version
 from stairs.ik.network_cache import NetworkCache
 from stairs.ik.tanh_mlp import TanhMLP
 from stairs.robot.parameters import LegGeometry
@@ -34,7 +34,7 @@ VERSION = 2  # bump when the architecture or the training changes: old cache fil
 def network_key(leg: LegGeometry, seed: int) -> str:
     """Cache key: a hash of everything the trained weights depend on (torch's version too: another
     release may train other weights from the same seed)."""
-    torch = metadata.version("torch")
+    torch = installed_version("torch")
     spec = {"thigh": leg.thigh, "shank": leg.shank, "seed": seed, "version": VERSION, "torch": torch}
     return hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:32]
 

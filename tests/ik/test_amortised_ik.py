@@ -121,7 +121,7 @@ def test_cache_key_follows_the_geometry_the_seed_and_torch(monkeypatch: pytest.M
     assert network_key(a, 0) != network_key(LegGeometry(0.4, 0.41, 0.12, 0.05), 0)
     assert network_key(a, 0) != network_key(a, 1)
     before = network_key(a, 0)
-    monkeypatch.setattr("stairs.ik.workspace_weights.metadata.version", lambda name: "99.0")
+    monkeypatch.setattr("stairs.ik.workspace_weights.installed_version", lambda name: "99.0")
     assert network_key(a, 0) != before  # another torch may train other weights
 
 
