@@ -117,7 +117,9 @@ def planning_context(config: PlannerConfig) -> PlanningContext:
     clock.lap("sampling")
     solver = make_solver(config.ik or config.robot.default_ik, config.ik_seed)
     clock.lap("ik")  # building a neural solver imports torch: count it as IK time
-    warnings = robot.notes(config.foot.theta_b, config.foot.theta_l, config.foot.heel_hold) + swing_notes(feet, steps)
+    warnings = robot.notes(config.foot.theta_b, config.foot.theta_l, config.foot.heel_hold) + swing_notes(
+        feet.shapes, steps
+    )
     clock.lap("setup")
     return PlanningContext(
         config, model, legs, stairs, steps, t, dt, feet, initial_pose, solver, robot, warnings, clock

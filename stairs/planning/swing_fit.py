@@ -6,7 +6,7 @@ import dataclasses
 import functools
 import math
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -30,9 +30,6 @@ from stairs.planning.swing import (
     swing_angles,
 )  # fmt: skip
 from stairs.robot.parameters import LegGeometry
-
-if TYPE_CHECKING:  # feet.py builds on this module
-    from stairs.planning.feet import FeetTrajectory
 
 __all__ = ["CLEARANCE_MARGIN", "SwingShape", "fit_swing", "swing_clearance", "swing_notes"]
 
@@ -353,11 +350,12 @@ class _SwingNLP:
         return min(max(float(x[0]), math.pi), TWO_PI - 0.05), float(x[1])
 
 
-def swing_notes(feet: FeetTrajectory, steps: list[Step]) -> list[str]:
-    """One warning per swing geometry whose shape was adapted to the stairs."""
+def swing_notes(shapes: tuple[SwingShape, ...], steps: list[Step]) -> list[str]:
+    """One warning per swing geometry whose shape (one per step, ``FeetTrajectory.shapes``) was
+    adapted to the stairs."""
     notes: list[str] = []
     seen: set[tuple[float, float]] = set()
-    for step, shape in zip(steps, feet.shapes, strict=True):
+    for step, shape in zip(steps, shapes, strict=True):
         key = (round(shape.theta_c0, 6), round(shape.radius, 6))
         if not shape.adapted or key in seen:
             continue

@@ -8,7 +8,8 @@ import numpy as np
 import pinocchio as pin
 
 from stairs.robot.leg_chain import LegChain
-from stairs.robot.whole_body_ik import WholeBodyIK, WholeBodySolution
+from stairs.robot.whole_body_ik import WholeBodyIK
+from stairs.robot.whole_body_solution import WholeBodySolution
 
 if TYPE_CHECKING:  # the robot builds its solver: a run-time import would be circular
     from stairs.robot.real_robot import RealRobot

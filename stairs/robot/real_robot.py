@@ -23,7 +23,7 @@ from stairs.robot.sole_targets import sole_targets
 from stairs.robot.urdf_text import UrdfText
 
 if TYPE_CHECKING:
-    from stairs.robot.whole_body_ik import WholeBodySolution
+    from stairs.robot.whole_body_solution import WholeBodySolution
 
 __all__ = ["RealRobot"]
 

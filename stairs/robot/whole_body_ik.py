@@ -2,38 +2,21 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
 from stairs.exceptions import RobotCannotFollow
+from stairs.robot.whole_body_solution import WholeBodySolution
 
 if TYPE_CHECKING:  # the robot builds its solver: a run-time import would be circular
     from stairs.robot.real_robot import RealRobot
 
-__all__ = ["WholeBodyIK", "WholeBodySolution"]
+__all__ = ["WholeBodyIK"]
 
 # Hip flexion and ankle dorsiflexion of the initial crouch, in [rad]; the knee bends twice as much.
 _CROUCH = 0.3
-
-
-@dataclass(frozen=True)
-class WholeBodySolution:
-    """Joint trajectories of a real robot.
-
-    Attributes:
-        q: (n, nq) configurations (base pose, legs solved, other joints neutral).
-        position_error: (2, n) distance of each sole frame from its target, in [m].
-        rotation_error: (2, n) angle between each sole frame and its target, in [rad].
-        iterations: (n,) solver iterations per sample.
-    """
-
-    q: np.ndarray
-    position_error: np.ndarray
-    rotation_error: np.ndarray
-    iterations: np.ndarray
 
 
 class WholeBodyIK:

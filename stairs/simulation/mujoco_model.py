@@ -20,8 +20,8 @@ from stairs.simulation.mujoco_geometry import (
     set_placement,
     world_axes,
 )
+from stairs.simulation.pd_gains import gains
 from stairs.simulation.plan_dynamics import root_dofs
-from stairs.simulation.tracking_controller import gains
 
 __all__ = ["ARMATURE", "CONTACT_TIME", "TIMESTEP", "SimModel"]
 

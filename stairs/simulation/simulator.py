@@ -11,9 +11,10 @@ import numpy as np
 from stairs.planning.contact_forces import FRICTION
 from stairs.planning.plan_result import Plan
 from stairs.simulation.mujoco_model import CONTACT_TIME, TIMESTEP, SimModel
+from stairs.simulation.pd_gains import DAMPING_TIME, FULL_EFFORT_ERROR
 from stairs.simulation.plan_dynamics import PlanDynamics
 from stairs.simulation.simulation_report import SimulationReport
-from stairs.simulation.tracking_controller import DAMPING_TIME, FULL_EFFORT_ERROR, TrackingController
+from stairs.simulation.tracking_controller import TrackingController
 
 __all__ = ["FALL_DROP", "FALL_TILT", "RECORD_RATE_HZ", "Simulator"]
 

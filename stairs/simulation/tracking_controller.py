@@ -9,25 +9,13 @@ import numpy as np
 
 from stairs.planning.full_model import motion
 from stairs.robot.robot import Robot
+from stairs.simulation.pd_gains import gains
 from stairs.simulation.plan_dynamics import PlanDynamics
 
 if TYPE_CHECKING:
     from stairs.simulation.mujoco_model import SimModel
 
-__all__ = ["DAMPING_TIME", "FULL_EFFORT_ERROR", "TrackingController", "gains"]
-
-FULL_EFFORT_ERROR = 0.1
-"""[rad] the angle error at which the PD alone asks a joint's whole ``effortLimit``: ``kp =
-effortLimit / 0.1``."""
-
-DAMPING_TIME = 0.05
-"""[s] ``kd = kp * 0.05``: the PD's damping over its stiffness."""
-
-
-def gains(effort: float) -> tuple[float, float]:
-    """(kp [N m/rad], kd [N m s/rad]) of a joint whose torque limit is ``effort`` [N m]."""
-    kp = effort / FULL_EFFORT_ERROR
-    return kp, kp * DAMPING_TIME
+__all__ = ["TrackingController"]
 
 
 @dataclass(frozen=True)
