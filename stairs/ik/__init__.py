@@ -6,7 +6,6 @@ closed form.
 
 from collections.abc import Callable
 
-from stairs.exceptions import RequestError
 from stairs.ik.analytic_ik import AnalyticIK
 from stairs.ik.ik_solver import IKSolution, IKSolver
 
@@ -44,13 +43,20 @@ per-instant networks, batched), ``neural-paper`` (the same, one instant after an
 published), ``neural-amortised`` (one network per leg plus Gauss-Newton)."""
 
 
+def unknown_solver(name: str) -> str:
+    """Why ``name`` is no solver: the words every layer that validates one says it in."""
+    return f"unknown solver {name!r}; valid choices: {', '.join(sorted(SOLVERS))}"
+
+
 def make_solver(name: str, seed: int = 0) -> IKSolver:
-    """The solver called ``name``, seeded with ``seed``; a clear error lists the valid names otherwise."""
+    """The solver called ``name``, seeded with ``seed``; ValueError (:func:`unknown_solver`'s
+    words) for a name that is none: the request and the planner's configuration check it first,
+    naming their field."""
     try:
         factory = SOLVERS[name]
     except KeyError:
-        raise RequestError("ik", f"unknown solver {name!r}; valid choices: {', '.join(sorted(SOLVERS))}") from None
+        raise ValueError(unknown_solver(name)) from None
     return factory(seed)
 
 
-__all__ = ["SOLVERS", "AnalyticIK", "IKSolution", "IKSolver", "make_solver"]
+__all__ = ["SOLVERS", "AnalyticIK", "IKSolution", "IKSolver", "make_solver", "unknown_solver"]

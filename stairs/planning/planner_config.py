@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass, field
 
 from stairs.exceptions import RequestError
-from stairs.ik import SOLVERS, make_solver
+from stairs.ik import SOLVERS, unknown_solver
 from stairs.planning.balance import BALANCE_MODES, BALANCED_MODES
 from stairs.planning.gait_parameters import FootParameters, Timing
 from stairs.planning.hip import STRATEGIES
@@ -100,7 +100,7 @@ class PlannerConfig:
         if self.balance not in BALANCE_MODES:
             raise RequestError("balance", f"unknown mode {self.balance!r}; valid choices: {', '.join(BALANCE_MODES)}")
         if self.ik not in SOLVERS:
-            make_solver(str(self.ik))  # raises the error that lists the valid names
+            raise RequestError("ik", unknown_solver(str(self.ik)))
         if not self.robot.toe_joint and not self.foot.rigid:
             # A catalogue robot's defaults are a request's; a URDF robot has none of its own.
             advice = (

@@ -15,7 +15,7 @@ from pydantic import (
 )
 
 from stairs.exceptions import RequestError
-from stairs.ik import SOLVERS
+from stairs.ik import SOLVERS, unknown_solver
 from stairs.planning.balance import BALANCE_MODES
 from stairs.planning.gait_parameters import RIGID_HEEL_HOLD, FootParameters, Timing
 from stairs.planning.hip import STRATEGIES, choices_text
@@ -182,7 +182,7 @@ class PlanRequest(_Strict):
     @classmethod
     def _known_solver(cls, value: str | None) -> str | None:
         if value is not None and value not in SOLVERS:
-            raise ValueError(f"unknown solver {value!r}; valid choices: {', '.join(sorted(SOLVERS))}")
+            raise ValueError(unknown_solver(value))
         return value
 
     @field_validator("strategies")

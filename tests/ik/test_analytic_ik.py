@@ -11,6 +11,8 @@ from hypothesis import strategies as st
 
 from stairs.exceptions import RequestError, TargetOutOfReach
 from stairs.ik import AnalyticIK, IKSolver, make_solver
+from stairs.planning.planner_config import PlannerConfig
+from stairs.planning.request import parse_request
 from stairs.robot.parameters import LegGeometry
 
 LEG = LegGeometry(0.40, 0.40, 0.12, 0.05)
@@ -56,8 +58,15 @@ def test_out_of_reach_raises_with_the_sample() -> None:
 
 
 def test_unknown_solver_lists_choices() -> None:
-    with pytest.raises(RequestError) as err:
+    with pytest.raises(ValueError, match=r"^unknown solver") as low:
         make_solver("pseudo-inverse")
-    assert str(err.value) == (
-        "ik: unknown solver 'pseudo-inverse'; valid choices: analytic, neural, neural-amortised, neural-paper"
-    )
+    reason = "unknown solver 'pseudo-inverse'; valid choices: analytic, neural, neural-amortised, neural-paper"
+    assert str(low.value) == reason
+    assert not isinstance(low.value, RequestError)  # the IK layer speaks no request's language
+    # The front doors name their field, in the same words.
+    with pytest.raises(RequestError) as err:
+        PlannerConfig(ik="pseudo-inverse")
+    assert (err.value.field, err.value.reason) == ("ik", reason)
+    with pytest.raises(RequestError) as err:
+        parse_request({"ik": "pseudo-inverse"})
+    assert (err.value.field, err.value.reason) == ("ik", f"{reason} (got 'pseudo-inverse')")  # as schema errors end
