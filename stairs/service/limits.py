@@ -69,8 +69,7 @@ LATERAL_BALANCE_SECONDS_PER_SAMPLE = 4e-4
 """What ``multibody_3d`` adds for a 3-D robot [s] per sample and strategy: the sway's whole-body
 evaluations, the sagittal balance again at the sway's ZMP, the support polygons (TALOS's default
 request, 1 kHz, in-process: 13.6 s against 4.6 s for ``multibody``, 0.19 ms a sample,
-docs/results/2026-12-24-lateral-balance.md; set at twice that). The service then serves TALOS's
-three strategies balanced in 3-D at 500 Hz (44 s estimated) and refuses them at 1 kHz (64 s)."""
+docs/results/2026-12-24-lateral-balance.md; set at twice that)."""
 
 REAL_ROBOT_BALANCE_SECONDS_PER_SAMPLE = 4e-4
 """The same for a real robot [s]: its whole-body IK in every evaluation, and the rest-height

@@ -32,7 +32,7 @@ def test_the_grid_spans_the_descent_at_the_rate(steps: int, t2: float, swing: fl
 
 def test_the_service_counts_the_samples_the_planner_plans() -> None:
     # 2.624 s of descent at 30 Hz is 78.72 sample spacings: the planner rounds to 79 (80
-    # samples), as the limits must (they once counted 79).
+    # samples), and so must the limits: a floor would count 79.
     data = {"stairs": {"steps": 1}, "timing": {"t1": 0.2, "tp": 0.4, "t2": 0.6, "t_stop": 0.812, "t3": 1.012},
             "rate_hz": 30, "strategies": ["circular", "virtual_slope"]}  # fmt: skip
     request = parse_request(data)
